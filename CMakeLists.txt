@@ -1,0 +1,84 @@
+# SPDX-License-Identifier: MIT
+cmake_minimum_required(VERSION 3.22)
+project(osil_bench VERSION 0.1.0 LANGUAGES CXX)
+
+option(OSIL_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(OSIL_BUILD_PERF "Build the Google Benchmark programs under benchmark/perf" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(box2d 2.4 REQUIRED)
+find_package(fcl 0.7 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_package(Threads REQUIRED)
+
+# Build provenance recorded in every run file.
+execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE OSIL_GIT_COMMIT_AT_CONFIGURE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+
+# suites/core: the common task/demo/env API.
+add_library(osil_core STATIC suites/core/io.cc suites/core/demo.cc suites/core/suite.cc)
+target_include_directories(osil_core PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(osil_core PUBLIC nlohmann_json::nlohmann_json)
+
+# suites/vpam. OBJECT libraries keep the static registrars that a static archive would let the linker drop.
+add_library(osil_vpam OBJECT suites/vpam/maze.cc suites/vpam/world.cc suites/vpam/obstacles.cc
+                             suites/vpam/expert.cc suites/vpam/vpam_env.cc suites/vpam/vpam_suite.cc)
+target_link_libraries(osil_vpam PUBLIC osil_core box2d::box2d fcl)
+
+# metrics: episode records -> scores, statistics, leaderboards.
+add_library(osil_metrics STATIC metrics/stats.cc metrics/scores.cc metrics/leaderboard.cc)
+target_link_libraries(osil_metrics PUBLIC osil_core)
+
+# benchmark: the learner API and registry, the protocol runner, rendering.
+add_library(osil_runner STATIC benchmark/learner.cc benchmark/runner.cc benchmark/provenance.cc
+                               benchmark/render.cc benchmark/plugin.cc)
+target_link_libraries(osil_runner PUBLIC osil_core osil_metrics osil_vpam PkgConfig::CAIRO ${CMAKE_DL_LIBS})
+target_compile_definitions(osil_runner PRIVATE OSIL_VERSION="${PROJECT_VERSION}"
+                           OSIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}" OSIL_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+
+# baselines: parameter-free imitators.
+add_library(osil_baselines OBJECT baselines/replay/replay.cc baselines/match/match.cc)
+target_link_libraries(osil_baselines PUBLIC osil_runner)
+
+set(OSIL_REGISTERED $<TARGET_OBJECTS:osil_vpam> $<TARGET_OBJECTS:osil_baselines>)
+
+add_executable(osil-bench benchmark/cli/main.cc ${OSIL_REGISTERED})
+target_link_libraries(osil-bench PRIVATE osil_runner Threads::Threads)
+# Plugins resolve the registry symbols from the executable.
+set_target_properties(osil-bench PROPERTIES ENABLE_EXPORTS ON)
+
+if(OSIL_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  file(GLOB_RECURSE OSIL_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cc)
+  add_executable(osil_tests ${OSIL_TEST_SOURCES} ${OSIL_REGISTERED})
+  target_link_libraries(osil_tests PRIVATE osil_runner GTest::gtest GTest::gtest_main Threads::Threads)
+  target_compile_definitions(osil_tests PRIVATE OSIL_TESTDATA_DIR="${CMAKE_SOURCE_DIR}/tests/testdata"
+                             OSIL_CLI_PATH="$<TARGET_FILE:osil-bench>"
+                             OSIL_TEST_PLUGIN_PATH="$<TARGET_FILE:osil_test_plugin>")
+  add_dependencies(osil_tests osil-bench osil_test_plugin)
+  # A tiny learner built as a separate shared library, loaded with --plugin in a test.
+  add_library(osil_test_plugin MODULE tests/benchmark/plugin/tiny_learner.cc)
+  target_include_directories(osil_test_plugin PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_libraries(osil_test_plugin PRIVATE nlohmann_json::nlohmann_json)
+  include(GoogleTest)
+  gtest_discover_tests(osil_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+if(OSIL_BUILD_PERF)
+  find_package(benchmark REQUIRED)
+  add_executable(osil_perf benchmark/perf/vpam_perf.cc ${OSIL_REGISTERED})
+  target_link_libraries(osil_perf PRIVATE osil_runner benchmark::benchmark Threads::Threads)
+endif()

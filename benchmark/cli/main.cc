@@ -1,0 +1,198 @@
+// SPDX-License-Identifier: MIT
+// osil-bench: the command line. Every user error is one line on stderr and exit code 2.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "benchmark/learner.h"
+#include "benchmark/render.h"
+#include "benchmark/runner.h"
+#include "metrics/leaderboard.h"
+#include "suites/core/error.h"
+
+namespace {
+
+using namespace osil;
+
+void parse_shard(const std::string& s, RunRequest& req) {
+  if (s.empty()) return;
+  const size_t slash = s.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    size_t a = 0, b = 0;
+    req.shard_index = std::stoi(s.substr(0, slash), &a);
+    req.shard_count = std::stoi(s.substr(slash + 1), &b);
+    if (a != slash || b != s.size() - slash - 1) throw std::invalid_argument("trailing");
+  } catch (const std::exception&) {
+    throw InputError("--shard '" + s + "' must be i/n, e.g. 0/4");
+  }
+}
+
+Dataset dataset_for(const Suite& suite, const std::string& setting, const std::string& path, uint64_t seed,
+                    const std::string& budget) {
+  if (!path.empty()) {
+    Dataset d = load_dataset(path);
+    suite.validate_dataset(d, setting);
+    return d;
+  }
+  return suite.generate_dataset(setting, seed, parse_budget(budget).dataset_scale);
+}
+
+int cmd_list() {
+  std::cout << "Suites:\n";
+  for (const std::string& name : SuiteRegistry::instance().names()) {
+    auto suite = SuiteRegistry::instance().create(name);
+    std::cout << "  " << name << "  " << suite->description() << "\n    settings:\n";
+    for (const SettingInfo& s : suite->settings()) std::cout << "      " << s.name << "  " << s.description << "\n";
+  }
+  std::cout << "Learners:\n";
+  for (const auto& e : LearnerRegistry::instance().entries()) std::cout << "  " << e.name << "  " << e.description << "\n";
+  std::cout << "Budgets: " << join(budget_names()) << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"osil-bench: runtime one-shot imitation learning under unforeseen changes (DDT, ICML 2024)"};
+  app.require_subcommand(1);
+  std::vector<std::string> plugins;
+  app.add_option("--plugin", plugins, "Load a learner plugin (shared library); repeatable");
+
+  auto* list = app.add_subcommand("list", "List suites, their settings, and learners");
+
+  std::string suite_name = "vpam", setting, out, dataset_path, budget = "quick", learner_name, shard, format = "text";
+  uint64_t seed = 0;
+  int seeds = 3, demo = 0, episode = 0, ray_step = 0;
+  bool force = false, no_progress = false, quiet = false;
+
+  auto* demos = app.add_subcommand("demos", "Generate a dataset with the suite's expert (JSON, or CBOR for .cbor)");
+  demos->add_option("--suite", suite_name, "Suite")->capture_default_str();
+  demos->add_option("--setting", setting, "Setting, e.g. single-map/obstacles/coords")->required();
+  demos->add_option("--seed", seed, "Dataset seed")->capture_default_str();
+  demos->add_option("--budget", budget, "smoke gives a small dataset for tests")->capture_default_str();
+  demos->add_option("--out", out, "Output file (.json or .cbor)")->required();
+
+  std::vector<std::string> settings;
+  auto* run = app.add_subcommand("run", "Train and evaluate a learner on every split; write run files and a leaderboard");
+  run->add_option("--suite", suite_name, "Suite")->capture_default_str();
+  run->add_option("--setting", settings, "Setting(s); default: every setting of the suite");
+  run->add_option("--learner", learner_name, "Learner")->required();
+  run->add_option("--seeds", seeds, "Number of seeds (0 .. N-1)")->capture_default_str()->check(CLI::Range(1, 1000));
+  run->add_option("--budget", budget, "smoke, quick, standard or paper")->capture_default_str();
+  run->add_option("--out", out, "Output folder (default out/<suite>-<learner>)");
+  run->add_option("--dataset", dataset_path, "Use this dataset (from `demos`) instead of generating one");
+  run->add_option("--dataset-seed", seed, "Seed of the generated dataset")->capture_default_str();
+  run->add_option("--shard", shard, "Run only cells i, i+n, ... of the plan (i/n)");
+  run->add_flag("--force", force, "Rerun cells that already have a result");
+  run->add_flag("--no-progress", no_progress, "No progress bar");
+  run->add_flag("--quiet", quiet, "Do not print the table");
+
+  std::vector<std::string> inputs;
+  auto* lb = app.add_subcommand("leaderboard", "Merge run files into a table (mean ± s.e. and IQM with bootstrap CI)");
+  lb->add_option("inputs", inputs, "Run files or folders")->required();
+  lb->add_option("--format", format, "text, md or json")->capture_default_str();
+  int reps = 50000;
+  uint64_t bootstrap_seed = 0;
+  lb->add_option("--reps", reps, "Bootstrap repetitions")->capture_default_str()->check(CLI::Range(0, 10000000));
+  lb->add_option("--bootstrap-seed", bootstrap_seed, "Bootstrap seed")->capture_default_str();
+
+  auto* render = app.add_subcommand("render", "Draw a demo, its episode's obstacles, rays and a learner's rollout");
+  render->add_option("--suite", suite_name, "Suite")->capture_default_str();
+  render->add_option("--setting", setting, "Setting")->required();
+  render->add_option("--demo", demo, "Demo id")->required()->check(CLI::NonNegativeNumber);
+  render->add_option("--learner", learner_name, "Learner whose rollout to draw (none: the demo only)");
+  render->add_option("--dataset", dataset_path, "Dataset file (default: generate)");
+  render->add_option("--dataset-seed", seed, "Seed of the generated dataset")->capture_default_str();
+  render->add_option("--budget", budget, "Budget (smoke: small dataset)")->capture_default_str();
+  render->add_option("--episode", episode, "Episode index (its seed is the evaluated one)")->check(CLI::NonNegativeNumber);
+  int run_seed = 0;
+  render->add_option("--run-seed", run_seed, "Run seed of the evaluated episode")->check(CLI::NonNegativeNumber);
+  render->add_option("--step", ray_step, "Draw the rays at this step")->check(CLI::NonNegativeNumber);
+  render->add_option("--out", out, "Output .svg or .png")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "osil-bench: %s (see --help)\n", e.what());
+    return 2;
+  }
+
+  try {
+    for (const std::string& p : plugins) load_plugin(p);
+    if (list->parsed()) return cmd_list();
+    if (demos->parsed()) {
+      auto suite = SuiteRegistry::instance().create(suite_name);
+      suite->require_setting(setting.substr(0, setting.find(':')));
+      const Dataset d = suite->generate_dataset(setting, seed, parse_budget(budget).dataset_scale);
+      save_dataset(d, out);
+      std::fprintf(stderr, "osil-bench: wrote %zu demos (%s) to %s\n", d.demos.size(), setting.c_str(), out.c_str());
+      return 0;
+    }
+    if (run->parsed()) {
+      RunRequest req;
+      req.suite = suite_name;
+      req.settings = settings;
+      req.learner = learner_name;
+      req.seeds = seeds;
+      req.budget = budget;
+      req.out_dir = out.empty() ? "out/" + suite_name + "-" + learner_name : out;
+      req.dataset_path = dataset_path;
+      req.dataset_seed = seed;
+      req.force = force;
+      req.progress = !no_progress;
+      parse_shard(shard, req);
+      std::string table;
+      const int failed = osil::run(req, &table);
+      if (!quiet) std::cout << table;
+      std::fprintf(stderr, "osil-bench: results in %s (leaderboard.json)\n", req.out_dir.c_str());
+      return failed ? 1 : 0;
+    }
+    if (lb->parsed()) {
+      const metrics::LoadedRuns loaded = metrics::load_runs(inputs);
+      metrics::BootstrapDef def;
+      def.reps = reps;
+      def.seed = bootstrap_seed;
+      const json board = metrics::build_leaderboard(loaded, def);
+      std::cout << metrics::format_leaderboard(board, format);
+      return 0;
+    }
+    if (render->parsed()) {
+      auto suite = SuiteRegistry::instance().create(suite_name);
+      const Dataset d = dataset_for(*suite, setting, dataset_path, seed, budget);
+      std::unique_ptr<Learner> learner;
+      if (!learner_name.empty()) {
+        learner = LearnerRegistry::instance().create(learner_name);
+        auto env = suite->make_env(setting, d);
+        learner->setup({env->observation_space(), env->action_space(), env->horizon()});
+      }
+      const std::filesystem::path parent = std::filesystem::path(out).parent_path();
+      if (!parent.empty()) make_dirs(parent.string());
+      RenderRequest req;
+      req.setting = setting;
+      req.dataset = &d;
+      req.demo = demo;
+      req.learner = learner.get();
+      req.run_seed = run_seed;
+      req.episode = episode;
+      req.ray_step = ray_step;
+      req.out = out;
+      std::cout << render_vpam(*suite, req) << "\n";
+      return 0;
+    }
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "osil-bench: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "osil-bench: internal error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: MIT
+#include "benchmark/provenance.h"
+
+#include <box2d/b2_common.h>
+#include <cairo.h>
+#include <fcl/config.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <thread>
+
+namespace osil {
+namespace {
+
+std::string shell(const std::string& cmd) {
+  std::string out;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return out;
+  std::array<char, 256> buf;
+  while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
+  ::pclose(p);
+  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+  return out;
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) {
+      const size_t c = line.find(':');
+      return c == std::string::npos ? line : line.substr(c + 2);
+    }
+  return "unknown";
+}
+
+}  // namespace
+
+std::string git_commit() {
+  static const std::string commit = [] {
+    const std::string c = shell("git -C '" OSIL_SOURCE_DIR "' rev-parse HEAD 2>/dev/null");
+    return c.empty() ? std::string("unknown") : c;
+  }();
+  return commit;
+}
+
+json provenance() {
+  char host[256] = {0};
+  ::gethostname(host, sizeof host - 1);
+  const std::string status = shell("git -C '" OSIL_SOURCE_DIR "' status --porcelain --untracked-files=no 2>/dev/null");
+  return {{"producer",
+           {{"name", "osil-bench"},
+            {"version", OSIL_VERSION},
+            {"git_commit", git_commit()},
+            {"dirty", !status.empty()}}},
+          {"context",
+           {{"host", host},
+            {"cpu_model", cpu_model()},
+            {"num_cpus", std::thread::hardware_concurrency()},
+            {"threads", 1},
+            {"build_type", OSIL_BUILD_TYPE},
+            {"compiler", std::string("g++ ") + __VERSION__},
+            {"libs",
+             {{"box2d", std::to_string(b2_version.major) + "." + std::to_string(b2_version.minor) + "." +
+                            std::to_string(b2_version.revision)},
+              {"fcl", FCL_VERSION},
+              {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
+                                    std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
+                                    std::to_string(NLOHMANN_JSON_VERSION_PATCH)},
+              {"cairo", cairo_version_string()}}}}}};
+}
+
+}  // namespace osil

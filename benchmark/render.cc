@@ -1,0 +1,187 @@
+// SPDX-License-Identifier: MIT
+#include "benchmark/render.h"
+
+#include <cairo-svg.h>
+#include <cairo.h>
+
+#include <cmath>
+#include <filesystem>
+#include <vector>
+
+#include "benchmark/runner.h"
+#include "suites/core/error.h"
+#include "suites/vpam/vpam_env.h"
+
+namespace osil {
+namespace {
+
+constexpr double kPixelsPerUnit = 24.0;
+constexpr double kMargin = 1.0;    // [world units]
+constexpr double kTitle = 36.0;    // [pixels]
+
+struct Canvas {
+  double size = (2 * vpam::Maze::kHalf + 2 * kMargin) * kPixelsPerUnit;
+  double px(double x) const { return (x + vpam::Maze::kHalf + kMargin) * kPixelsPerUnit; }
+  double py(double y) const { return kTitle + (vpam::Maze::kHalf + kMargin - y) * kPixelsPerUnit; }
+};
+
+void polyline(cairo_t* cr, const Canvas& cv, const std::vector<std::pair<double, double>>& pts) {
+  for (size_t i = 0; i < pts.size(); ++i) {
+    if (i == 0) cairo_move_to(cr, cv.px(pts[i].first), cv.py(pts[i].second));
+    else cairo_line_to(cr, cv.px(pts[i].first), cv.py(pts[i].second));
+  }
+  cairo_stroke(cr);
+}
+
+}  // namespace
+
+std::string render_vpam(const Suite& suite, const RenderRequest& req) {
+  if (suite.name() != "vpam") throw InputError("render supports suite 'vpam' only (got '" + suite.name() + "')");
+  const Dataset& d = *req.dataset;
+  if (req.demo < 0 || req.demo >= static_cast<int>(d.demos.size()))
+    throw InputError("--demo " + std::to_string(req.demo) + " is outside the dataset's 0.." +
+                     std::to_string(d.demos.size() - 1));
+  const std::string& out = req.out;
+  const std::string ext = std::filesystem::path(out).extension().string();
+  if (ext != ".svg" && ext != ".png") throw InputError("--out '" + out + "' must end in .svg or .png");
+  const Demo& demo = d.demos[static_cast<size_t>(req.demo)];
+  std::string split = "seen";
+  for (const auto& [name, ids] : d.splits)
+    for (int id : ids)
+      if (id == demo.id) split = name;
+
+  std::unique_ptr<Env> env_base = suite.make_env(req.setting, d);
+  auto* env = dynamic_cast<vpam::VpamEnv*>(env_base.get());
+  EpisodeSpec spec;
+  spec.demo = &demo;
+  spec.seed = episode_seed(req.run_seed, req.setting, split, demo.id, req.episode);
+  const float* obs = env->reset(spec);
+  std::vector<std::pair<double, double>> rollout = {{env->x(), env->y()}};
+  std::string outcome = "demo only";
+  double ray_x = demo.sim_states[0], ray_y = demo.sim_states[1];
+  if (!req.learner) {
+    const int k = std::clamp(req.ray_step, 0, demo.length - 1);
+    ray_x = demo.sim_states[2 * k];
+    ray_y = demo.sim_states[2 * k + 1];
+  } else {
+    ray_x = env->x();
+    ray_y = env->y();
+  }
+  // Rays at the chosen step need the world with this episode's obstacles, so they are cast during the rollout.
+  std::vector<float> rays(8);
+  const vpam::VpamConfig& cfg = env->config();
+  env->world().rays(ray_x, ray_y, cfg.ray_length, cfg.diagonal_length(), rays.data());
+  if (req.learner) {
+    std::unique_ptr<Imitator> im = req.learner->imitator(demo);
+    im->reset();
+    float action[2];
+    int steps = 0;
+    while (true) {
+      im->act(obs, action);
+      const StepResult& r = env->step(action);
+      ++steps;
+      obs = r.obs;
+      rollout.push_back({env->x(), env->y()});
+      if (steps == req.ray_step) {
+        ray_x = env->x();
+        ray_y = env->y();
+        env->world().rays(ray_x, ray_y, cfg.ray_length, cfg.diagonal_length(), rays.data());
+      }
+      if (r.terminated || r.truncated) {
+        outcome = r.info.success ? "success" : r.info.failure ? "death" : "timeout";
+        outcome += " after " + std::to_string(steps) + " steps";
+        break;
+      }
+    }
+  }
+
+  Canvas cv;
+  const double w = cv.size, h = cv.size + kTitle;
+  cairo_surface_t* surface = ext == ".svg" ? cairo_svg_surface_create((out + ".tmp").c_str(), w, h)
+                                           : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(w),
+                                                                        static_cast<int>(h));
+  if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS)
+    throw InputError("cannot create '" + out + "': " + cairo_status_to_string(cairo_surface_status(surface)));
+  cairo_t* cr = cairo_create(surface);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  // Obstacles.
+  cairo_set_source_rgba(cr, 0.85, 0.35, 0.1, 0.85);
+  for (const vpam::Rect& r : env->world().obstacles()) {
+    cairo_rectangle(cr, cv.px(r.cx - r.hx), cv.py(r.cy + r.hy), 2 * r.hx * kPixelsPerUnit, 2 * r.hy * kPixelsPerUnit);
+    cairo_fill(cr);
+  }
+  // Walls.
+  cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+  cairo_set_line_width(cr, 2.5);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_SQUARE);
+  for (const vpam::Segment& s : env->world().walls()) {
+    cairo_move_to(cr, cv.px(s.x0), cv.py(s.y0));
+    cairo_line_to(cr, cv.px(s.x1), cv.py(s.y1));
+    cairo_stroke(cr);
+  }
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  // Demo path (blue) with its states as dots.
+  std::vector<std::pair<double, double>> demo_pts;
+  for (int t = 0; t < demo.length; ++t) demo_pts.push_back({demo.sim_states[2 * t], demo.sim_states[2 * t + 1]});
+  demo_pts.push_back({demo.variant.params[0], demo.variant.params[1]});
+  cairo_set_source_rgba(cr, 0.15, 0.35, 0.9, 0.8);
+  cairo_set_line_width(cr, 3);
+  polyline(cr, cv, demo_pts);
+  for (const auto& p : demo_pts) {
+    cairo_arc(cr, cv.px(p.first), cv.py(p.second), 2.5, 0, 2 * M_PI);
+    cairo_fill(cr);
+  }
+  // Rays (grey) at the chosen step.
+  cairo_set_source_rgba(cr, 0.45, 0.45, 0.45, 0.9);
+  cairo_set_line_width(cr, 1.2);
+  for (int r = 0; r < vpam::kNumRays; ++r) {
+    const double dx = vpam::kRayDir[r][0], dy = vpam::kRayDir[r][1];
+    const double n = std::hypot(dx, dy);
+    cairo_move_to(cr, cv.px(ray_x), cv.py(ray_y));
+    cairo_line_to(cr, cv.px(ray_x + dx / n * rays[r]), cv.py(ray_y + dy / n * rays[r]));
+    cairo_stroke(cr);
+    cairo_arc(cr, cv.px(ray_x + dx / n * rays[r]), cv.py(ray_y + dy / n * rays[r]), 2, 0, 2 * M_PI);
+    cairo_fill(cr);
+  }
+  // Rollout (red).
+  if (req.learner) {
+    cairo_set_source_rgba(cr, 0.85, 0.1, 0.1, 0.9);
+    cairo_set_line_width(cr, 2);
+    polyline(cr, cv, rollout);
+  }
+  // Start (green) and goal (gold disc of the success radius).
+  cairo_set_source_rgb(cr, 0.1, 0.65, 0.2);
+  cairo_arc(cr, cv.px(demo.sim_states[0]), cv.py(demo.sim_states[1]), 6, 0, 2 * M_PI);
+  cairo_fill(cr);
+  cairo_set_source_rgba(cr, 0.95, 0.7, 0.0, 0.7);
+  cairo_arc(cr, cv.px(demo.variant.params[0]), cv.py(demo.variant.params[1]), cfg.goal_radius * kPixelsPerUnit, 0,
+            2 * M_PI);
+  cairo_fill(cr);
+  // Title.
+  const std::string title = req.setting + "  demo " + std::to_string(demo.id) + " (" + split + ", " +
+                            std::to_string(demo.length) + " steps)  " +
+                            (req.learner ? "rollout: " + outcome : outcome) + "  obstacles " +
+                            std::to_string(env->disturbances());
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, 14);
+  cairo_move_to(cr, 10, 24);
+  cairo_show_text(cr, title.c_str());
+  cairo_destroy(cr);
+  cairo_status_t status = CAIRO_STATUS_SUCCESS;
+  if (ext == ".png") {
+    status = cairo_surface_write_to_png(surface, (out + ".tmp").c_str());
+  }
+  cairo_surface_finish(surface);
+  if (status == CAIRO_STATUS_SUCCESS) status = cairo_surface_status(surface);
+  cairo_surface_destroy(surface);
+  if (status != CAIRO_STATUS_SUCCESS) {
+    std::filesystem::remove(out + ".tmp");
+    throw InputError("cannot write '" + out + "': " + cairo_status_to_string(status));
+  }
+  std::filesystem::rename(out + ".tmp", out);  // atomic, like every other write
+  return title;
+}
+
+}  // namespace osil

@@ -1,0 +1,353 @@
+// SPDX-License-Identifier: MIT
+#include "benchmark/runner.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include "benchmark/provenance.h"
+#include "metrics/leaderboard.h"
+#include "suites/core/error.h"
+#include "suites/core/rng.h"
+
+namespace osil {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::string hex(uint64_t h) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+// A one-line progress bar on stderr, redrawn at most 10 times a second.
+class ProgressBar : public ProgressSink {
+ public:
+  explicit ProgressBar(bool enabled) : enabled_(enabled && ::isatty(2)) {}
+  void set_total(double units) { total_ = units; }
+  void set_label(std::string label) { label_ = std::move(label); }
+  void advance(double units) {
+    done_ += units;
+    draw(false);
+  }
+  void training(double fraction, const std::string& note) override {
+    train_note_ = note;
+    train_fraction_ = fraction;
+    draw(false);
+  }
+  void finish() {
+    if (enabled_ && drawn_) std::fprintf(stderr, "\r\033[K");
+  }
+
+ private:
+  void draw(bool force) {
+    if (!enabled_) return;
+    const auto now = Clock::now();
+    if (!force && drawn_ && now - last_ < std::chrono::milliseconds(100)) return;
+    last_ = now;
+    drawn_ = true;
+    const double frac = total_ > 0 ? std::min(1.0, done_ / total_) : 0.0;
+    const double elapsed = seconds_since(start_);
+    const double eta = frac > 1e-6 ? elapsed * (1 - frac) / frac : 0.0;
+    const int width = 24, filled = static_cast<int>(frac * width);
+    std::string bar(static_cast<size_t>(filled), '=');
+    bar += std::string(static_cast<size_t>(width - filled), ' ');
+    std::fprintf(stderr, "\r\033[K[%s] %3.0f%% ETA %d:%02d  %s%s", bar.c_str(), frac * 100, static_cast<int>(eta) / 60,
+                 static_cast<int>(eta) % 60, label_.c_str(),
+                 train_note_.empty() ? "" : ("  train " + std::to_string(static_cast<int>(train_fraction_ * 100)) +
+                                             "% " + train_note_).c_str());
+    std::fflush(stderr);
+  }
+
+  bool enabled_;
+  bool drawn_ = false;
+  double total_ = 0, done_ = 0, train_fraction_ = 0;
+  std::string label_, train_note_;
+  Clock::time_point start_ = Clock::now(), last_;
+};
+
+struct PreparedSetting {
+  std::string setting;
+  Dataset dataset;
+  std::string checksum;
+  std::string source;  // "generated" or the file
+};
+
+}  // namespace
+
+int episodes_per_demo(int n_demos, int min_episodes) {
+  if (n_demos <= 0) return 0;
+  return std::max(1, (min_episodes + n_demos - 1) / n_demos);
+}
+
+uint64_t episode_seed(int run_seed, const std::string& setting, const std::string& split, int demo, int episode) {
+  return derive_seed(static_cast<uint64_t>(run_seed), "episode/" + setting + "/" + split,
+                     static_cast<uint64_t>(demo), static_cast<uint64_t>(episode));
+}
+
+std::string setting_path(const std::string& setting) {
+  std::string out = setting;
+  for (char& c : out)
+    if (c == ':' || c == ',' || c == ' ' || c == '\\') c = '+';
+  return out;
+}
+
+std::vector<metrics::EpisodeRecord> evaluate(const Suite& suite, const std::string& setting, const Dataset& dataset,
+                                             const Learner& learner, int run_seed, const Budget& budget,
+                                             const std::function<void()>& on_episode, long* env_steps) {
+  std::unique_ptr<Env> env = suite.make_env(setting, dataset);
+  const size_t act_dim = env->action_space().dim();
+  std::vector<float> action(act_dim);
+  std::vector<metrics::EpisodeRecord> records;
+  for (const std::string& split : split_names()) {
+    const std::vector<const Demo*> demos = dataset.split(split);
+    const int per_demo = episodes_per_demo(static_cast<int>(demos.size()), budget.min_episodes_per_split);
+    for (const Demo* demo : demos) {
+      std::unique_ptr<Imitator> imitator = learner.imitator(*demo);
+      for (int e = 0; e < per_demo; ++e) {
+        EpisodeSpec spec;
+        spec.demo = demo;
+        spec.start_step = 0;
+        spec.seed = episode_seed(run_seed, setting, split, demo->id, e);
+        const float* obs = env->reset(spec);
+        imitator->reset();
+        metrics::EpisodeRecord rec;
+        rec.split = split;
+        rec.demo = demo->id;
+        rec.episode = e;
+        rec.seed = spec.seed;
+        rec.disturbances = env->disturbances();
+        while (true) {
+          imitator->act(obs, action.data());
+          const StepResult& r = env->step(action.data());
+          ++rec.steps;
+          rec.ret += r.reward;
+          obs = r.obs;
+          if (r.terminated || r.truncated) {
+            rec.success = r.info.success;
+            rec.death = r.info.failure;
+            rec.timeout = !r.terminated && r.truncated;
+            break;
+          }
+        }
+        if (env_steps) *env_steps += rec.steps;
+        records.push_back(rec);
+        if (on_episode) on_episode();
+      }
+    }
+  }
+  return records;
+}
+
+std::vector<Cell> plan(const RunRequest& req) {
+  std::unique_ptr<Suite> suite = SuiteRegistry::instance().create(req.suite);
+  std::unique_ptr<Learner> learner = LearnerRegistry::instance().create(req.learner);
+  const Budget budget = parse_budget(req.budget);
+  std::vector<std::string> settings = req.settings;
+  if (settings.empty())
+    for (const SettingInfo& s : suite->settings()) settings.push_back(s.name);
+  if (req.seeds < 1 || req.seeds > 1000) throw InputError("--seeds must be in 1..1000 (got " + std::to_string(req.seeds) + ")");
+  std::vector<Cell> cells;
+  for (const std::string& setting : settings) {
+    const json setting_config = suite->setting_config(setting);  // validates the setting
+    for (int seed = 0; seed < req.seeds; ++seed) {
+      Cell c;
+      c.suite = req.suite;
+      c.setting = setting;
+      c.learner = req.learner;
+      c.seed = seed;
+      c.path = (std::filesystem::path(req.out_dir) / req.suite / setting_path(setting) / req.learner /
+                ("seed_" + std::to_string(seed) + ".json"))
+                   .string();
+      const json id = {{"suite", c.suite},           {"setting", setting},
+                       {"setting_config", setting_config}, {"learner", c.learner},
+                       {"learner_config", learner->config()}, {"seed", seed},
+                       {"budget", budget.to_json()},  {"protocol", kProtocolVersion},
+                       {"dataset", req.dataset_path.empty() ? json(req.dataset_seed) : json(req.dataset_path)},
+                       {"code", git_commit()}};
+      c.cell_id = hex(fnv1a64(id.dump()));
+      cells.push_back(c);
+    }
+  }
+  return cells;
+}
+
+int run(const RunRequest& req, std::string* table_out) {
+  if (req.shard_count < 1 || req.shard_index < 0 || req.shard_index >= req.shard_count)
+    throw InputError("--shard must be i/n with 0 <= i < n");
+  if (!req.dataset_path.empty() && req.settings.size() != 1)
+    throw InputError("--dataset needs exactly one --setting (a dataset belongs to one setting)");
+  const Budget budget = parse_budget(req.budget);
+  std::unique_ptr<Suite> suite = SuiteRegistry::instance().create(req.suite);
+  const std::vector<Cell> all_cells = plan(req);
+
+  // Load or validate the given dataset before anything is written.
+  std::map<std::string, PreparedSetting> prepared;
+  if (!req.dataset_path.empty()) {
+    PreparedSetting p;
+    p.setting = req.settings[0];
+    p.dataset = load_dataset(req.dataset_path);
+    suite->validate_dataset(p.dataset, p.setting);
+    p.checksum = dataset_checksum([&] {
+      json j = dataset_to_json(p.dataset);
+      j.erase("checksum");
+      return j;
+    }());
+    p.source = req.dataset_path;
+    prepared[p.setting] = std::move(p);
+  }
+
+  make_dirs(req.out_dir);
+  json plan_json = {{"kind", "osil-bench-plan"}, {"cells", json::array()}};
+  for (const Cell& c : all_cells)
+    plan_json["cells"].push_back({{"suite", c.suite}, {"setting", c.setting}, {"learner", c.learner},
+                                  {"seed", c.seed}, {"cell_id", c.cell_id}, {"path", c.path}});
+  write_json_file((std::filesystem::path(req.out_dir) / "plans" /
+                   (req.suite + "-" + req.learner + "-" + req.budget + ".plan.json"))
+                      .string(),
+                  plan_json);
+
+  std::vector<Cell> cells;
+  for (size_t i = 0; i < all_cells.size(); ++i)
+    if (static_cast<int>(i % static_cast<size_t>(req.shard_count)) == req.shard_index) cells.push_back(all_cells[i]);
+
+  // Skip cells whose run file exists with the same cell id.
+  std::vector<Cell> todo;
+  for (const Cell& c : cells) {
+    bool done = false;
+    if (!req.force && std::filesystem::exists(c.path)) {
+      try {
+        const json r = read_json_file(c.path);
+        done = r.value("cell_id", "") == c.cell_id && r.value("status", "") == "ok";
+      } catch (const InputError&) {
+        done = false;  // unreadable: run it again (the write is atomic, so this is a foreign file)
+      }
+    }
+    if (!done) todo.push_back(c);
+  }
+
+  ProgressBar bar(req.progress);
+  double total_units = 0;
+  const auto prepare = [&](const std::string& setting) -> PreparedSetting& {
+    auto it = prepared.find(setting);
+    if (it != prepared.end()) return it->second;
+    PreparedSetting p;
+    p.setting = setting;
+    bar.set_label("generating dataset " + setting);
+    p.dataset = suite->generate_dataset(setting, req.dataset_seed, budget.dataset_scale);
+    json j = dataset_to_json(p.dataset);
+    p.checksum = j["checksum"];
+    p.source = "generated";
+    return prepared[setting] = std::move(p);
+  };
+  // Progress units: one per evaluation episode, plus a training share for trainable learners.
+  std::map<std::string, double> cell_units;
+  for (const Cell& c : todo) {
+    const Dataset& d = prepare(c.setting).dataset;
+    double units = 0;
+    for (const std::string& split : split_names()) {
+      const int n = static_cast<int>(d.split(split).size());
+      units += n * episodes_per_demo(n, budget.min_episodes_per_split);
+    }
+    cell_units[c.cell_id] = units;
+    total_units += units;
+  }
+  bar.set_total(total_units);
+
+  int failures = 0;
+  int index = 0;
+  for (const Cell& c : todo) {
+    ++index;
+    PreparedSetting& p = prepare(c.setting);
+    bar.set_label("cell " + std::to_string(index) + "/" + std::to_string(todo.size()) + " " + c.setting + " " +
+                  c.learner + " seed " + std::to_string(c.seed));
+    const auto t0 = Clock::now();
+    json run_json;
+    run_json["schema_version"] = metrics::kRunSchemaVersion;
+    run_json["kind"] = "osil-bench-run";
+    run_json["cell_id"] = c.cell_id;
+    std::unique_ptr<Learner> learner = LearnerRegistry::instance().create(c.learner);
+    run_json["spec"] = {{"suite", c.suite},
+                        {"setting", c.setting},
+                        {"setting_config", suite->setting_config(c.setting)},
+                        {"learner", c.learner},
+                        {"learner_config", learner->config()},
+                        {"learner_config_hash", hex(fnv1a64(learner->config().dump()))},
+                        {"seed", c.seed},
+                        {"budget", budget.to_json()}};
+    run_json["dataset"] = {{"source", p.source},
+                           {"seed", p.dataset.seed},
+                           {"scale", p.dataset.scale},
+                           {"checksum", p.checksum},
+                           {"expert", p.dataset.expert},
+                           {"demos", p.dataset.demos.size()}};
+    for (const auto& [name, ids] : p.dataset.splits) run_json["dataset"]["splits"][name] = ids.size();
+    long env_steps = 0;
+    double train_s = 0, eval_s = 0;
+    try {
+      std::unique_ptr<Env> probe = suite->make_env(c.setting, p.dataset);
+      learner->setup({probe->observation_space(), probe->action_space(), probe->horizon()});
+      TrainContext ctx;
+      ctx.suite = suite.get();
+      ctx.setting = c.setting;
+      ctx.dataset = &p.dataset;
+      ctx.seen = p.dataset.split("seen");
+      ctx.make_env = [&suite, &c, &p] { return suite->make_env(c.setting, p.dataset); };
+      ctx.budget = budget;
+      ctx.seed = derive_seed(static_cast<uint64_t>(c.seed), "train/" + c.learner);
+      ctx.progress = &bar;
+      ctx.checkpoint_dir = c.path.substr(0, c.path.size() - 5) + ".ckpt";
+      const auto tt = Clock::now();
+      learner->train(ctx);
+      train_s = seconds_since(tt);
+      const auto te = Clock::now();
+      const std::vector<metrics::EpisodeRecord> episodes =
+          evaluate(*suite, c.setting, p.dataset, *learner, c.seed, budget, [&] { bar.advance(1); }, &env_steps);
+      eval_s = seconds_since(te);
+      json per_demo = json::object();
+      for (const std::string& split : split_names()) {
+        const int n = static_cast<int>(p.dataset.split(split).size());
+        if (n > 0) per_demo[split] = episodes_per_demo(n, budget.min_episodes_per_split);
+      }
+      run_json["protocol"] = {{"version", kProtocolVersion},
+                              {"episodes_per_demo", per_demo},
+                              {"min_episodes_per_split", budget.min_episodes_per_split},
+                              {"start", "demo step 0 plus uniform noise"},
+                              {"start_noise", EpisodeSpec{}.start_noise},
+                              {"actions", "deterministic"},
+                              {"episode_seeds", "derive_seed(run seed, episode/<setting>/<split>, demo, episode)"},
+                              {"horizon", probe->horizon()},
+                              {"success_definition", suite->success_definition()}};
+      run_json["metrics"] = metrics::summarize(episodes);
+      run_json["episodes"] = metrics::episodes_to_json(episodes);
+      run_json["status"] = "ok";
+    } catch (const std::exception& e) {
+      run_json["status"] = "failed";
+      run_json["error"] = e.what();
+      ++failures;
+      bar.advance(cell_units[c.cell_id]);
+      std::fprintf(stderr, "\nosil-bench: cell %s seed %d failed: %s\n", c.setting.c_str(), c.seed, e.what());
+    }
+    run_json["timing"] = {{"train_s", train_s}, {"eval_s", eval_s}, {"wall_s", seconds_since(t0)},
+                          {"env_steps", env_steps}, {"updates", 0}};
+    run_json["provenance"] = provenance();
+    write_json_file(c.path, run_json);
+  }
+  bar.finish();
+
+  // The leaderboard covers every run file in out_dir (earlier invocations included).
+  metrics::LoadedRuns loaded = metrics::load_runs({req.out_dir});
+  const json lb = metrics::build_leaderboard(loaded, metrics::BootstrapDef{});
+  write_json_file((std::filesystem::path(req.out_dir) / "leaderboard.json").string(), lb);
+  if (table_out) *table_out = metrics::format_leaderboard(lb, "text");
+  return failures;
+}
+
+}  // namespace osil

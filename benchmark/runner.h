@@ -1,0 +1,60 @@
+// SPDX-License-Identifier: MIT
+// The protocol runner. The unit of work is a cell (suite, setting, learner, seed): train on `seen`, then
+// evaluate every split on a fixed list of episode seeds that is the same for every learner (common random
+// numbers), with deterministic actions, and write one run file. Finished cells are skipped on a rerun.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "benchmark/learner.h"
+#include "metrics/scores.h"
+
+namespace osil {
+
+inline constexpr int kProtocolVersion = 1;
+
+struct RunRequest {
+  std::string suite = "vpam";
+  std::vector<std::string> settings;  ///< Empty: every setting of the suite.
+  std::string learner = "match";
+  int seeds = 3;                      ///< Run seeds 0 .. seeds-1.
+  std::string budget = "quick";
+  std::string out_dir = "out";
+  std::string dataset_path;           ///< Use this dataset instead of generating one (one setting only).
+  uint64_t dataset_seed = 0;
+  int shard_index = 0, shard_count = 1;  ///< Run only cells with index % count == index.
+  bool progress = false;              ///< Draw a progress bar on stderr.
+  bool force = false;                 ///< Rerun cells that already have a matching run file.
+};
+
+struct Cell {
+  std::string suite, setting, learner;
+  int seed = 0;
+  std::string path;     ///< Run file.
+  std::string cell_id;  ///< Hash of everything that determines the result.
+};
+
+/// Episodes per demo for a split of n demos: enough for min_episodes in the split, at least one.
+int episodes_per_demo(int n_demos, int min_episodes);
+/// The episode seed, shared by every learner: derived from the run seed, setting, split, demo and index.
+uint64_t episode_seed(int run_seed, const std::string& setting, const std::string& split, int demo, int episode);
+
+/// Evaluates a learner (already set up and trained) on every split. `on_episode` is called after each episode.
+std::vector<metrics::EpisodeRecord> evaluate(const Suite& suite, const std::string& setting, const Dataset& dataset,
+                                             const Learner& learner, int run_seed, const Budget& budget,
+                                             const std::function<void()>& on_episode = {}, long* env_steps = nullptr);
+
+/// Runs every cell of the request, writes run files, plan and leaderboard into out_dir. Returns the number of
+/// cells that failed. Throws InputError for bad requests before anything is written.
+int run(const RunRequest& request, std::string* table_out = nullptr);
+
+/// The cells of a request in a stable order (settings as listed, then seeds).
+std::vector<Cell> plan(const RunRequest& request);
+
+/// A filesystem-safe relative folder for a setting ("single-map/obstacles/coords:horizon=50" ->
+/// "single-map/obstacles/coords+horizon=50").
+std::string setting_path(const std::string& setting);
+
+}  // namespace osil

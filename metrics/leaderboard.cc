@@ -1,0 +1,330 @@
+// SPDX-License-Identifier: MIT
+#include "metrics/leaderboard.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "suites/core/demo.h"
+#include "suites/core/error.h"
+
+namespace osil::metrics {
+namespace {
+
+[[noreturn]] void bad(const std::string& source, const std::string& what) {
+  throw InputError("run file '" + source + "': " + what);
+}
+
+std::string fmt(double x, int digits = 2) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, x);
+  return buf;
+}
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+}  // namespace
+
+void validate_run(const json& run, const std::string& source) {
+  if (!run.is_object()) bad(source, "expected a JSON object");
+  if (run.value("kind", "") != "osil-bench-run") bad(source, "field 'kind' must be \"osil-bench-run\"");
+  if (!run.contains("schema_version") || !run["schema_version"].is_number_integer())
+    bad(source, "field 'schema_version' is missing");
+  const int v = run["schema_version"].get<int>();
+  if (v != kRunSchemaVersion)
+    bad(source, "schema_version " + std::to_string(v) + " is not supported (this build reads " +
+                    std::to_string(kRunSchemaVersion) + ")");
+  for (const char* k : {"cell_id", "status"})
+    if (!run.contains(k) || !run[k].is_string()) bad(source, std::string("field '") + k + "' must be a string");
+  if (!run.contains("spec") || !run["spec"].is_object()) bad(source, "field 'spec' is missing");
+  for (const char* k : {"suite", "setting", "learner"})
+    if (!run["spec"].contains(k) || !run["spec"][k].is_string())
+      bad(source, std::string("field 'spec.") + k + "' must be a string");
+  if (!run["spec"].contains("seed") || !run["spec"]["seed"].is_number_unsigned())
+    bad(source, "field 'spec.seed' must be a non-negative integer");
+  if (run["status"] == "ok") {
+    if (!run.contains("metrics") || !run["metrics"].is_object()) bad(source, "field 'metrics' is missing");
+    for (const auto& [split, conds] : run["metrics"].items()) {
+      if (!conds.contains("all") || !conds["all"].contains("success_rate") ||
+          !conds["all"]["success_rate"].is_number())
+        bad(source, "field 'metrics." + split + ".all.success_rate' must be a number");
+      const double s = conds["all"]["success_rate"].get<double>();
+      if (!(s >= 0.0 && s <= 1.0)) bad(source, "field 'metrics." + split + ".all.success_rate' must be in [0, 1]");
+    }
+  }
+}
+
+LoadedRuns load_runs(const std::vector<std::string>& inputs) {
+  namespace fs = std::filesystem;
+  LoadedRuns out;
+  std::vector<std::string> files;
+  for (const std::string& in : inputs) {
+    std::error_code ec;
+    if (fs::is_directory(in, ec)) {
+      std::vector<std::string> found;
+      for (auto it = fs::recursive_directory_iterator(in, ec); !ec && it != fs::recursive_directory_iterator(); ++it) {
+        if (!it->is_regular_file()) continue;
+        const std::string p = it->path().string();
+        const std::string name = it->path().filename().string();
+        if (name.size() >= 9 && name.compare(name.size() - 9, 9, "plan.json") == 0) {
+          const json plan = read_json_file(p);
+          if (!plan.contains("cells") || !plan["cells"].is_array()) throw InputError("plan file '" + p + "' has no 'cells' array");
+          for (const json& c : plan["cells"]) out.planned.push_back(c);
+        } else if (name.rfind("seed_", 0) == 0 && it->path().extension() == ".json") {
+          found.push_back(p);
+        }
+      }
+      std::sort(found.begin(), found.end());
+      files.insert(files.end(), found.begin(), found.end());
+    } else if (fs::exists(in, ec)) {
+      files.push_back(in);
+    } else {
+      throw InputError("'" + in + "' does not exist (expected run files or folders of them)");
+    }
+  }
+  for (const std::string& f : files) {
+    json run = read_json_file(f);
+    validate_run(run, f);
+    out.runs.push_back(std::move(run));
+    out.paths.push_back(f);
+  }
+  if (out.runs.empty()) throw InputError("no run files found in: " + join(inputs));
+  return out;
+}
+
+json build_leaderboard(const LoadedRuns& loaded, const BootstrapDef& bootstrap) {
+  // (suite, setting, learner) -> seed -> run
+  std::map<std::tuple<std::string, std::string, std::string>, std::map<uint64_t, const json*>> groups;
+  json failed = json::array(), duplicates = json::array();
+  std::set<std::string> present;
+  for (size_t i = 0; i < loaded.runs.size(); ++i) {
+    const json& r = loaded.runs[i];
+    const json& s = r["spec"];
+    const auto key = std::make_tuple(s["suite"].get<std::string>(), s["setting"].get<std::string>(),
+                                     s["learner"].get<std::string>());
+    const uint64_t seed = s["seed"].get<uint64_t>();
+    if (r["status"] != "ok") {
+      failed.push_back({{"path", loaded.paths[i]}, {"status", r["status"]}, {"error", r.value("error", "")}});
+      continue;
+    }
+    present.insert(std::get<0>(key) + "|" + std::get<1>(key) + "|" + std::get<2>(key) + "|" + std::to_string(seed));
+    if (groups[key].count(seed)) {
+      duplicates.push_back(loaded.paths[i]);
+      continue;
+    }
+    groups[key][seed] = &r;
+  }
+  json entries = json::array();
+  // (suite, learner) -> per-task seed scores, for the aggregate IQM.
+  std::map<std::pair<std::string, std::string>, std::vector<std::vector<double>>> per_learner;
+  for (const auto& [key, seeds] : groups) {
+    const auto& [suite, setting, learner] = key;
+    std::set<std::string> splits;
+    for (const auto& [seed, run] : seeds)
+      for (const auto& [split, _] : (*run)["metrics"].items()) splits.insert(split);
+    for (const std::string& split : osil::split_names()) {
+      if (!splits.count(split)) continue;
+      for (const char* cond : {"all", "disturbed", "undisturbed"}) {
+        std::vector<double> success, death, timeout;
+        std::vector<uint64_t> seed_list;
+        int episodes = 0;
+        for (const auto& [seed, run] : seeds) {
+          const json& m = (*run)["metrics"];
+          if (!m.contains(split) || !m[split].contains(cond)) continue;
+          const json& c = m[split][cond];
+          success.push_back(c["success_rate"].get<double>());
+          death.push_back(c.value("death_rate", 0.0));
+          timeout.push_back(c.value("timeout_rate", 0.0));
+          episodes += c.value("episodes", 0);
+          seed_list.push_back(seed);
+        }
+        if (success.empty()) continue;
+        BootstrapDef b = bootstrap;
+        const Interval ci = iqm_stratified_bootstrap({success}, b);
+        entries.push_back({{"suite", suite},
+                           {"setting", setting},
+                           {"learner", learner},
+                           {"split", split},
+                           {"condition", cond},
+                           {"n_seeds", success.size()},
+                           {"seeds", seed_list},
+                           {"episodes", episodes},
+                           {"success", {{"per_seed", success},
+                                        {"mean", mean(success)},
+                                        {"se", standard_error(success)},
+                                        {"iqm", ci.point},
+                                        {"ci_low", ci.low},
+                                        {"ci_high", ci.high}}},
+                           {"death_mean", mean(death)},
+                           {"timeout_mean", mean(timeout)}});
+        if (std::string(cond) == "all") per_learner[{suite, learner}].push_back(success);
+      }
+    }
+  }
+  json aggregates = json::array();
+  for (const auto& [key, tasks] : per_learner) {
+    const Interval ci = iqm_stratified_bootstrap(tasks, bootstrap);
+    size_t runs = 0;
+    std::vector<double> all;
+    for (const auto& t : tasks) runs += t.size(), all.insert(all.end(), t.begin(), t.end());
+    aggregates.push_back({{"suite", key.first},
+                          {"learner", key.second},
+                          {"metric", "success_rate"},
+                          {"tasks", tasks.size()},
+                          {"runs", runs},
+                          {"mean", mean(all)},
+                          {"iqm", ci.point},
+                          {"ci_low", ci.low},
+                          {"ci_high", ci.high}});
+  }
+  json missing = json::array();
+  std::set<std::string> seen_missing;
+  for (const json& c : loaded.planned) {
+    const std::string id = c.value("suite", "") + "|" + c.value("setting", "") + "|" + c.value("learner", "") + "|" +
+                           std::to_string(c.value("seed", 0));
+    if (!present.count(id) && seen_missing.insert(id).second) missing.push_back(c);
+  }
+  return {{"schema_version", kLeaderboardSchemaVersion},
+          {"kind", "osil-bench-leaderboard"},
+          {"generated_at", utc_now()},
+          {"bootstrap",
+           {{"statistic", "IQM (25% trimmed mean) over runs x tasks"},
+            {"method", "percentile, stratified over seeds within each task"},
+            {"reps", bootstrap.reps},
+            {"confidence", bootstrap.confidence},
+            {"seed", bootstrap.seed}}},
+          {"entries", entries},
+          {"aggregates", aggregates},
+          {"runs", loaded.paths},
+          {"failed", failed},
+          {"duplicates", duplicates},
+          {"missing", missing}};
+}
+
+std::string format_leaderboard(const json& lb, const std::string& format) {
+  if (format == "json") return lb.dump(1) + "\n";
+  if (format != "text" && format != "md")
+    throw InputError("unknown format '" + format + "'; expected one of: text, md, json");
+  const bool md = format == "md";
+  // Rows: (suite, setting, learner) for condition "all"; columns: splits.
+  std::map<std::tuple<std::string, std::string, std::string>, std::map<std::string, const json*>> rows;
+  std::map<std::tuple<std::string, std::string, std::string>, std::map<std::string, const json*>> cond_rows;
+  std::set<std::string> used_splits;
+  for (const json& e : lb["entries"]) {
+    const auto key = std::make_tuple(e["suite"].get<std::string>(), e["setting"].get<std::string>(),
+                                     e["learner"].get<std::string>());
+    const std::string cond = e["condition"];
+    if (cond == "all") {
+      rows[key][e["split"].get<std::string>()] = &e;
+      used_splits.insert(e["split"].get<std::string>());
+    } else {
+      cond_rows[key][e["split"].get<std::string>() + "/" + cond] = &e;
+    }
+  }
+  std::vector<std::string> cols;
+  for (const std::string& s : osil::split_names())
+    if (used_splits.count(s)) cols.push_back(s);
+  const auto cell = [&](const json* e) -> std::string {
+    if (!e) return "-";
+    const json& s = (*e)["success"];
+    return fmt(s["mean"].get<double>()) + " ± " + fmt(s["se"].get<double>()) + " (n=" +
+           std::to_string((*e)["n_seeds"].get<int>()) + ")";
+  };
+  std::ostringstream out;
+  std::vector<std::vector<std::string>> table;
+  std::vector<std::string> header = {"suite", "setting", "learner"};
+  for (const std::string& c : cols) header.push_back(c);
+  table.push_back(header);
+  for (const auto& [key, by_split] : rows) {
+    std::vector<std::string> row = {std::get<0>(key), std::get<1>(key), std::get<2>(key)};
+    for (const std::string& c : cols) row.push_back(cell(by_split.count(c) ? by_split.at(c) : nullptr));
+    table.push_back(row);
+  }
+  const auto print = [&](const std::vector<std::vector<std::string>>& t) {
+    std::vector<size_t> w(t[0].size(), 0);
+    for (const auto& r : t)
+      for (size_t i = 0; i < r.size(); ++i) {
+        size_t len = 0;  // count code points, not bytes ("±")
+        for (unsigned char ch : r[i]) len += (ch & 0xC0) != 0x80;
+        w[i] = std::max(w[i], len);
+      }
+    for (size_t ri = 0; ri < t.size(); ++ri) {
+      const auto& r = t[ri];
+      if (md) out << "|";
+      for (size_t i = 0; i < r.size(); ++i) {
+        size_t len = 0;
+        for (unsigned char ch : r[i]) len += (ch & 0xC0) != 0x80;
+        out << (md ? " " : (i ? "  " : "")) << r[i] << std::string(w[i] - len, ' ') << (md ? " |" : "");
+      }
+      out << "\n";
+      if (ri == 0) {
+        if (md) {
+          out << "|";
+          for (size_t i = 0; i < r.size(); ++i) out << std::string(w[i] + 2, '-') << "|";
+        } else {
+          size_t total = 0;
+          for (size_t i = 0; i < w.size(); ++i) total += w[i] + (i ? 2 : 0);
+          out << std::string(total, '-');
+        }
+        out << "\n";
+      }
+    }
+  };
+  out << (md ? "" : "") << "Success rate, mean ± standard error over seeds (n seeds):\n\n";
+  print(table);
+
+  // Disturbance conditions, only where some episode was disturbed.
+  std::vector<std::vector<std::string>> ct = {{"suite", "setting", "learner"}};
+  std::vector<std::string> ccols;
+  for (const std::string& c : cols) {
+    ccols.push_back(c + "/disturbed");
+    ccols.push_back(c + "/undisturbed");
+  }
+  for (const std::string& c : ccols) ct[0].push_back(c);
+  for (const auto& [key, by] : cond_rows) {
+    bool any = false;
+    for (const auto& [k, e] : by) any |= k.find("/disturbed") != std::string::npos;
+    if (!any) continue;
+    std::vector<std::string> row = {std::get<0>(key), std::get<1>(key), std::get<2>(key)};
+    for (const std::string& c : ccols) row.push_back(cell(by.count(c) ? by.at(c) : nullptr));
+    ct.push_back(row);
+  }
+  if (ct.size() > 1) {
+    out << "\nBy condition: episodes where a disturbance (VPAM: >= 1 obstacle) was placed, and the rest:\n\n";
+    print(ct);
+  }
+  if (!lb["aggregates"].empty()) {
+    out << "\nAggregate over all settings and splits: IQM [" << fmt(lb["bootstrap"]["confidence"].get<double>() * 100, 0)
+        << "% stratified-bootstrap CI, " << lb["bootstrap"]["reps"].get<int>() << " reps, seed "
+        << lb["bootstrap"]["seed"].get<uint64_t>() << "]:\n\n";
+    std::vector<std::vector<std::string>> at = {{"suite", "learner", "tasks", "runs", "mean", "IQM", "95% CI"}};
+    for (const json& a : lb["aggregates"])
+      at.push_back({a["suite"], a["learner"], std::to_string(a["tasks"].get<int>()), std::to_string(a["runs"].get<int>()),
+                    fmt(a["mean"].get<double>(), 3), fmt(a["iqm"].get<double>(), 3),
+                    "[" + fmt(a["ci_low"].get<double>(), 3) + ", " + fmt(a["ci_high"].get<double>(), 3) + "]"});
+    print(at);
+  }
+  if (!lb["missing"].empty()) {
+    out << "\nMissing cells (planned, no result yet): " << lb["missing"].size() << "\n";
+    for (const json& m : lb["missing"])
+      out << "  " << m.value("suite", "?") << " " << m.value("setting", "?") << " " << m.value("learner", "?")
+          << " seed " << m.value("seed", 0) << "\n";
+  }
+  if (!lb["failed"].empty()) {
+    out << "\nFailed runs: " << lb["failed"].size() << "\n";
+    for (const json& f : lb["failed"]) out << "  " << f["path"].get<std::string>() << ": " << f["error"].get<std::string>() << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace osil::metrics

@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: MIT
+// Leaderboards: run files merged over seeds into per-(setting, learner, split) scores and per-learner aggregates.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "metrics/stats.h"
+#include "suites/core/io.h"
+
+namespace osil::metrics {
+
+inline constexpr int kRunSchemaVersion = 1;
+inline constexpr int kLeaderboardSchemaVersion = 1;
+
+/// Checks a run file's structure; throws InputError naming `source` and the field.
+void validate_run(const json& run, const std::string& source);
+
+struct LoadedRuns {
+  std::vector<json> runs;
+  std::vector<std::string> paths;
+  std::vector<json> planned;  ///< Cells listed by plan.json files found in the folders.
+};
+/// Files are read as run files; folders are searched recursively for run files (kind "osil-bench-run") and
+/// plan.json files. Anything unreadable or invalid is an InputError naming the file.
+LoadedRuns load_runs(const std::vector<std::string>& paths_or_dirs);
+
+json build_leaderboard(const LoadedRuns& runs, const BootstrapDef& bootstrap);
+
+/// "text" (terminal), "md" (Markdown) or "json".
+std::string format_leaderboard(const json& leaderboard, const std::string& format);
+
+}  // namespace osil::metrics

@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: MIT
+// Demonstrations and datasets. A Demo is one expert trajectory of one task variant; a Dataset is a set of demos
+// with named splits, generated deterministically by a suite's expert from a seed.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "suites/core/io.h"
+
+namespace osil {
+
+/// The task variant omega: what stays the same between the demonstration and deployment.
+/// `world` indexes Dataset::worlds (VPAM: the map); `params` are suite-defined (VPAM: goal x, y in world units).
+struct TaskVariant {
+  int world = 0;
+  std::vector<double> params;
+};
+
+struct Demo {
+  int id = 0;  ///< Index in Dataset::demos.
+  TaskVariant variant;
+  int length = 0;                  ///< T, number of (state, action) pairs.
+  std::vector<float> states;       ///< T x obs_dim, in the setting's observation layout.
+  std::vector<float> actions;      ///< T x act_dim.
+  std::vector<double> sim_states;  ///< T x sim_dim: the simulator state per step (VPAM: x, y).
+  const float* state(int t, size_t obs_dim) const { return states.data() + static_cast<size_t>(t) * obs_dim; }
+  const float* action(int t, size_t act_dim) const { return actions.data() + static_cast<size_t>(t) * act_dim; }
+};
+
+/// The split names, in display order.
+inline const std::vector<std::string>& split_names() {
+  static const std::vector<std::string> names = {"seen", "new_demo", "new_map"};
+  return names;
+}
+
+struct Dataset {
+  static constexpr int kFormatVersion = 1;
+  std::string suite;
+  std::string setting;
+  uint64_t seed = 0;
+  std::string scale = "full";  ///< "full" or "smoke".
+  std::string expert;          ///< Name of the expert that produced the demos.
+  int expert_version = 1;
+  size_t obs_dim = 0, act_dim = 0, sim_dim = 0;
+  json generator;  ///< Suite-defined generator configuration (recorded for provenance).
+  json worlds;     ///< Suite-defined array of worlds (VPAM: maps as wall segments).
+  std::vector<Demo> demos;
+  std::map<std::string, std::vector<int>> splits;  ///< Split name -> demo ids.
+
+  /// Demos of a split (empty when the split does not exist in this dataset).
+  std::vector<const Demo*> split(const std::string& name) const;
+};
+
+/// Canonical JSON form (with a checksum of the content); from_json validates structure, sizes and checksum,
+/// throwing InputError that names `source` and the offending field.
+json dataset_to_json(const Dataset& d);
+Dataset dataset_from_json(const json& j, const std::string& source);
+/// Content checksum (FNV-1a 64 over the canonical dump without the checksum field), as 16 hex digits.
+std::string dataset_checksum(const json& j_without_checksum);
+
+void save_dataset(const Dataset& d, const std::string& path);
+Dataset load_dataset(const std::string& path);
+
+}  // namespace osil

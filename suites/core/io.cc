@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: MIT
+#include "suites/core/io.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "suites/core/error.h"
+
+namespace osil {
+
+std::string join(const std::vector<std::string>& names, const std::string& sep) {
+  std::string out;
+  for (size_t i = 0; i < names.size(); ++i) out += (i ? sep : "") + names[i];
+  return out;
+}
+
+void make_dirs(const std::string& path) {
+  if (path.empty()) return;
+  std::error_code ec;
+  std::filesystem::create_directories(path, ec);
+  if (ec) throw InputError("cannot create folder '" + path + "': " + ec.message());
+}
+
+void write_file_atomic(const std::string& path, const std::string& bytes) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  if (target.has_parent_path()) make_dirs(target.parent_path().string());
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throw InputError("cannot write '" + path + "': " + std::strerror(errno));
+  size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const std::string why = std::strerror(errno);
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw InputError("cannot write '" + path + "': " + why);
+    }
+    done += static_cast<size_t>(n);
+  }
+  ::fsync(fd);
+  ::close(fd);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    ::unlink(tmp.c_str());
+    throw InputError("cannot write '" + path + "': " + why);
+  }
+}
+
+std::string read_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError("'" + path + "' is a folder, expected a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("cannot read '" + path + "': " + std::strerror(errno));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+bool is_cbor_path(const std::string& path) {
+  return path.size() >= 5 && path.compare(path.size() - 5, 5, ".cbor") == 0;
+}
+
+void write_json_file(const std::string& path, const json& j, int indent) {
+  if (is_cbor_path(path)) {
+    const std::vector<uint8_t> bytes = json::to_cbor(j);
+    write_file_atomic(path, std::string(bytes.begin(), bytes.end()));
+  } else {
+    write_file_atomic(path, j.dump(indent) + "\n");
+  }
+}
+
+json read_json_file(const std::string& path) {
+  const std::string bytes = read_file(path);
+  if (bytes.empty()) throw InputError("'" + path + "' is empty");
+  try {
+    if (is_cbor_path(path)) return json::from_cbor(bytes);
+    return json::parse(bytes);
+  } catch (const json::exception& e) {
+    throw InputError("'" + path + "' is not valid " + std::string(is_cbor_path(path) ? "CBOR" : "JSON") +
+                     " (truncated or corrupt?): " + e.what());
+  }
+}
+
+}  // namespace osil

@@ -1,0 +1,26 @@
+// SPDX-License-Identifier: MIT
+// File input and output. Every write is atomic: the bytes go to a temporary file in the target's folder, are
+// flushed, and the temporary is renamed over the target, so a crash never leaves a partial file.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace osil {
+
+using json = nlohmann::json;
+
+/// Writes bytes atomically; creates missing parent folders. Throws InputError when the path is not writable.
+void write_file_atomic(const std::string& path, const std::string& bytes);
+/// Reads a whole file; throws InputError naming the path when it cannot be read.
+std::string read_file(const std::string& path);
+/// True when the path ends in ".cbor".
+bool is_cbor_path(const std::string& path);
+/// Serialises as CBOR when the path ends in ".cbor", else as indented JSON, and writes atomically.
+void write_json_file(const std::string& path, const json& j, int indent = 1);
+/// Parses JSON or CBOR (by extension); a parse error becomes an InputError naming the file and the position.
+json read_json_file(const std::string& path);
+/// Creates a folder and its parents; throws InputError on failure.
+void make_dirs(const std::string& path);
+
+}  // namespace osil
