@@ -38,7 +38,7 @@ add_library(osil_vpam OBJECT suites/vpam/maze.cc suites/vpam/world.cc suites/vpa
 target_link_libraries(osil_vpam PUBLIC osil_core box2d::box2d fcl)
 
 # metrics: episode records -> scores, statistics, leaderboards.
-add_library(osil_metrics STATIC metrics/stats.cc metrics/scores.cc metrics/leaderboard.cc)
+add_library(osil_metrics STATIC metrics/stats.cc metrics/scores.cc metrics/leaderboard.cc metrics/schema.cc)
 target_link_libraries(osil_metrics PUBLIC osil_core)
 
 # benchmark: the learner API and registry, the protocol runner, rendering.

@@ -94,7 +94,7 @@ MazeAlgorithm parse_maze_algorithm(const std::string& name) {
 
 std::string to_string(MazeAlgorithm a) { return a == MazeAlgorithm::kPrim ? "prim" : "dfs"; }
 
-Maze generate_maze(uint64_t seed, MazeAlgorithm algorithm) {
+Maze generate_maze(uint64_t seed, MazeAlgorithm algorithm, bool centre_room) {
   Maze m;
   Rng rng(seed);
   if (algorithm == MazeAlgorithm::kPrim) {
@@ -102,6 +102,7 @@ Maze generate_maze(uint64_t seed, MazeAlgorithm algorithm) {
   } else {
     carve_depth_first(m, rng);
   }
+  if (!centre_room) return m;
   // The centre room: open the four internal sides of cells (5..6, 5..6).
   const int c = N / 2 - 1;
   m.open_east[c][c] = m.open_east[c][c + 1] = true;

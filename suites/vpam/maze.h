@@ -41,7 +41,7 @@ struct Maze {
   int passages() const;
 };
 
-/// Generates a maze; deterministic in the seed.
-Maze generate_maze(uint64_t seed, MazeAlgorithm algorithm = MazeAlgorithm::kDepthFirst);
+/// Generates a maze; deterministic in the seed. Without the centre room the cells form a spanning tree.
+Maze generate_maze(uint64_t seed, MazeAlgorithm algorithm = MazeAlgorithm::kDepthFirst, bool centre_room = true);
 
 }  // namespace osil::vpam

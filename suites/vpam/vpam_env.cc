@@ -188,13 +188,19 @@ void VpamEnv::use_map(int map) {
   if (map < 0 || map >= static_cast<int>(maps_->size()))
     throw InputError("demo refers to map " + std::to_string(map) + " but the dataset has " +
                      std::to_string(maps_->size()) + " maps");
-  world_.set_walls((*maps_)[static_cast<size_t>(map)]);
-  placer_.reset();
+  if (map_cache_.size() != maps_->size()) map_cache_.resize(maps_->size());
+  if (map_ >= 0 && !world().obstacles().empty()) world_mut().set_obstacles({});
+  auto& slot = map_cache_[static_cast<size_t>(map)];
+  if (!slot) {
+    slot = std::make_unique<MapCache>();
+    slot->world = std::make_unique<World>();
+    slot->world->set_walls((*maps_)[static_cast<size_t>(map)]);
+  }
   map_ = map;
 }
 
 void VpamEnv::observe(double x, double y, float* out) const {
-  world_.rays(x, y, config_.ray_length, config_.diagonal_length(), out);
+  world().rays(x, y, config_.ray_length, config_.diagonal_length(), out);
   if (config_.coords) {
     out[kNumRays] = static_cast<float>(x);
     out[kNumRays + 1] = static_cast<float>(y);
@@ -219,12 +225,13 @@ const float* VpamEnv::reset(const EpisodeSpec& spec) {
   stats_ = PlacementStats{};
   std::vector<Rect> obstacles;
   if (config_.obstacles && spec.disturb && config_.obstacle.probability > 0) {
-    if (!placer_) placer_ = std::make_unique<ObstaclePlacer>(world_.walls());
+    auto& slot = *map_cache_[static_cast<size_t>(map_)];
+    if (!slot.placer) slot.placer = std::make_unique<ObstaclePlacer>(slot.world->walls());
     const double start[2] = {x_, y_};
-    obstacles = placer_->place(demo->sim_states.data(), demo->actions.data(), demo->length, start, goal_,
+    obstacles = slot.placer->place(demo->sim_states.data(), demo->actions.data(), demo->length, start, goal_,
                                config_.obstacle, rng, &stats_);
   }
-  if (!obstacles.empty() || !world_.obstacles().empty()) world_.set_obstacles(obstacles);
+  if (!obstacles.empty() || !world().obstacles().empty()) world_mut().set_obstacles(obstacles);
   t_ = 0;
   observe(x_, y_, obs_.data());
   result_ = StepResult{};
@@ -242,7 +249,7 @@ const StepResult& VpamEnv::step(const float* action) {
   result_.reward = 0.0;
   result_.terminated = result_.truncated = false;
   result_.info.success = result_.info.failure = false;
-  const double f = world_.first_contact(x_, y_, x_ + dx, y_ + dy);
+  const double f = world().first_contact(x_, y_, x_ + dx, y_ + dy);
   if (f <= 1.0) {
     // Contact kills the agent; it stops where it touched.
     x_ += f * dx;

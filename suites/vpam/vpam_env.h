@@ -69,11 +69,11 @@ class VpamEnv : public Env {
   int horizon() const override { return config_.horizon; }
   const float* reset(const EpisodeSpec& spec) override;
   const StepResult& step(const float* action) override;
-  int disturbances() const override { return static_cast<int>(world_.obstacles().size()); }
+  int disturbances() const override { return map_ < 0 ? 0 : static_cast<int>(world().obstacles().size()); }
 
   // Introspection for rendering and tests.
   const VpamConfig& config() const { return config_; }
-  const World& world() const { return world_; }
+  const World& world() const { return *map_cache_[static_cast<size_t>(map_)]->world; }
   double x() const { return x_; }
   double y() const { return y_; }
   double goal_x() const { return goal_[0]; }
@@ -84,11 +84,18 @@ class VpamEnv : public Env {
 
  private:
   void use_map(int map);
+  World& world_mut() { return *map_cache_[static_cast<size_t>(map_)]->world; }
+
+  // One Box2D world (and FCL wall tree) per map, built on first use: multi-map training and evaluation switch
+  // maps between episodes, and rebuilding ~150 fixtures each time cost more than the episode itself.
+  struct MapCache {
+    std::unique_ptr<World> world;
+    std::unique_ptr<ObstaclePlacer> placer;
+  };
 
   VpamConfig config_;
   std::shared_ptr<const MapSet> maps_;
-  World world_;
-  std::unique_ptr<ObstaclePlacer> placer_;
+  std::vector<std::unique_ptr<MapCache>> map_cache_;
   int map_ = -1;
   Box obs_space_, act_space_;
   double x_ = 0, y_ = 0, goal_[2] = {0, 0};
