@@ -67,7 +67,8 @@ if(OSIL_BUILD_TESTS)
   target_link_libraries(osil_tests PRIVATE osil_runner GTest::gtest GTest::gtest_main Threads::Threads)
   target_compile_definitions(osil_tests PRIVATE OSIL_TESTDATA_DIR="${CMAKE_SOURCE_DIR}/tests/testdata"
                              OSIL_CLI_PATH="$<TARGET_FILE:osil-bench>"
-                             OSIL_TEST_PLUGIN_PATH="$<TARGET_FILE:osil_test_plugin>")
+                             OSIL_TEST_PLUGIN_PATH="$<TARGET_FILE:osil_test_plugin>"
+                             OSIL_SOURCE_DIR_FOR_TESTS="${CMAKE_SOURCE_DIR}")
   add_dependencies(osil_tests osil-bench osil_test_plugin)
   # A tiny learner built as a separate shared library, loaded with --plugin in a test.
   add_library(osil_test_plugin MODULE tests/benchmark/plugin/tiny_learner.cc)

@@ -1,0 +1,140 @@
+// SPDX-License-Identifier: MIT
+// The command line, run as a user would: exit codes, one-line messages, no partial files.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "suites/core/demo.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string output;  // stdout and stderr
+};
+
+Result cli(const std::string& args) {
+  const std::string cmd = std::string(OSIL_CLI_PATH) + " " + args + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 512> buf;
+  while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = ::pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string tmp(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("osil-cli-" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return (d / name).string();
+}
+
+int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+TEST(Cli, ListShowsSuitesSettingsAndLearners) {
+  const Result r = cli("list");
+  EXPECT_EQ(r.code, 0);
+  for (const char* s : {"vpam", "multi-map/obstacles/no-coords", "match", "replay"})
+    EXPECT_NE(r.output.find(s), std::string::npos) << s;
+}
+
+TEST(Cli, UnknownNamesGiveOneLineAndExitTwo) {
+  for (const char* args : {"run --suite nosuch --learner match", "run --learner nosuch --budget smoke",
+                           "run --learner match --setting single-map/foo/coords", "run --learner match --seeds 0",
+                           "run --learner match --budget enormous", "demos --setting x --out /tmp/x.json",
+                           "render --setting single-map/obstacles/coords --demo 100000 --budget smoke --out /tmp/x.svg",
+                           "leaderboard /nonexistent", "frobnicate"}) {
+    const Result r = cli(args);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.output;
+    EXPECT_EQ(lines(r.output), 1) << args << ": " << r.output;
+  }
+  const Result r = cli("run --learner nosuch");
+  EXPECT_NE(r.output.find("expected one of: match, replay"), std::string::npos) << r.output;
+}
+
+TEST(Cli, DemosAreDeterministicBytes) {
+  const std::string a = tmp("a.json"), b = tmp("b.json"), c = tmp("c.cbor");
+  ASSERT_EQ(cli("demos --setting single-map/obstacles/coords --seed 3 --out " + a).code, 0);
+  ASSERT_EQ(cli("demos --setting single-map/obstacles/coords --seed 3 --out " + b).code, 0);
+  ASSERT_EQ(cli("demos --setting single-map/obstacles/coords --seed 3 --out " + c).code, 0);
+  std::ifstream fa(a), fb(b);
+  const std::string sa((std::istreambuf_iterator<char>(fa)), {}), sb((std::istreambuf_iterator<char>(fb)), {});
+  EXPECT_EQ(sa, sb);
+  EXPECT_EQ(osil::dataset_to_json(osil::load_dataset(c)).dump(), osil::dataset_to_json(osil::load_dataset(a)).dump());
+}
+
+TEST(Cli, BadDatasetsAreRefusedAndNothingIsWritten) {
+  const std::string good = tmp("good.json"), cut = tmp("cut.json"), out = tmp("never");
+  ASSERT_EQ(cli("demos --setting single-map/obstacles/coords --budget smoke --out " + good).code, 0);
+  {
+    std::ifstream in(good);
+    const std::string s((std::istreambuf_iterator<char>(in)), {});
+    std::ofstream o(cut);
+    o << s.substr(0, s.size() - 100);
+  }
+  fs::remove_all(out);
+  Result r = cli("run --learner match --setting single-map/obstacles/coords --dataset " + cut + " --out " + out);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(cut), std::string::npos);
+  EXPECT_FALSE(fs::exists(out));
+  // Right file, wrong setting (8-ray observations expected, 10 given).
+  r = cli("run --learner match --setting single-map/obstacles/no-coords --dataset " + good + " --out " + out);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("obs_dim"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  // The same dataset with its own setting works.
+  r = cli("run --learner match --setting single-map/obstacles/coords --budget smoke --seeds 1 --quiet --dataset " + good +
+          " --out " + out);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out + "/leaderboard.json"));
+}
+
+TEST(Cli, LeaderboardFormats) {
+  const std::string out = tmp("lb");
+  fs::remove_all(out);
+  ASSERT_EQ(cli("run --learner replay --setting multi-map/obstacles/coords --budget smoke --seeds 2 --quiet --out " + out).code, 0);
+  Result r = cli("leaderboard " + out + " --format md --reps 1000");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.output.find("| vpam"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("new_map"), std::string::npos);
+  r = cli("leaderboard " + out + " --format json");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.output.find("\"schema_version\""), std::string::npos);
+  r = cli("leaderboard " + out + " --format xml");
+  EXPECT_EQ(r.code, 2);
+}
+
+TEST(Cli, RenderWritesSvgAndPng) {
+  for (const char* ext : {"svg", "png"}) {
+    const std::string f = tmp(std::string("fig.") + ext);
+    const Result r = cli("render --setting single-map/obstacles/coords --budget smoke --demo 2 --learner match --step 3 --out " + f);
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_GT(fs::file_size(f), 1000u);
+  }
+  EXPECT_EQ(cli("render --setting single-map/obstacles/coords --budget smoke --demo 2 --out " + tmp("fig.gif")).code, 2);
+}
+
+TEST(Cli, PluginLearnerRunsThroughTheCli) {
+  const std::string out = tmp("plugin");
+  fs::remove_all(out);
+  Result r = cli(std::string("--plugin ") + OSIL_TEST_PLUGIN_PATH + " list");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.output.find("tiny-straight"), std::string::npos);
+  r = cli(std::string("--plugin ") + OSIL_TEST_PLUGIN_PATH +
+          " run --learner tiny-straight --setting single-map/no-obstacles/coords --budget smoke --seeds 1 --quiet --out " + out);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out + "/vpam/single-map/no-obstacles/coords/tiny-straight/seed_0.json"));
+  r = cli("--plugin /nonexistent/libnothing.so list");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(lines(r.output), 1);
+  r = cli(std::string("--plugin ") + OSIL_CLI_PATH + " list");  // not a shared library
+  EXPECT_EQ(r.code, 2);
+}
+
+}  // namespace
