@@ -17,7 +17,7 @@ namespace {
 
 constexpr double kPixelsPerUnit = 24.0;
 constexpr double kMargin = 1.0;    // [world units]
-constexpr double kTitle = 36.0;    // [pixels]
+constexpr double kTitle = 40.0;    // [pixels]
 
 struct Canvas {
   double size = (2 * vpam::Maze::kHalf + 2 * kMargin) * kPixelsPerUnit;
@@ -159,15 +159,18 @@ std::string render_vpam(const Suite& suite, const RenderRequest& req) {
             2 * M_PI);
   cairo_fill(cr);
   // Title.
-  const std::string title = req.setting + "  demo " + std::to_string(demo.id) + " (" + split + ", " +
-                            std::to_string(demo.length) + " steps)  " +
-                            (req.learner ? "rollout: " + outcome : outcome) + "  obstacles " +
-                            std::to_string(env->disturbances());
+  const std::string line1 = req.setting + "   demo " + std::to_string(demo.id) + " (" + split + ", " +
+                            std::to_string(demo.length) + " steps)";
+  const std::string line2 = std::string(req.learner ? "rollout: " + outcome : outcome) + "   obstacles " +
+                            std::to_string(env->disturbances()) + "   rays at step " + std::to_string(req.ray_step);
+  const std::string title = line1 + "  " + line2;
   cairo_set_source_rgb(cr, 0, 0, 0);
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, 14);
-  cairo_move_to(cr, 10, 24);
-  cairo_show_text(cr, title.c_str());
+  cairo_set_font_size(cr, 13);
+  cairo_move_to(cr, 10, 16);
+  cairo_show_text(cr, line1.c_str());
+  cairo_move_to(cr, 10, 32);
+  cairo_show_text(cr, line2.c_str());
   cairo_destroy(cr);
   cairo_status_t status = CAIRO_STATUS_SUCCESS;
   if (ext == ".png") {

@@ -80,7 +80,8 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "Train and evaluate a learner on every split; write run files and a leaderboard");
   run->add_option("--suite", suite_name, "Suite")->capture_default_str();
   run->add_option("--setting", settings, "Setting(s); default: every setting of the suite");
-  run->add_option("--learner", learner_name, "Learner")->required();
+  learner_name = "match";
+  run->add_option("--learner", learner_name, "Learner")->capture_default_str();
   run->add_option("--seeds", seeds, "Number of seeds (0 .. N-1)")->capture_default_str()->check(CLI::Range(1, 1000));
   run->add_option("--budget", budget, "smoke, quick, standard or paper")->capture_default_str();
   run->add_option("--out", out, "Output folder (default out/<suite>-<learner>)");
@@ -104,7 +105,8 @@ int main(int argc, char** argv) {
   render->add_option("--suite", suite_name, "Suite")->capture_default_str();
   render->add_option("--setting", setting, "Setting")->required();
   render->add_option("--demo", demo, "Demo id")->required()->check(CLI::NonNegativeNumber);
-  render->add_option("--learner", learner_name, "Learner whose rollout to draw (none: the demo only)");
+  std::string render_learner;
+  render->add_option("--learner", render_learner, "Learner whose rollout to draw (none: the demo only)");
   render->add_option("--dataset", dataset_path, "Dataset file (default: generate)");
   render->add_option("--dataset-seed", seed, "Seed of the generated dataset")->capture_default_str();
   render->add_option("--budget", budget, "Budget (smoke: small dataset)")->capture_default_str();
@@ -168,8 +170,8 @@ int main(int argc, char** argv) {
       auto suite = SuiteRegistry::instance().create(suite_name);
       const Dataset d = dataset_for(*suite, setting, dataset_path, seed, budget);
       std::unique_ptr<Learner> learner;
-      if (!learner_name.empty()) {
-        learner = LearnerRegistry::instance().create(learner_name);
+      if (!render_learner.empty()) {
+        learner = LearnerRegistry::instance().create(render_learner);
         auto env = suite->make_env(setting, d);
         learner->setup({env->observation_space(), env->action_space(), env->horizon()});
       }
