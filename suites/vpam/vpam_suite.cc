@@ -19,14 +19,21 @@ uint64_t map_seed(uint64_t seed, int map) { return derive_seed(seed, "vpam/map",
 
 }  // namespace
 
-std::vector<Demo> expert_demos(const VpamConfig& config, const std::vector<Segment>& walls, int map_index) {
+std::vector<Demo> expert_demos(const VpamConfig& config, const std::vector<Segment>& walls, int map_index,
+                               uint64_t pick_seed, int max_demos) {
   World world;
   world.set_walls(walls);
   const LatticePlanner planner(world, {0, 0});
-  VpamEnv probe(config, std::make_shared<MapSet>(MapSet{walls}));
+  std::vector<LatticePoint> goals = planner.goals(config.min_demo_length, config.max_demo_length);
+  if (max_demos >= 0) {
+    // Pick the goals before recording anything: recording costs 8 ray casts per demo state.
+    Rng pick(pick_seed);
+    pick.shuffle(goals);
+    if (static_cast<int>(goals.size()) > max_demos) goals.resize(static_cast<size_t>(max_demos));
+  }
   std::vector<Demo> demos;
   const size_t ds = config.obs_dim();
-  for (const LatticePoint& goal : planner.goals(config.min_demo_length, config.max_demo_length)) {
+  for (const LatticePoint& goal : goals) {
     const std::vector<LatticePoint> path = planner.path(goal);
     Demo d;
     d.variant.world = map_index;
@@ -79,12 +86,8 @@ Dataset generate_dataset(const VpamConfig& config, uint64_t seed, const std::str
     const Maze maze = generate_maze(map_seed(seed, 0), config.maze);
     const std::vector<Segment> walls = maze.walls();
     d.worlds.push_back(maps_to_json(walls, map_seed(seed, 0), config.maze));
-    std::vector<Demo> demos = expert_demos(config, walls, 0);
-    if (smoke && static_cast<int>(demos.size()) > kSmokeSingleMapDemos) {
-      Rng pick(derive_seed(seed, "vpam/smoke-pick"));
-      pick.shuffle(demos);
-      demos.resize(kSmokeSingleMapDemos);
-    }
+    std::vector<Demo> demos =
+        expert_demos(config, walls, 0, derive_seed(seed, "vpam/smoke-pick"), smoke ? kSmokeSingleMapDemos : -1);
     add(demos, train_ids);
   } else {
     const int train_maps = smoke ? kSmokeTrainMaps : config.train_maps;
@@ -93,10 +96,8 @@ Dataset generate_dataset(const VpamConfig& config, uint64_t seed, const std::str
       const Maze maze = generate_maze(map_seed(seed, m), config.maze);
       const std::vector<Segment> walls = maze.walls();
       d.worlds.push_back(maps_to_json(walls, map_seed(seed, m), config.maze));
-      std::vector<Demo> demos = expert_demos(config, walls, m);
-      Rng pick(derive_seed(seed, "vpam/pick", static_cast<uint64_t>(m)));
-      pick.shuffle(demos);
-      if (static_cast<int>(demos.size()) > config.demos_per_map) demos.resize(static_cast<size_t>(config.demos_per_map));
+      std::vector<Demo> demos =
+          expert_demos(config, walls, m, derive_seed(seed, "vpam/pick", static_cast<uint64_t>(m)), config.demos_per_map);
       add(demos, m < train_maps ? train_ids : new_map_ids);
     }
   }

@@ -7,8 +7,10 @@
 
 namespace osil::vpam {
 
-/// Demos of one map: every goal whose shortest path from the centre has a length in the config's range.
-std::vector<Demo> expert_demos(const VpamConfig& config, const std::vector<Segment>& walls, int map_index);
+/// Demos of one map to goals whose shortest path from the centre has a length in the config's range: all of them
+/// (max_demos < 0, in lattice order), or max_demos of them picked at random with pick_seed.
+std::vector<Demo> expert_demos(const VpamConfig& config, const std::vector<Segment>& walls, int map_index,
+                               uint64_t pick_seed = 0, int max_demos = -1);
 /// The dataset of a setting. Deterministic in (config's dataset fields, seed, scale).
 Dataset generate_dataset(const VpamConfig& config, uint64_t seed, const std::string& scale);
 
