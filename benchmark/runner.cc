@@ -320,7 +320,7 @@ int run(const RunRequest& req, std::string* table_out) {
                               {"episodes_per_demo", per_demo},
                               {"min_episodes_per_split", budget.min_episodes_per_split},
                               {"start", "demo step 0 plus uniform noise"},
-                              {"start_noise", EpisodeSpec{}.start_noise},
+                              {"start_noise", suite->setting_config(c.setting).value("start_noise", 0.0)},
                               {"actions", "deterministic"},
                               {"episode_seeds", "derive_seed(run seed, episode/<setting>/<split>, demo, episode)"},
                               {"horizon", probe->horizon()},

@@ -153,7 +153,7 @@ int main(int argc, char** argv) {
       parse_shard(shard, req);
       std::string table;
       const int failed = osil::run(req, &table);
-      if (!quiet) std::cout << table;
+      if (!quiet) std::cout << table << std::flush;
       std::fprintf(stderr, "osil-bench: results in %s (leaderboard.json)\n", req.out_dir.c_str());
       return failed ? 1 : 0;
     }

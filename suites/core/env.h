@@ -17,7 +17,7 @@ namespace osil {
 struct EpisodeSpec {
   const Demo* demo = nullptr;  ///< The task's demonstration (defines the variant; disturbances may use its path).
   int start_step = 0;          ///< Start at this demo step (trainers may start anywhere).
-  double start_noise = 0.1;    ///< Half-width of the uniform start noise per coordinate [world units].
+  double start_noise = -1.0;   ///< Half-width of the uniform start noise per coordinate; < 0: the setting's.
   uint64_t seed = 0;
   bool disturb = true;  ///< Apply the setting's disturbance (false: the world exactly as demonstrated).
 };

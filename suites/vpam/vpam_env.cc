@@ -218,8 +218,9 @@ const float* VpamEnv::reset(const EpisodeSpec& spec) {
   use_map(demo->variant.world);
   Rng rng(spec.seed);
   const double* s0 = demo->sim_states.data() + 2 * spec.start_step;
-  x_ = s0[0] + rng.uniform(-spec.start_noise, spec.start_noise);
-  y_ = s0[1] + rng.uniform(-spec.start_noise, spec.start_noise);
+  const double noise = spec.start_noise < 0 ? config_.start_noise : spec.start_noise;
+  x_ = s0[0] + rng.uniform(-noise, noise);
+  y_ = s0[1] + rng.uniform(-noise, noise);
   goal_[0] = demo->variant.params[0];
   goal_[1] = demo->variant.params[1];
   stats_ = PlacementStats{};
