@@ -50,7 +50,9 @@ std::string git_commit() {
 json provenance() {
   char host[256] = {0};
   ::gethostname(host, sizeof host - 1);
-  const std::string status = shell("git -C '" OSIL_SOURCE_DIR "' status --porcelain --untracked-files=no 2>/dev/null");
+  // Dirty means the code differs from the commit: changes under results/ (this very output) do not count.
+  const std::string status = shell("git -C '" OSIL_SOURCE_DIR
+                                   "' status --porcelain --untracked-files=no -- . ':(exclude)results' 2>/dev/null");
   return {{"producer",
            {{"name", "osil-bench"},
             {"version", OSIL_VERSION},

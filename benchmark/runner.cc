@@ -338,7 +338,12 @@ int run(const RunRequest& req, std::string* table_out) {
     run_json["timing"] = {{"train_s", train_s}, {"eval_s", eval_s}, {"wall_s", seconds_since(t0)},
                           {"env_steps", env_steps}, {"updates", 0}};
     run_json["provenance"] = provenance();
-    write_json_file(c.path, run_json);
+    // Indented for reading, except the episode table, which is one compact line (a third of the size).
+    json episodes = run_json.contains("episodes") ? run_json["episodes"] : json();
+    run_json.erase("episodes");
+    std::string text = run_json.dump(1);
+    if (!episodes.is_null()) text = text.substr(0, text.size() - 2) + ",\n \"episodes\": " + episodes.dump() + "\n}";
+    write_file_atomic(c.path, text + "\n");
   }
   bar.finish();
 
