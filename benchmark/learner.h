@@ -51,10 +51,10 @@ struct TrainContext {
   const Suite* suite = nullptr;
   std::string setting;
   const Dataset* dataset = nullptr;
-  std::vector<const Demo*> seen;             ///< The training demos.
+  std::vector<const Demo*> seen;                   ///< The training demos.
   std::function<std::unique_ptr<Env>()> make_env;  ///< A fresh env of the setting (training may step many).
   Budget budget;
-  uint64_t seed = 0;                ///< The run seed; derive every stream from it.
+  uint64_t seed = 0;                 ///< The run seed; derive every stream from it.
   ProgressSink* progress = nullptr;  ///< May be null.
   std::string checkpoint_dir;        ///< Write checkpoints here; resume from them when present.
 };
@@ -106,10 +106,9 @@ class LearnerRegistry {
 
 #define OSIL_LEARNER_CONCAT_INNER(a, b) a##b
 #define OSIL_LEARNER_CONCAT(a, b) OSIL_LEARNER_CONCAT_INNER(a, b)
-#define OSIL_REGISTER_LEARNER(Class, name, description)                                         \
-  static const int OSIL_LEARNER_CONCAT(osil_learner_registered_, __LINE__) =                     \
-      ::osil::LearnerRegistry::instance().add(name, description,                                \
-                                              [] { return std::unique_ptr<::osil::Learner>(new Class()); })
+#define OSIL_REGISTER_LEARNER(Class, name, description)                                                               \
+  static const int OSIL_LEARNER_CONCAT(osil_learner_registered_, __LINE__) = ::osil::LearnerRegistry::instance().add( \
+      name, description, [] { return std::unique_ptr<::osil::Learner>(new Class()); })
 
 /// Bumped whenever a class above changes layout; plugins built against another version are refused.
 inline constexpr int kPluginAbiVersion = 1;
@@ -120,10 +119,8 @@ void load_plugin(const std::string& path);
 }  // namespace osil
 
 /// In a plugin: OSIL_DEFINE_PLUGIN { registry.add("name", "description", [] { ... }); }
-#define OSIL_DEFINE_PLUGIN                                                           \
-  extern "C" int osil_plugin_abi() { return ::osil::kPluginAbiVersion; }             \
-  static void osil_plugin_body(::osil::LearnerRegistry& registry);                   \
-  extern "C" void osil_register_plugin(::osil::LearnerRegistry* registry) {          \
-    osil_plugin_body(*registry);                                                     \
-  }                                                                                  \
+#define OSIL_DEFINE_PLUGIN                                                                                 \
+  extern "C" int osil_plugin_abi() { return ::osil::kPluginAbiVersion; }                                   \
+  static void osil_plugin_body(::osil::LearnerRegistry& registry);                                         \
+  extern "C" void osil_register_plugin(::osil::LearnerRegistry* registry) { osil_plugin_body(*registry); } \
   static void osil_plugin_body(::osil::LearnerRegistry& registry)

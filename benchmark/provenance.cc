@@ -53,26 +53,24 @@ json provenance() {
   // Dirty means the code differs from the commit: changes under results/ (this very output) do not count.
   const std::string status = shell("git -C '" OSIL_SOURCE_DIR
                                    "' status --porcelain --untracked-files=no -- . ':(exclude)results' 2>/dev/null");
-  return {{"producer",
-           {{"name", "osil-bench"},
-            {"version", OSIL_VERSION},
-            {"git_commit", git_commit()},
-            {"dirty", !status.empty()}}},
-          {"context",
-           {{"host", host},
-            {"cpu_model", cpu_model()},
-            {"num_cpus", std::thread::hardware_concurrency()},
-            {"threads", 1},
-            {"build_type", OSIL_BUILD_TYPE},
-            {"compiler", std::string("g++ ") + __VERSION__},
-            {"libs",
-             {{"box2d", std::to_string(b2_version.major) + "." + std::to_string(b2_version.minor) + "." +
-                            std::to_string(b2_version.revision)},
-              {"fcl", FCL_VERSION},
-              {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
-                                    std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
-                                    std::to_string(NLOHMANN_JSON_VERSION_PATCH)},
-              {"cairo", cairo_version_string()}}}}}};
+  return {
+      {"producer",
+       {{"name", "osil-bench"}, {"version", OSIL_VERSION}, {"git_commit", git_commit()}, {"dirty", !status.empty()}}},
+      {"context",
+       {{"host", host},
+        {"cpu_model", cpu_model()},
+        {"num_cpus", std::thread::hardware_concurrency()},
+        {"threads", 1},
+        {"build_type", OSIL_BUILD_TYPE},
+        {"compiler", std::string("g++ ") + __VERSION__},
+        {"libs",
+         {{"box2d", std::to_string(b2_version.major) + "." + std::to_string(b2_version.minor) + "." +
+                        std::to_string(b2_version.revision)},
+          {"fcl", FCL_VERSION},
+          {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
+                                std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
+                                std::to_string(NLOHMANN_JSON_VERSION_PATCH)},
+          {"cairo", cairo_version_string()}}}}}};
 }
 
 }  // namespace osil

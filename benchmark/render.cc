@@ -16,8 +16,8 @@ namespace osil {
 namespace {
 
 constexpr double kPixelsPerUnit = 24.0;
-constexpr double kMargin = 1.0;    // [world units]
-constexpr double kTitle = 40.0;    // [pixels]
+constexpr double kMargin = 1.0;  // [world units]
+constexpr double kTitle = 40.0;  // [pixels]
 
 struct Canvas {
   double size = (2 * vpam::Maze::kHalf + 2 * kMargin) * kPixelsPerUnit;
@@ -27,8 +27,10 @@ struct Canvas {
 
 void polyline(cairo_t* cr, const Canvas& cv, const std::vector<std::pair<double, double>>& pts) {
   for (size_t i = 0; i < pts.size(); ++i) {
-    if (i == 0) cairo_move_to(cr, cv.px(pts[i].first), cv.py(pts[i].second));
-    else cairo_line_to(cr, cv.px(pts[i].first), cv.py(pts[i].second));
+    if (i == 0)
+      cairo_move_to(cr, cv.px(pts[i].first), cv.py(pts[i].second));
+    else
+      cairo_line_to(cr, cv.px(pts[i].first), cv.py(pts[i].second));
   }
   cairo_stroke(cr);
 }
@@ -97,9 +99,9 @@ std::string render_vpam(const Suite& suite, const RenderRequest& req) {
 
   Canvas cv;
   const double w = cv.size, h = cv.size + kTitle;
-  cairo_surface_t* surface = ext == ".svg" ? cairo_svg_surface_create((out + ".tmp").c_str(), w, h)
-                                           : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(w),
-                                                                        static_cast<int>(h));
+  cairo_surface_t* surface =
+      ext == ".svg" ? cairo_svg_surface_create((out + ".tmp").c_str(), w, h)
+                    : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(w), static_cast<int>(h));
   if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS)
     throw InputError("cannot create '" + out + "': " + cairo_status_to_string(cairo_surface_status(surface)));
   cairo_t* cr = cairo_create(surface);

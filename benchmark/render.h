@@ -16,8 +16,8 @@ struct RenderRequest {
   const Learner* learner = nullptr;  ///< Null: draw the demo only.
   int run_seed = 0;                  ///< With the demo's split and `episode`, picks the evaluated episode.
   int episode = 0;
-  int ray_step = 0;                  ///< Draw the rays at this rollout step (demo step without a learner).
-  std::string out;                   ///< .svg or .png
+  int ray_step = 0;  ///< Draw the rays at this rollout step (demo step without a learner).
+  std::string out;   ///< .svg or .png
 };
 
 /// Returns a one-line summary of the episode (outcome, steps, obstacles). Throws InputError on bad input.

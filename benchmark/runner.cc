@@ -59,10 +59,12 @@ class ProgressBar : public ProgressSink {
     const int width = 24, filled = static_cast<int>(frac * width);
     std::string bar(static_cast<size_t>(filled), '=');
     bar += std::string(static_cast<size_t>(width - filled), ' ');
-    std::fprintf(stderr, "\r\033[K[%s] %3.0f%% ETA %d:%02d  %s%s", bar.c_str(), frac * 100, static_cast<int>(eta) / 60,
-                 static_cast<int>(eta) % 60, label_.c_str(),
-                 train_note_.empty() ? "" : ("  train " + std::to_string(static_cast<int>(train_fraction_ * 100)) +
-                                             "% " + train_note_).c_str());
+    std::fprintf(
+        stderr, "\r\033[K[%s] %3.0f%% ETA %d:%02d  %s%s", bar.c_str(), frac * 100, static_cast<int>(eta) / 60,
+        static_cast<int>(eta) % 60, label_.c_str(),
+        train_note_.empty()
+            ? ""
+            : ("  train " + std::to_string(static_cast<int>(train_fraction_ * 100)) + "% " + train_note_).c_str());
     std::fflush(stderr);
   }
 
@@ -88,8 +90,8 @@ int episodes_per_demo(int n_demos, int min_episodes) {
 }
 
 uint64_t episode_seed(int run_seed, const std::string& setting, const std::string& split, int demo, int episode) {
-  return derive_seed(static_cast<uint64_t>(run_seed), "episode/" + setting + "/" + split,
-                     static_cast<uint64_t>(demo), static_cast<uint64_t>(episode));
+  return derive_seed(static_cast<uint64_t>(run_seed), "episode/" + setting + "/" + split, static_cast<uint64_t>(demo),
+                     static_cast<uint64_t>(episode));
 }
 
 std::string setting_path(const std::string& setting) {
@@ -153,7 +155,8 @@ std::vector<Cell> plan(const RunRequest& req) {
   std::vector<std::string> settings = req.settings;
   if (settings.empty())
     for (const SettingInfo& s : suite->settings()) settings.push_back(s.name);
-  if (req.seeds < 1 || req.seeds > 1000) throw InputError("--seeds must be in 1..1000 (got " + std::to_string(req.seeds) + ")");
+  if (req.seeds < 1 || req.seeds > 1000)
+    throw InputError("--seeds must be in 1..1000 (got " + std::to_string(req.seeds) + ")");
   std::vector<Cell> cells;
   for (const std::string& setting : settings) {
     const json setting_config = suite->setting_config(setting);  // validates the setting
@@ -166,10 +169,14 @@ std::vector<Cell> plan(const RunRequest& req) {
       c.path = (std::filesystem::path(req.out_dir) / req.suite / setting_path(setting) / req.learner /
                 ("seed_" + std::to_string(seed) + ".json"))
                    .string();
-      const json id = {{"suite", c.suite},           {"setting", setting},
-                       {"setting_config", setting_config}, {"learner", c.learner},
-                       {"learner_config", learner->config()}, {"seed", seed},
-                       {"budget", budget.to_json()},  {"protocol", kProtocolVersion},
+      const json id = {{"suite", c.suite},
+                       {"setting", setting},
+                       {"setting_config", setting_config},
+                       {"learner", c.learner},
+                       {"learner_config", learner->config()},
+                       {"seed", seed},
+                       {"budget", budget.to_json()},
+                       {"protocol", kProtocolVersion},
                        {"dataset", req.dataset_path.empty() ? json(req.dataset_seed) : json(req.dataset_path)},
                        {"code", git_commit()}};
       c.cell_id = hex(fnv1a64(id.dump()));
@@ -207,12 +214,16 @@ int run(const RunRequest& req, std::string* table_out) {
   make_dirs(req.out_dir);
   json plan_json = {{"kind", "osil-bench-plan"}, {"cells", json::array()}};
   for (const Cell& c : all_cells)
-    plan_json["cells"].push_back({{"suite", c.suite}, {"setting", c.setting}, {"learner", c.learner},
-                                  {"seed", c.seed}, {"cell_id", c.cell_id}, {"path", c.path}});
-  write_json_file((std::filesystem::path(req.out_dir) / "plans" /
-                   (req.suite + "-" + req.learner + "-" + req.budget + ".plan.json"))
-                      .string(),
-                  plan_json);
+    plan_json["cells"].push_back({{"suite", c.suite},
+                                  {"setting", c.setting},
+                                  {"learner", c.learner},
+                                  {"seed", c.seed},
+                                  {"cell_id", c.cell_id},
+                                  {"path", c.path}});
+  write_json_file(
+      (std::filesystem::path(req.out_dir) / "plans" / (req.suite + "-" + req.learner + "-" + req.budget + ".plan.json"))
+          .string(),
+      plan_json);
 
   std::vector<Cell> cells;
   for (size_t i = 0; i < all_cells.size(); ++i)
@@ -282,12 +293,8 @@ int run(const RunRequest& req, std::string* table_out) {
                         {"learner_config_hash", hex(fnv1a64(learner->config().dump()))},
                         {"seed", c.seed},
                         {"budget", budget.to_json()}};
-    run_json["dataset"] = {{"source", p.source},
-                           {"seed", p.dataset.seed},
-                           {"scale", p.dataset.scale},
-                           {"checksum", p.checksum},
-                           {"expert", p.dataset.expert},
-                           {"demos", p.dataset.demos.size()}};
+    run_json["dataset"] = {{"source", p.source},     {"seed", p.dataset.seed},     {"scale", p.dataset.scale},
+                           {"checksum", p.checksum}, {"expert", p.dataset.expert}, {"demos", p.dataset.demos.size()}};
     for (const auto& [name, ids] : p.dataset.splits) run_json["dataset"]["splits"][name] = ids.size();
     long env_steps = 0;
     double train_s = 0, eval_s = 0;
@@ -308,8 +315,8 @@ int run(const RunRequest& req, std::string* table_out) {
       learner->train(ctx);
       train_s = seconds_since(tt);
       const auto te = Clock::now();
-      const std::vector<metrics::EpisodeRecord> episodes =
-          evaluate(*suite, c.setting, p.dataset, *learner, c.seed, budget, [&] { bar.advance(1); }, &env_steps);
+      const std::vector<metrics::EpisodeRecord> episodes = evaluate(
+          *suite, c.setting, p.dataset, *learner, c.seed, budget, [&] { bar.advance(1); }, &env_steps);
       eval_s = seconds_since(te);
       json per_demo = json::object();
       for (const std::string& split : split_names()) {
@@ -335,8 +342,11 @@ int run(const RunRequest& req, std::string* table_out) {
       bar.advance(cell_units[c.cell_id]);
       std::fprintf(stderr, "\nosil-bench: cell %s seed %d failed: %s\n", c.setting.c_str(), c.seed, e.what());
     }
-    run_json["timing"] = {{"train_s", train_s}, {"eval_s", eval_s}, {"wall_s", seconds_since(t0)},
-                          {"env_steps", env_steps}, {"updates", 0}};
+    run_json["timing"] = {{"train_s", train_s},
+                          {"eval_s", eval_s},
+                          {"wall_s", seconds_since(t0)},
+                          {"env_steps", env_steps},
+                          {"updates", 0}};
     run_json["provenance"] = provenance();
     // Indented for reading, except the episode table, which is one compact line (a third of the size).
     json episodes = run_json.contains("episodes") ? run_json["episodes"] : json();

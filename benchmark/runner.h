@@ -19,14 +19,14 @@ struct RunRequest {
   std::string suite = "vpam";
   std::vector<std::string> settings;  ///< Empty: every setting of the suite.
   std::string learner = "match";
-  int seeds = 3;                      ///< Run seeds 0 .. seeds-1.
+  int seeds = 3;  ///< Run seeds 0 .. seeds-1.
   std::string budget = "quick";
   std::string out_dir = "out";
-  std::string dataset_path;           ///< Use this dataset instead of generating one (one setting only).
+  std::string dataset_path;  ///< Use this dataset instead of generating one (one setting only).
   uint64_t dataset_seed = 0;
   int shard_index = 0, shard_count = 1;  ///< Run only cells with index % count == index.
-  bool progress = false;              ///< Draw a progress bar on stderr.
-  bool force = false;                 ///< Rerun cells that already have a matching run file.
+  bool progress = false;                 ///< Draw a progress bar on stderr.
+  bool force = false;                    ///< Rerun cells that already have a matching run file.
 };
 
 struct Cell {

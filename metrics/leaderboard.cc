@@ -55,8 +55,7 @@ void validate_run(const json& run, const std::string& source) {
   if (run["status"] == "ok") {
     if (!run.contains("metrics") || !run["metrics"].is_object()) bad(source, "field 'metrics' is missing");
     for (const auto& [split, conds] : run["metrics"].items()) {
-      if (!conds.contains("all") || !conds["all"].contains("success_rate") ||
-          !conds["all"]["success_rate"].is_number())
+      if (!conds.contains("all") || !conds["all"].contains("success_rate") || !conds["all"]["success_rate"].is_number())
         bad(source, "field 'metrics." + split + ".all.success_rate' must be a number");
       const double s = conds["all"]["success_rate"].get<double>();
       if (!(s >= 0.0 && s <= 1.0)) bad(source, "field 'metrics." + split + ".all.success_rate' must be in [0, 1]");
@@ -78,7 +77,8 @@ LoadedRuns load_runs(const std::vector<std::string>& inputs) {
         const std::string name = it->path().filename().string();
         if (name.size() >= 9 && name.compare(name.size() - 9, 9, "plan.json") == 0) {
           const json plan = read_json_file(p);
-          if (!plan.contains("cells") || !plan["cells"].is_array()) throw InputError("plan file '" + p + "' has no 'cells' array");
+          if (!plan.contains("cells") || !plan["cells"].is_array())
+            throw InputError("plan file '" + p + "' has no 'cells' array");
           for (const json& c : plan["cells"]) out.planned.push_back(c);
         } else if (name.rfind("seed_", 0) == 0 && it->path().extension() == ".json") {
           found.push_back(p);
@@ -159,12 +159,13 @@ json build_leaderboard(const LoadedRuns& loaded, const BootstrapDef& bootstrap) 
                            {"n_seeds", success.size()},
                            {"seeds", seed_list},
                            {"episodes", episodes},
-                           {"success", {{"per_seed", success},
-                                        {"mean", mean(success)},
-                                        {"se", standard_error(success)},
-                                        {"iqm", ci.point},
-                                        {"ci_low", ci.low},
-                                        {"ci_high", ci.high}}},
+                           {"success",
+                            {{"per_seed", success},
+                             {"mean", mean(success)},
+                             {"se", standard_error(success)},
+                             {"iqm", ci.point},
+                             {"ci_low", ci.low},
+                             {"ci_high", ci.high}}},
                            {"death_mean", mean(death)},
                            {"timeout_mean", mean(timeout)}});
         if (std::string(cond) == "all") per_learner[{suite, learner}].push_back(success);
@@ -237,8 +238,8 @@ std::string format_leaderboard(const json& lb, const std::string& format) {
   const auto cell = [&](const json* e) -> std::string {
     if (!e) return "-";
     const json& s = (*e)["success"];
-    return fmt(s["mean"].get<double>()) + " ± " + fmt(s["se"].get<double>()) + " (n=" +
-           std::to_string((*e)["n_seeds"].get<int>()) + ")";
+    return fmt(s["mean"].get<double>()) + " ± " + fmt(s["se"].get<double>()) +
+           " (n=" + std::to_string((*e)["n_seeds"].get<int>()) + ")";
   };
   std::ostringstream out;
   std::vector<std::vector<std::string>> table;
@@ -304,13 +305,14 @@ std::string format_leaderboard(const json& lb, const std::string& format) {
     print(ct);
   }
   if (!lb["aggregates"].empty()) {
-    out << "\nAggregate over all settings and splits: IQM [" << fmt(lb["bootstrap"]["confidence"].get<double>() * 100, 0)
-        << "% stratified-bootstrap CI, " << lb["bootstrap"]["reps"].get<int>() << " reps, seed "
-        << lb["bootstrap"]["seed"].get<uint64_t>() << "]:\n\n";
+    out << "\nAggregate over all settings and splits: IQM ["
+        << fmt(lb["bootstrap"]["confidence"].get<double>() * 100, 0) << "% stratified-bootstrap CI, "
+        << lb["bootstrap"]["reps"].get<int>() << " reps, seed " << lb["bootstrap"]["seed"].get<uint64_t>() << "]:\n\n";
     std::vector<std::vector<std::string>> at = {{"suite", "learner", "tasks", "runs", "mean", "IQM", "95% CI"}};
     for (const json& a : lb["aggregates"])
-      at.push_back({a["suite"], a["learner"], std::to_string(a["tasks"].get<int>()), std::to_string(a["runs"].get<int>()),
-                    fmt(a["mean"].get<double>(), 3), fmt(a["iqm"].get<double>(), 3),
+      at.push_back({a["suite"], a["learner"], std::to_string(a["tasks"].get<int>()),
+                    std::to_string(a["runs"].get<int>()), fmt(a["mean"].get<double>(), 3),
+                    fmt(a["iqm"].get<double>(), 3),
                     "[" + fmt(a["ci_low"].get<double>(), 3) + ", " + fmt(a["ci_high"].get<double>(), 3) + "]"});
     print(at);
   }
@@ -322,7 +324,8 @@ std::string format_leaderboard(const json& lb, const std::string& format) {
   }
   if (!lb["failed"].empty()) {
     out << "\nFailed runs: " << lb["failed"].size() << "\n";
-    for (const json& f : lb["failed"]) out << "  " << f["path"].get<std::string>() << ": " << f["error"].get<std::string>() << "\n";
+    for (const json& f : lb["failed"])
+      out << "  " << f["path"].get<std::string>() << ": " << f["error"].get<std::string>() << "\n";
   }
   return out.str();
 }

@@ -22,7 +22,8 @@ void check(const json& v, const json& s, const std::string& path, std::vector<st
   }
   if (s.contains("type")) {
     bool ok = false;
-    if (s["type"].is_string()) ok = has_type(v, s["type"]);
+    if (s["type"].is_string())
+      ok = has_type(v, s["type"]);
     else
       for (const json& t : s["type"]) ok |= has_type(v, t);
     if (!ok) {
@@ -45,7 +46,8 @@ void check(const json& v, const json& s, const std::string& path, std::vector<st
   if (v.is_object()) {
     if (s.contains("required"))
       for (const json& r : s["required"])
-        if (!v.contains(r.get<std::string>())) errors.push_back(path + ": missing required field '" + r.get<std::string>() + "'");
+        if (!v.contains(r.get<std::string>()))
+          errors.push_back(path + ": missing required field '" + r.get<std::string>() + "'");
     for (const auto& [key, value] : v.items()) {
       if (s.contains("properties") && s["properties"].contains(key)) {
         check(value, s["properties"][key], path + "." + key, errors);

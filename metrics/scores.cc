@@ -49,9 +49,9 @@ json summarize(const std::vector<EpisodeRecord>& episodes) {
 }
 
 json episodes_to_json(const std::vector<EpisodeRecord>& episodes) {
-  json j = {{"split", json::array()},   {"demo", json::array()},  {"episode", json::array()},
-            {"seed", json::array()},    {"success", json::array()}, {"death", json::array()},
-            {"timeout", json::array()}, {"return", json::array()}, {"steps", json::array()},
+  json j = {{"split", json::array()},       {"demo", json::array()},    {"episode", json::array()},
+            {"seed", json::array()},        {"success", json::array()}, {"death", json::array()},
+            {"timeout", json::array()},     {"return", json::array()},  {"steps", json::array()},
             {"disturbances", json::array()}};
   for (const EpisodeRecord& e : episodes) {
     j["split"].push_back(e.split);

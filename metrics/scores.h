@@ -12,11 +12,11 @@ namespace osil::metrics {
 
 struct EpisodeRecord {
   std::string split;
-  int demo = 0;        ///< Demo id in the dataset.
-  int episode = 0;     ///< Episode index for that demo.
-  uint64_t seed = 0;   ///< The episode seed (common to every learner).
+  int demo = 0;       ///< Demo id in the dataset.
+  int episode = 0;    ///< Episode index for that demo.
+  uint64_t seed = 0;  ///< The episode seed (common to every learner).
   bool success = false, death = false, timeout = false;
-  double ret = 0.0;    ///< Undiscounted task return.
+  double ret = 0.0;  ///< Undiscounted task return.
   int steps = 0;
   int disturbances = 0;  ///< VPAM: obstacles placed.
 };

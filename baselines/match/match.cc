@@ -38,7 +38,8 @@ class MatchLearner : public Learner {
   }
 };
 
-OSIL_REGISTER_LEARNER(MatchLearner, "match", "action of the nearest (L2) demo state to the observation (parameter-free)");
+OSIL_REGISTER_LEARNER(MatchLearner, "match",
+                      "action of the nearest (L2) demo state to the observation (parameter-free)");
 
 }  // namespace
 }  // namespace osil::baselines

@@ -49,7 +49,8 @@ int cmd_list() {
     for (const SettingInfo& s : suite->settings()) std::cout << "      " << s.name << "  " << s.description << "\n";
   }
   std::cout << "Learners:\n";
-  for (const auto& e : LearnerRegistry::instance().entries()) std::cout << "  " << e.name << "  " << e.description << "\n";
+  for (const auto& e : LearnerRegistry::instance().entries())
+    std::cout << "  " << e.name << "  " << e.description << "\n";
   std::cout << "Budgets: " << join(budget_names()) << "\n";
   return 0;
 }
@@ -77,7 +78,8 @@ int main(int argc, char** argv) {
   demos->add_option("--out", out, "Output file (.json or .cbor)")->required();
 
   std::vector<std::string> settings;
-  auto* run = app.add_subcommand("run", "Train and evaluate a learner on every split; write run files and a leaderboard");
+  auto* run =
+      app.add_subcommand("run", "Train and evaluate a learner on every split; write run files and a leaderboard");
   run->add_option("--suite", suite_name, "Suite")->capture_default_str();
   run->add_option("--setting", settings, "Setting(s); default: every setting of the suite");
   learner_name = "match";
@@ -110,7 +112,8 @@ int main(int argc, char** argv) {
   render->add_option("--dataset", dataset_path, "Dataset file (default: generate)");
   render->add_option("--dataset-seed", seed, "Seed of the generated dataset")->capture_default_str();
   render->add_option("--budget", budget, "Budget (smoke: small dataset)")->capture_default_str();
-  render->add_option("--episode", episode, "Episode index (its seed is the evaluated one)")->check(CLI::NonNegativeNumber);
+  render->add_option("--episode", episode, "Episode index (its seed is the evaluated one)")
+      ->check(CLI::NonNegativeNumber);
   int run_seed = 0;
   render->add_option("--run-seed", run_seed, "Run seed of the evaluated episode")->check(CLI::NonNegativeNumber);
   render->add_option("--step", ray_step, "Draw the rays at this step")->check(CLI::NonNegativeNumber);

@@ -3,7 +3,6 @@
 // measured in the same binary on the same map: 8 view rays + 1 sweep = 9 casts.
 //   build/osil_perf --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
-
 #include <box2d/box2d.h>
 
 #include "suites/core/rng.h"
@@ -55,7 +54,8 @@ void BM_VpamEnvStep(benchmark::State& state) {
       state.ResumeTiming();
     }
   }
-  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["obstacles_per_episode"] = resets ? static_cast<double>(obstacles) / resets : 0.0;
 }
 BENCHMARK(BM_VpamEnvStep);
@@ -76,8 +76,8 @@ void BM_RawBox2dNineRayCasts(benchmark::State& state) {
   b2World world(b2Vec2(0, 0));
   b2BodyDef def;
   b2Body* body = world.CreateBody(&def);
-  for (const Segment& s : f.env->observation_space().dim() ? maps_from_json(f.dataset.worlds, "perf")->at(0)
-                                                            : std::vector<Segment>{}) {
+  for (const Segment& s :
+       f.env->observation_space().dim() ? maps_from_json(f.dataset.worlds, "perf")->at(0) : std::vector<Segment>{}) {
     b2EdgeShape e;
     e.SetTwoSided(b2Vec2(static_cast<float>(s.x0), static_cast<float>(s.y0)),
                   b2Vec2(static_cast<float>(s.x1), static_cast<float>(s.y1)));
@@ -111,7 +111,8 @@ void BM_RawBox2dNineRayCasts(benchmark::State& state) {
     sum += sweep.best;
     benchmark::DoNotOptimize(sum);
   }
-  state.counters["casts_per_s"] = benchmark::Counter(9.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["casts_per_s"] =
+      benchmark::Counter(9.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RawBox2dNineRayCasts);
 

@@ -53,8 +53,7 @@ const json& field(const json& j, const char* key, json::value_t type, const std:
   const bool ok = v.type() == type || (type == json::value_t::number_float && v.is_number()) ||
                   (type == json::value_t::number_unsigned && v.is_number_unsigned()) ||
                   (type == json::value_t::number_integer && v.is_number_integer());
-  if (!ok) bad(source, where + key, std::string("has type ") + v.type_name() + ", expected " +
-                                        json(type).type_name());
+  if (!ok) bad(source, where + key, std::string("has type ") + v.type_name() + ", expected " + json(type).type_name());
   return v;
 }
 
@@ -138,15 +137,16 @@ Dataset dataset_from_json(const json& j, const std::string& source) {
     bad(source, "format", std::string("must be \"") + kFormatName + "\"");
   const int version = field(j, "format_version", vt::number_integer, source, "").get<int>();
   if (version != Dataset::kFormatVersion)
-    bad(source, "format_version", "is " + std::to_string(version) + ", this build reads version " +
-                                      std::to_string(Dataset::kFormatVersion));
+    bad(source, "format_version",
+        "is " + std::to_string(version) + ", this build reads version " + std::to_string(Dataset::kFormatVersion));
   json body = j;
   const std::string stored = field(j, "checksum", vt::string, source, "").get<std::string>();
   body.erase("checksum");
   const std::string actual = dataset_checksum(body);
   if (stored != actual)
-    bad(source, "checksum", "does not match the content (stored " + stored + ", computed " + actual +
-                                "): the file was modified or corrupted");
+    bad(source, "checksum",
+        "does not match the content (stored " + stored + ", computed " + actual +
+            "): the file was modified or corrupted");
 
   Dataset d;
   d.suite = field(j, "suite", vt::string, source, "").get<std::string>();
@@ -190,7 +190,8 @@ Dataset dataset_from_json(const json& j, const std::string& source) {
     if (!ids.is_array()) bad(source, "splits." + name, "must be an array of demo ids");
     std::vector<int>& out = d.splits[name];
     for (const json& id : ids) {
-      if (!id.is_number_integer() || id.get<long long>() < 0 || id.get<long long>() >= static_cast<long long>(d.demos.size()))
+      if (!id.is_number_integer() || id.get<long long>() < 0 ||
+          id.get<long long>() >= static_cast<long long>(d.demos.size()))
         bad(source, "splits." + name, "contains an id outside 0.." + std::to_string(d.demos.size() - 1));
       out.push_back(id.get<int>());
     }

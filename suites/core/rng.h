@@ -27,8 +27,7 @@ inline uint64_t fnv1a64(std::string_view bytes, uint64_t h = 0xCBF29CE484222325u
 }
 
 /// Derives an independent seed from a base seed, a label and up to three indices.
-inline uint64_t derive_seed(uint64_t base, std::string_view label, uint64_t i = 0, uint64_t j = 0,
-                            uint64_t k = 0) {
+inline uint64_t derive_seed(uint64_t base, std::string_view label, uint64_t i = 0, uint64_t j = 0, uint64_t k = 0) {
   uint64_t h = mix64(base ^ fnv1a64(label));
   h = mix64(h ^ mix64(i + 1));
   h = mix64(h ^ mix64((j + 1) << 1));

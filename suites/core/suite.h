@@ -57,8 +57,8 @@ class SuiteRegistry {
 #define OSIL_CONCAT_INNER(a, b) a##b
 #define OSIL_CONCAT(a, b) OSIL_CONCAT_INNER(a, b)
 /// One-line static registration of a suite class with a default constructor and a name() method.
-#define OSIL_REGISTER_SUITE(Class, name)                                    \
-  static const int OSIL_CONCAT(osil_suite_registered_, __LINE__) =          \
+#define OSIL_REGISTER_SUITE(Class, name)                           \
+  static const int OSIL_CONCAT(osil_suite_registered_, __LINE__) = \
       ::osil::SuiteRegistry::instance().add(name, [] { return std::unique_ptr<::osil::Suite>(new Class()); })
 
 }  // namespace osil

@@ -25,9 +25,9 @@ MazeAlgorithm parse_maze_algorithm(const std::string& name);  ///< "dfs" or "pri
 std::string to_string(MazeAlgorithm a);
 
 struct Maze {
-  static constexpr int kCells = 12;        ///< Cells per side.
-  static constexpr double kPitch = 2.0;    ///< Cell size [world units].
-  static constexpr double kHalf = 12.0;    ///< The world is [-kHalf, kHalf]^2 [world units].
+  static constexpr int kCells = 12;      ///< Cells per side.
+  static constexpr double kPitch = 2.0;  ///< Cell size [world units].
+  static constexpr double kHalf = 12.0;  ///< The world is [-kHalf, kHalf]^2 [world units].
   // open_east[i][j]: no wall between cell (i, j) and (i + 1, j); open_north[i][j]: none between (i, j), (i, j + 1).
   // i is the column (x), j the row (y).
   std::array<std::array<bool, kCells>, kCells> open_east{};

@@ -121,7 +121,7 @@ std::vector<Rect> ObstaclePlacer::place(const double* pos, const float* act, int
     const double lambda = rng.uniform(0.4, 0.6);
     const double px = lambda * p1[0] + (1 - lambda) * p2[0], py = lambda * p1[1] + (1 - lambda) * p2[1];
     const double norm = std::hypot(a1[0], a1[1]);
-    const double ux = a1[0] / norm, uy = a1[1] / norm;  // along the path
+    const double ux = a1[0] / norm, uy = a1[1] / norm;                      // along the path
     double nx = a1[0] == 0.0f ? 1.0 : 0.0, ny = a1[0] == 0.0f ? 0.0 : 1.0;  // across it
     if (rng.bernoulli(0.5)) nx = -nx, ny = -ny;
     const bool blocking = rng.bernoulli(def.blocking_share);

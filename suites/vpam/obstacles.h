@@ -13,17 +13,17 @@
 namespace osil::vpam {
 
 struct ObstacleDef {
-  double probability = 0.1;        ///< Per eligible demo step.
-  int max_count = 4;               ///< Per episode.
-  double length_min = 1.1;         ///< Along the path [world units].
-  double length_max = 1.3;         ///< Along the path [world units].
-  double protrude = 0.35;          ///< How far past the demo line the near face sits [world units].
-  double reach = 1.001;            ///< How far the far face sits from the demo line [world units].
-  double blocking_share = 0.8;     ///< Share of obstacles that cover the demo line (the rest sit beside it).
-  int cooldown = 4;                ///< Demo steps skipped after a placement.
-  double min_start_distance = 2.0; ///< Chebyshev distance from the start to the obstacle's first demo point.
-  double clearance = 0.5;          ///< Least FCL distance from the start and the goal [world units].
-  double min_gap = 0.5;            ///< Least free width left beside the obstacle [world units].
+  double probability = 0.1;         ///< Per eligible demo step.
+  int max_count = 4;                ///< Per episode.
+  double length_min = 1.1;          ///< Along the path [world units].
+  double length_max = 1.3;          ///< Along the path [world units].
+  double protrude = 0.35;           ///< How far past the demo line the near face sits [world units].
+  double reach = 1.001;             ///< How far the far face sits from the demo line [world units].
+  double blocking_share = 0.8;      ///< Share of obstacles that cover the demo line (the rest sit beside it).
+  int cooldown = 4;                 ///< Demo steps skipped after a placement.
+  double min_start_distance = 2.0;  ///< Chebyshev distance from the start to the obstacle's first demo point.
+  double clearance = 0.5;           ///< Least FCL distance from the start and the goal [world units].
+  double min_gap = 0.5;             ///< Least free width left beside the obstacle [world units].
 };
 
 struct PlacementStats {

@@ -20,8 +20,8 @@ double parse_number(const std::string& setting, const std::string& key, const st
   }
   if (used != value.size() || !std::isfinite(x) || x < lo || x > hi) {
     std::ostringstream msg;
-    msg << "setting '" << setting << "': option " << key << "=" << value << " must be a number in [" << lo << ", "
-        << hi << "]";
+    msg << "setting '" << setting << "': option " << key << "=" << value << " must be a number in [" << lo << ", " << hi
+        << "]";
     throw InputError(msg.str());
   }
   return x;
@@ -41,10 +41,10 @@ const char* kOptionKeys =
 }  // namespace
 
 const std::vector<std::string>& base_settings() {
-  static const std::vector<std::string> names = {
-      "single-map/no-obstacles/coords", "single-map/no-obstacles/no-coords", "single-map/obstacles/coords",
-      "single-map/obstacles/no-coords",  "multi-map/no-obstacles/coords",    "multi-map/no-obstacles/no-coords",
-      "multi-map/obstacles/coords",      "multi-map/obstacles/no-coords"};
+  static const std::vector<std::string> names = {"single-map/no-obstacles/coords", "single-map/no-obstacles/no-coords",
+                                                 "single-map/obstacles/coords",    "single-map/obstacles/no-coords",
+                                                 "multi-map/no-obstacles/coords",  "multi-map/no-obstacles/no-coords",
+                                                 "multi-map/obstacles/coords",     "multi-map/obstacles/no-coords"};
   return names;
 }
 
@@ -74,26 +74,43 @@ VpamConfig parse_setting(const std::string& setting) {
       if (eq == std::string::npos)
         throw InputError("setting '" + setting + "': override '" + item + "' must be key=value; keys: " + kOptionKeys);
       const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
-      if (key == "horizon") c.horizon = parse_int(setting, key, value, 1, 10000);
-      else if (key == "ray_length") c.ray_length = parse_number(setting, key, value, 0.01, 48);
+      if (key == "horizon")
+        c.horizon = parse_int(setting, key, value, 1, 10000);
+      else if (key == "ray_length")
+        c.ray_length = parse_number(setting, key, value, 0.01, 48);
       else if (key == "diagonal") {
-        if (value == "scaled") c.diagonal = DiagonalRays::kScaled;
-        else if (value == "equal") c.diagonal = DiagonalRays::kEqual;
-        else throw InputError("setting '" + setting + "': diagonal=" + value + " must be one of: scaled, equal");
-      } else if (key == "maze") c.maze = parse_maze_algorithm(value);
-      else if (key == "goal_radius") c.goal_radius = parse_number(setting, key, value, 0.01, 5);
-      else if (key == "start_noise") c.start_noise = parse_number(setting, key, value, 0, 0.5);
-      else if (key == "reward_goal") c.reward_goal = parse_number(setting, key, value, -1e6, 1e6);
-      else if (key == "reward_death") c.reward_death = parse_number(setting, key, value, -1e6, 1e6);
-      else if (key == "min_demo_length") c.min_demo_length = parse_int(setting, key, value, 1, 500);
-      else if (key == "max_demo_length") c.max_demo_length = parse_int(setting, key, value, 1, 500);
-      else if (key == "train_maps") c.train_maps = parse_int(setting, key, value, 1, 100000);
-      else if (key == "new_maps") c.new_maps = parse_int(setting, key, value, 0, 100000);
-      else if (key == "demos_per_map") c.demos_per_map = parse_int(setting, key, value, 1, 1000);
+        if (value == "scaled")
+          c.diagonal = DiagonalRays::kScaled;
+        else if (value == "equal")
+          c.diagonal = DiagonalRays::kEqual;
+        else
+          throw InputError("setting '" + setting + "': diagonal=" + value + " must be one of: scaled, equal");
+      } else if (key == "maze")
+        c.maze = parse_maze_algorithm(value);
+      else if (key == "goal_radius")
+        c.goal_radius = parse_number(setting, key, value, 0.01, 5);
+      else if (key == "start_noise")
+        c.start_noise = parse_number(setting, key, value, 0, 0.5);
+      else if (key == "reward_goal")
+        c.reward_goal = parse_number(setting, key, value, -1e6, 1e6);
+      else if (key == "reward_death")
+        c.reward_death = parse_number(setting, key, value, -1e6, 1e6);
+      else if (key == "min_demo_length")
+        c.min_demo_length = parse_int(setting, key, value, 1, 500);
+      else if (key == "max_demo_length")
+        c.max_demo_length = parse_int(setting, key, value, 1, 500);
+      else if (key == "train_maps")
+        c.train_maps = parse_int(setting, key, value, 1, 100000);
+      else if (key == "new_maps")
+        c.new_maps = parse_int(setting, key, value, 0, 100000);
+      else if (key == "demos_per_map")
+        c.demos_per_map = parse_int(setting, key, value, 1, 1000);
       else if (key == "obstacle_probability") {
-        if (!c.obstacles) throw InputError("setting '" + setting + "': obstacle_probability needs an obstacles setting");
+        if (!c.obstacles)
+          throw InputError("setting '" + setting + "': obstacle_probability needs an obstacles setting");
         c.obstacle.probability = parse_number(setting, key, value, 0, 1);
-      } else if (key == "obstacle_max") c.obstacle.max_count = parse_int(setting, key, value, 0, 100);
+      } else if (key == "obstacle_max")
+        c.obstacle.max_count = parse_int(setting, key, value, 0, 100);
       else
         throw InputError("setting '" + setting + "': unknown option '" + key + "'; expected one of: " + kOptionKeys);
     }
@@ -111,11 +128,16 @@ json VpamConfig::to_json() const {
   j["start_noise"] = start_noise;
   j["reward_goal"] = reward_goal;
   j["reward_death"] = reward_death;
-  j["obstacle"] = {{"probability", obstacle.probability}, {"max_count", obstacle.max_count},
-                   {"length", {obstacle.length_min, obstacle.length_max}}, {"protrude", obstacle.protrude},
-                   {"reach", obstacle.reach}, {"blocking_share", obstacle.blocking_share},
-                   {"cooldown", obstacle.cooldown}, {"min_start_distance", obstacle.min_start_distance},
-                   {"clearance", obstacle.clearance}, {"min_gap", obstacle.min_gap}};
+  j["obstacle"] = {{"probability", obstacle.probability},
+                   {"max_count", obstacle.max_count},
+                   {"length", {obstacle.length_min, obstacle.length_max}},
+                   {"protrude", obstacle.protrude},
+                   {"reach", obstacle.reach},
+                   {"blocking_share", obstacle.blocking_share},
+                   {"cooldown", obstacle.cooldown},
+                   {"min_start_distance", obstacle.min_start_distance},
+                   {"clearance", obstacle.clearance},
+                   {"min_gap", obstacle.min_gap}};
   return j;
 }
 
@@ -164,7 +186,7 @@ std::shared_ptr<const MapSet> maps_from_json(const json& worlds, const std::stri
 
 VpamEnv::VpamEnv(VpamConfig config, std::shared_ptr<const MapSet> maps)
     : config_(std::move(config)), maps_(std::move(maps)), obs_(config_.obs_dim()) {
-  static const char* kRayNames[kNumRays] = {"ray_up", "ray_down", "ray_left", "ray_right",
+  static const char* kRayNames[kNumRays] = {"ray_up",      "ray_down",     "ray_left",      "ray_right",
                                             "ray_up_left", "ray_up_right", "ray_down_left", "ray_down_right"};
   for (int r = 0; r < kNumRays; ++r) {
     const bool diag = kRayDir[r][0] && kRayDir[r][1];
@@ -230,7 +252,7 @@ const float* VpamEnv::reset(const EpisodeSpec& spec) {
     if (!slot.placer) slot.placer = std::make_unique<ObstaclePlacer>(slot.world->walls());
     const double start[2] = {x_, y_};
     obstacles = slot.placer->place(demo->sim_states.data(), demo->actions.data(), demo->length, start, goal_,
-                               config_.obstacle, rng, &stats_);
+                                   config_.obstacle, rng, &stats_);
   }
   if (!obstacles.empty() || !world().obstacles().empty()) world_mut().set_obstacles(obstacles);
   t_ = 0;

@@ -23,29 +23,31 @@ enum class DiagonalRays {
 /// A setting resolved to every number it implies. Setting strings are "<map>/<obstacles>/<coords>" optionally
 /// followed by ":key=value,key=value" overrides (see docs/suites/vpam.md for the keys).
 struct VpamConfig {
-  std::string name;         ///< The full setting string this was parsed from.
-  std::string base;         ///< Without overrides, e.g. "single-map/obstacles/coords".
+  std::string name;  ///< The full setting string this was parsed from.
+  std::string base;  ///< Without overrides, e.g. "single-map/obstacles/coords".
   bool multi_map = false;
   bool obstacles = false;
   bool coords = true;
   double ray_length = 5.0;  ///< Axis ray length L [world units]; 1.5 in single-map/no-obstacles/coords.
   DiagonalRays diagonal = DiagonalRays::kScaled;
-  int horizon = 100;            ///< Steps before truncation; the paper's text says 50 ("horizon=50").
-  double goal_radius = 0.5;     ///< Success when a step ends this close to the goal [world units].
-  double start_noise = 0.1;     ///< Uniform start noise half-width per coordinate at evaluation [world units].
-  double reward_goal = 1.0;     ///< Task reward R_omega on success (the paper's c).
-  double reward_death = -1.0;   ///< Task reward on death (the paper's -c).
+  int horizon = 100;           ///< Steps before truncation; the paper's text says 50 ("horizon=50").
+  double goal_radius = 0.5;    ///< Success when a step ends this close to the goal [world units].
+  double start_noise = 0.1;    ///< Uniform start noise half-width per coordinate at evaluation [world units].
+  double reward_goal = 1.0;    ///< Task reward R_omega on success (the paper's c).
+  double reward_death = -1.0;  ///< Task reward on death (the paper's -c).
   MazeAlgorithm maze = MazeAlgorithm::kDepthFirst;
-  int min_demo_length = 10;     ///< Demo lengths kept [steps] (paper Table 14: 10-54).
+  int min_demo_length = 10;  ///< Demo lengths kept [steps] (paper Table 14: 10-54).
   int max_demo_length = 54;
-  int train_maps = 240;         ///< Multi-map: maps with seen / new_demo demos.
-  int new_maps = 10;            ///< Multi-map: held-out maps (new_map split).
-  int demos_per_map = 10;       ///< Multi-map: demos drawn per map.
-  double seen_share = 0.9;      ///< Share of demos in `seen`; the rest are `new_demo`.
+  int train_maps = 240;     ///< Multi-map: maps with seen / new_demo demos.
+  int new_maps = 10;        ///< Multi-map: held-out maps (new_map split).
+  int demos_per_map = 10;   ///< Multi-map: demos drawn per map.
+  double seen_share = 0.9;  ///< Share of demos in `seen`; the rest are `new_demo`.
   ObstacleDef obstacle;
 
   size_t obs_dim() const { return 8 + (coords ? 2 : 0); }
-  double diagonal_length() const { return diagonal == DiagonalRays::kScaled ? ray_length * 1.4142135623730951 : ray_length; }
+  double diagonal_length() const {
+    return diagonal == DiagonalRays::kScaled ? ray_length * 1.4142135623730951 : ray_length;
+  }
   json to_json() const;
   /// The fields that change the dataset (so a dataset can be checked against a setting).
   json dataset_json() const;

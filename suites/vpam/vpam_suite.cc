@@ -96,8 +96,8 @@ Dataset generate_dataset(const VpamConfig& config, uint64_t seed, const std::str
       const Maze maze = generate_maze(map_seed(seed, m), config.maze);
       const std::vector<Segment> walls = maze.walls();
       d.worlds.push_back(maps_to_json(walls, map_seed(seed, m), config.maze));
-      std::vector<Demo> demos =
-          expert_demos(config, walls, m, derive_seed(seed, "vpam/pick", static_cast<uint64_t>(m)), config.demos_per_map);
+      std::vector<Demo> demos = expert_demos(config, walls, m, derive_seed(seed, "vpam/pick", static_cast<uint64_t>(m)),
+                                             config.demos_per_map);
       add(demos, m < train_maps ? train_ids : new_map_ids);
     }
   }
@@ -150,8 +150,8 @@ void VpamSuite::validate_dataset(const Dataset& d, const std::string& setting) c
   for (const char* key : {"multi_map", "coords", "ray_length", "diagonal"}) {
     if (!d.generator.contains(key) || d.generator[key] != want[key])
       throw InputError(std::string("dataset was generated with ") + key + " = " +
-                       (d.generator.contains(key) ? d.generator[key].dump() : "(missing)") + " but setting '" + setting +
-                       "' needs " + want[key].dump());
+                       (d.generator.contains(key) ? d.generator[key].dump() : "(missing)") + " but setting '" +
+                       setting + "' needs " + want[key].dump());
   }
   const auto maps = maps_from_json(d.worlds, d.setting);
   for (const Demo& demo : d.demos)

@@ -98,13 +98,9 @@ double World::cast(double x0, double y0, double x1, double y1, bool closest) con
   return std::min(best, static_cast<double>(callback.fraction()));
 }
 
-double World::first_contact(double x0, double y0, double x1, double y1) const {
-  return cast(x0, y0, x1, y1, true);
-}
+double World::first_contact(double x0, double y0, double x1, double y1) const { return cast(x0, y0, x1, y1, true); }
 
-bool World::any_contact(double x0, double y0, double x1, double y1) const {
-  return cast(x0, y0, x1, y1, false) <= 1.0;
-}
+bool World::any_contact(double x0, double y0, double x1, double y1) const { return cast(x0, y0, x1, y1, false) <= 1.0; }
 
 void World::rays(double x, double y, double length, double diagonal_length, float* out) const {
   for (int r = 0; r < kNumRays; ++r) {

@@ -89,8 +89,8 @@ TEST(Cli, BadDatasetsAreRefusedAndNothingIsWritten) {
   EXPECT_NE(r.output.find("obs_dim"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
   // The same dataset with its own setting works.
-  r = cli("run --learner match --setting single-map/obstacles/coords --budget smoke --seeds 1 --quiet --dataset " + good +
-          " --out " + out);
+  r = cli("run --learner match --setting single-map/obstacles/coords --budget smoke --seeds 1 --quiet --dataset " +
+          good + " --out " + out);
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(fs::exists(out + "/leaderboard.json"));
 }
@@ -98,7 +98,10 @@ TEST(Cli, BadDatasetsAreRefusedAndNothingIsWritten) {
 TEST(Cli, LeaderboardFormats) {
   const std::string out = tmp("lb");
   fs::remove_all(out);
-  ASSERT_EQ(cli("run --learner replay --setting multi-map/obstacles/coords --budget smoke --seeds 2 --quiet --out " + out).code, 0);
+  ASSERT_EQ(
+      cli("run --learner replay --setting multi-map/obstacles/coords --budget smoke --seeds 2 --quiet --out " + out)
+          .code,
+      0);
   Result r = cli("leaderboard " + out + " --format md --reps 1000");
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.output.find("| vpam"), std::string::npos) << r.output;
@@ -113,11 +116,13 @@ TEST(Cli, LeaderboardFormats) {
 TEST(Cli, RenderWritesSvgAndPng) {
   for (const char* ext : {"svg", "png"}) {
     const std::string f = tmp(std::string("fig.") + ext);
-    const Result r = cli("render --setting single-map/obstacles/coords --budget smoke --demo 2 --learner match --step 3 --out " + f);
+    const Result r =
+        cli("render --setting single-map/obstacles/coords --budget smoke --demo 2 --learner match --step 3 --out " + f);
     EXPECT_EQ(r.code, 0) << r.output;
     EXPECT_GT(fs::file_size(f), 1000u);
   }
-  EXPECT_EQ(cli("render --setting single-map/obstacles/coords --budget smoke --demo 2 --out " + tmp("fig.gif")).code, 2);
+  EXPECT_EQ(cli("render --setting single-map/obstacles/coords --budget smoke --demo 2 --out " + tmp("fig.gif")).code,
+            2);
 }
 
 TEST(Cli, PluginLearnerRunsThroughTheCli) {
@@ -126,8 +131,10 @@ TEST(Cli, PluginLearnerRunsThroughTheCli) {
   Result r = cli(std::string("--plugin ") + OSIL_TEST_PLUGIN_PATH + " list");
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.output.find("tiny-straight"), std::string::npos);
-  r = cli(std::string("--plugin ") + OSIL_TEST_PLUGIN_PATH +
-          " run --learner tiny-straight --setting single-map/no-obstacles/coords --budget smoke --seeds 1 --quiet --out " + out);
+  r = cli(
+      std::string("--plugin ") + OSIL_TEST_PLUGIN_PATH +
+      " run --learner tiny-straight --setting single-map/no-obstacles/coords --budget smoke --seeds 1 --quiet --out " +
+      out);
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(fs::exists(out + "/vpam/single-map/no-obstacles/coords/tiny-straight/seed_0.json"));
   r = cli("--plugin /nonexistent/libnothing.so list");

@@ -15,7 +15,10 @@ json fake_run(const std::string& setting, const std::string& learner, int seed, 
   json m;
   for (const auto& [split, s] : {std::pair<std::string, double>{"seen", seen}, {"new_demo", new_demo}})
     m[split]["all"] = {{"episodes", 100}, {"success_rate", s}, {"death_rate", 1 - s}, {"timeout_rate", 0.0}};
-  return {{"schema_version", 1}, {"kind", "osil-bench-run"}, {"cell_id", "x"}, {"status", "ok"},
+  return {{"schema_version", 1},
+          {"kind", "osil-bench-run"},
+          {"cell_id", "x"},
+          {"status", "ok"},
           {"spec", {{"suite", "vpam"}, {"setting", setting}, {"learner", learner}, {"seed", seed}}},
           {"metrics", m}};
 }

@@ -28,8 +28,10 @@ TEST(Dataset, SameSeedSameBytesOtherSeedOtherBytes) {
 // Golden checksums of the default datasets. A change means every published result was made on other demos:
 // bump the expert version and say so in docs/fidelity.md.
 TEST(Dataset, GoldenChecksums) {
-  EXPECT_EQ(dataset_to_json(generate_dataset(parse_setting("single-map/no-obstacles/coords"), 0, "full"))["checksum"], "2ab14640ef48c1eb");
-  EXPECT_EQ(dataset_to_json(generate_dataset(parse_setting("multi-map/obstacles/no-coords"), 0, "smoke"))["checksum"], "68d38f44ac47c008");
+  EXPECT_EQ(dataset_to_json(generate_dataset(parse_setting("single-map/no-obstacles/coords"), 0, "full"))["checksum"],
+            "2ab14640ef48c1eb");
+  EXPECT_EQ(dataset_to_json(generate_dataset(parse_setting("multi-map/obstacles/no-coords"), 0, "smoke"))["checksum"],
+            "68d38f44ac47c008");
 }
 
 TEST(Dataset, PaperSizedSplits) {

@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "suites/vpam/vpam_env.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
 
 #include "suites/core/error.h"
+#include "suites/vpam/vpam_env.h"
 #include "suites/vpam/vpam_suite.h"
 
 namespace osil::vpam {
@@ -147,7 +146,8 @@ TEST(VpamEnv, GoldenEpisodeHash) {
       float bd = 1e30f;
       for (int s = 0; s < demo.length; ++s) {
         float dd = 0;
-        for (size_t q = 0; q < d.obs_dim; ++q) dd += (demo.state(s, d.obs_dim)[q] - obs[q]) * (demo.state(s, d.obs_dim)[q] - obs[q]);
+        for (size_t q = 0; q < d.obs_dim; ++q)
+          dd += (demo.state(s, d.obs_dim)[q] - obs[q]) * (demo.state(s, d.obs_dim)[q] - obs[q]);
         if (dd < bd) bd = dd, best = s;
       }
       const StepResult& r = env.step(demo.action(best, 2));

@@ -75,9 +75,11 @@ TEST_P(MazeAlgorithms, DeterministicInTheSeed) {
   const auto a = generate_maze(11, GetParam()).walls(), b = generate_maze(11, GetParam()).walls();
   const auto c = generate_maze(12, GetParam()).walls();
   ASSERT_EQ(a.size(), b.size());
-  for (size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(a[i].x0 == b[i].x0 && a[i].y0 == b[i].y0 && a[i].x1 == b[i].x1 && a[i].y1 == b[i].y1);
+  for (size_t i = 0; i < a.size(); ++i)
+    EXPECT_TRUE(a[i].x0 == b[i].x0 && a[i].y0 == b[i].y0 && a[i].x1 == b[i].x1 && a[i].y1 == b[i].y1);
   bool differ = a.size() != c.size();
-  for (size_t i = 0; !differ && i < a.size(); ++i) differ = a[i].x0 != c[i].x0 || a[i].y0 != c[i].y0 || a[i].x1 != c[i].x1;
+  for (size_t i = 0; !differ && i < a.size(); ++i)
+    differ = a[i].x0 != c[i].x0 || a[i].y0 != c[i].y0 || a[i].x1 != c[i].x1;
   EXPECT_TRUE(differ);
 }
 

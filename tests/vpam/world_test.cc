@@ -24,10 +24,10 @@ TEST(WorldRays, DistancesInABox) {
   for (int k = 0; k < 4; ++k) EXPECT_NEAR(r[k], 2.0f, 1e-5);
   for (int k = 4; k < 8; ++k) EXPECT_NEAR(r[k], 2.0f * std::sqrt(2.0f), 1e-5);  // they reach the corners
   w.rays(1, 0.5, 5.0, 5.0 * std::sqrt(2.0), r);
-  EXPECT_NEAR(r[0], 1.5f, 1e-5);  // up
-  EXPECT_NEAR(r[1], 2.5f, 1e-5);  // down
-  EXPECT_NEAR(r[2], 3.0f, 1e-5);  // left
-  EXPECT_NEAR(r[3], 1.0f, 1e-5);  // right
+  EXPECT_NEAR(r[0], 1.5f, 1e-5);             // up
+  EXPECT_NEAR(r[1], 2.5f, 1e-5);             // down
+  EXPECT_NEAR(r[2], 3.0f, 1e-5);             // left
+  EXPECT_NEAR(r[3], 1.0f, 1e-5);             // right
   EXPECT_NEAR(r[5], std::sqrt(2.0f), 1e-5);  // up-right hits the right wall at (2, 1.5)
 }
 
@@ -66,18 +66,18 @@ TEST(WorldRays, CollinearWallAheadIsSeen) {
 TEST(WorldSweep, GrazingACornerIsContact) {
   World w;
   w.set_walls({{1, -1, 1, 1}});
-  EXPECT_TRUE(w.any_contact(0, 2, 2, 0));          // passes exactly through the end point (1, 1)
-  EXPECT_FALSE(w.any_contact(0, 2.01, 2, 0.01));   // passes just above it
-  EXPECT_TRUE(w.any_contact(0, -2, 2, 0));         // through (1, -1)
+  EXPECT_TRUE(w.any_contact(0, 2, 2, 0));         // passes exactly through the end point (1, 1)
+  EXPECT_FALSE(w.any_contact(0, 2.01, 2, 0.01));  // passes just above it
+  EXPECT_TRUE(w.any_contact(0, -2, 2, 0));        // through (1, -1)
 }
 
 TEST(WorldSweep, MovingAlongAWallIsContact) {
   World w;
   w.set_walls({{0, 0, 2, 0}});
-  EXPECT_TRUE(w.any_contact(0.5, 0, 1.5, 0));   // on the wall
-  EXPECT_TRUE(w.any_contact(-1, 0, 0, 0));      // ends at its end point
-  EXPECT_TRUE(w.any_contact(-1, 0, 3, 0));      // over it
-  EXPECT_FALSE(w.any_contact(-1, 0, -0.5, 0));  // collinear but short of it
+  EXPECT_TRUE(w.any_contact(0.5, 0, 1.5, 0));           // on the wall
+  EXPECT_TRUE(w.any_contact(-1, 0, 0, 0));              // ends at its end point
+  EXPECT_TRUE(w.any_contact(-1, 0, 3, 0));              // over it
+  EXPECT_FALSE(w.any_contact(-1, 0, -0.5, 0));          // collinear but short of it
   EXPECT_FALSE(w.any_contact(0.5, 0.001, 1.5, 0.001));  // parallel, beside it
   EXPECT_NEAR(w.first_contact(-1, 0, 3, 0), 0.25, 1e-7);
   EXPECT_NEAR(w.first_contact(3, 0, -1, 0), 0.25, 1e-7);  // from the other side: first touches x = 2
@@ -105,9 +105,9 @@ TEST(WorldSweep, ObstacleFacesAndEdgesAreContacts) {
   w.set_obstacles({{3.0, 0.0, 0.5, 0.5}});  // [2.5, 3.5] x [-0.5, 0.5]
   EXPECT_TRUE(w.any_contact(0, 0, 5, 0));
   EXPECT_NEAR(w.first_contact(0, 0, 5, 0), 0.5, 1e-6);
-  EXPECT_TRUE(w.any_contact(0, 0.5, 5, 0.5));   // sliding along the top face
+  EXPECT_TRUE(w.any_contact(0, 0.5, 5, 0.5));  // sliding along the top face
   EXPECT_FALSE(w.any_contact(0, 0.51, 5, 0.51));
-  EXPECT_TRUE(w.any_contact(2, 1, 3, 0));       // into the top-left corner region
+  EXPECT_TRUE(w.any_contact(2, 1, 3, 0));  // into the top-left corner region
 }
 
 }  // namespace

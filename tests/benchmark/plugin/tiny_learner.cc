@@ -37,7 +37,6 @@ class StraightLearner : public osil::Learner {
 }  // namespace
 
 OSIL_DEFINE_PLUGIN {
-  registry.add("tiny-straight", "test plugin: walks straight at the goal", [] {
-    return std::unique_ptr<osil::Learner>(new StraightLearner());
-  });
+  registry.add("tiny-straight", "test plugin: walks straight at the goal",
+               [] { return std::unique_ptr<osil::Learner>(new StraightLearner()); });
 }
