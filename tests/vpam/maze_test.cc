@@ -52,8 +52,12 @@ TEST_P(MazeAlgorithms, CentreRoomIsOpenAndAddsLoops) {
     // No wall touches the room's interior (-2, 2)^2 except its border.
     for (const Segment& s : m.walls()) {
       const bool vertical = s.x0 == s.x1;
-      if (vertical && std::abs(s.x0) < 2) EXPECT_FALSE(std::min(s.y0, s.y1) < 2 && std::max(s.y0, s.y1) > -2);
-      if (!vertical && std::abs(s.y0) < 2) EXPECT_FALSE(std::min(s.x0, s.x1) < 2 && std::max(s.x0, s.x1) > -2);
+      if (vertical && std::abs(s.x0) < 2) {
+        EXPECT_FALSE(std::min(s.y0, s.y1) < 2 && std::max(s.y0, s.y1) > -2);
+      }
+      if (!vertical && std::abs(s.y0) < 2) {
+        EXPECT_FALSE(std::min(s.x0, s.x1) < 2 && std::max(s.x0, s.x1) > -2);
+      }
     }
   }
 }
