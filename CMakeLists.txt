@@ -22,6 +22,8 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(Threads REQUIRED)
+# LibTorch (Debian's CPU build, or a CUDA build given with CMAKE_PREFIX_PATH).
+find_package(Torch REQUIRED)
 
 # Build provenance recorded in every run file.
 execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
@@ -52,10 +54,14 @@ target_compile_definitions(osil_runner PRIVATE OSIL_VERSION="${PROJECT_VERSION}"
 add_library(osil_baselines OBJECT baselines/replay/replay.cc baselines/match/match.cc)
 target_link_libraries(osil_baselines PUBLIC osil_runner)
 
-set(OSIL_REGISTERED $<TARGET_OBJECTS:osil_vpam> $<TARGET_OBJECTS:osil_baselines>)
+# ddt: the DDT learner (LibTorch).
+add_library(osil_ddt OBJECT ddt/osil_reward.cc ddt/networks.cc ddt/ddt_learner.cc)
+target_link_libraries(osil_ddt PUBLIC osil_runner ${TORCH_LIBRARIES})
+
+set(OSIL_REGISTERED $<TARGET_OBJECTS:osil_vpam> $<TARGET_OBJECTS:osil_baselines> $<TARGET_OBJECTS:osil_ddt>)
 
 add_executable(osil-bench benchmark/cli/main.cc ${OSIL_REGISTERED})
-target_link_libraries(osil-bench PRIVATE osil_runner Threads::Threads)
+target_link_libraries(osil-bench PRIVATE osil_runner ${TORCH_LIBRARIES} Threads::Threads)
 # Plugins resolve the registry symbols from the executable.
 set_target_properties(osil-bench PROPERTIES ENABLE_EXPORTS ON)
 
@@ -64,7 +70,7 @@ if(OSIL_BUILD_TESTS)
   find_package(GTest REQUIRED)
   file(GLOB_RECURSE OSIL_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cc)
   add_executable(osil_tests ${OSIL_TEST_SOURCES} ${OSIL_REGISTERED})
-  target_link_libraries(osil_tests PRIVATE osil_runner GTest::gtest GTest::gtest_main Threads::Threads)
+  target_link_libraries(osil_tests PRIVATE osil_runner ${TORCH_LIBRARIES} GTest::gtest GTest::gtest_main Threads::Threads)
   target_compile_definitions(osil_tests PRIVATE OSIL_TESTDATA_DIR="${CMAKE_SOURCE_DIR}/tests/testdata"
                              OSIL_CLI_PATH="$<TARGET_FILE:osil-bench>"
                              OSIL_TEST_PLUGIN_PATH="$<TARGET_FILE:osil_test_plugin>"
@@ -80,6 +86,6 @@ endif()
 
 if(OSIL_BUILD_PERF)
   find_package(benchmark REQUIRED)
-  add_executable(osil_perf benchmark/perf/vpam_perf.cc ${OSIL_REGISTERED})
-  target_link_libraries(osil_perf PRIVATE osil_runner benchmark::benchmark Threads::Threads)
+  add_executable(osil_perf benchmark/perf/vpam_perf.cc benchmark/perf/ddt_perf.cc ${OSIL_REGISTERED})
+  target_link_libraries(osil_perf PRIVATE osil_runner ${TORCH_LIBRARIES} benchmark::benchmark Threads::Threads)
 endif()

@@ -71,6 +71,8 @@ class Imitator {
 class Learner {
  public:
   virtual ~Learner() = default;
+  /// The run's budget, given before config() is read: learners size themselves from it (DDT's presets).
+  virtual void set_budget(const Budget& budget) {}
   /// Hyper-parameters, recorded in run files and hashed into the cell id.
   virtual json config() const { return json::object(); }
   /// Called once before train / imitator / load.

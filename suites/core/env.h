@@ -48,6 +48,10 @@ class Env {
   virtual const StepResult& step(const float* action) = 0;
   /// Disturbances placed at reset (VPAM: obstacles), for records and rendering.
   virtual int disturbances() const = 0;
+  /// The simulator state in the layout of Demo::sim_states (VPAM: x, y [world units]); learners may use it for
+  /// training signals (DDT's OSIL reward measures distances in it), never as an observation.
+  virtual size_t sim_dim() const = 0;
+  virtual void sim_state(double* out) const = 0;
 };
 
 }  // namespace osil

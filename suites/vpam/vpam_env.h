@@ -71,6 +71,11 @@ class VpamEnv : public Env {
   int horizon() const override { return config_.horizon; }
   const float* reset(const EpisodeSpec& spec) override;
   const StepResult& step(const float* action) override;
+  size_t sim_dim() const override { return 2; }
+  void sim_state(double* out) const override {
+    out[0] = x_;
+    out[1] = y_;
+  }
   int disturbances() const override { return map_ < 0 ? 0 : static_cast<int>(world().obstacles().size()); }
 
   // Introspection for rendering and tests.

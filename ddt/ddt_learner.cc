@@ -1,0 +1,685 @@
+// SPDX-License-Identifier: MIT
+// DDT, top to bottom: presets; replay buffers (one per demo, storing no copy of the demo); the batch (grouped by
+// demo); the SAC update; the training loop (rounds of episodes stepped together); checkpoints; the imitator.
+#include "ddt/ddt_learner.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "suites/core/error.h"
+#include "suites/core/rng.h"
+
+namespace osil::ddt {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// ---------------------------------------------------------------------------------------------------------------
+// Presets. `paper` is the paper's hyper-parameters (Table 5; for a GPU). The others are sized for one CPU core;
+// docs/fidelity.md lists what they change and why.
+
+NetDef net(int64_t obs, int64_t act, int64_t d, int64_t heads, int64_t ff, int64_t enc, int64_t att) {
+  NetDef n;
+  n.obs_dim = obs;
+  n.act_dim = act;
+  n.d_model = d;
+  n.heads = heads;
+  n.ff = ff;
+  n.encoder_layers = enc;
+  n.attention_layers = att;
+  return n;
+}
+
+}  // namespace
+
+DdtConfig ddt_preset(const std::string& budget, int64_t obs, int64_t act) {
+  DdtConfig c;
+  c.preset = budget;
+  if (budget == "paper") {
+    c.actor = net(obs, act, 128, 4, 256, 3, 6);
+    c.critic = net(obs, act, 128, 4, 256, 4, 4);
+    return c;  // RMSprop 5e-5, batch 256, buffer 1e5 per demo, 20M steps, 1 update per step
+  }
+  c.optimizer = "adam";
+  if (budget == "smoke") {
+    c.actor = net(obs, act, 32, 2, 64, 2, 1);
+    c.critic = net(obs, act, 32, 2, 64, 2, 1);
+    c.batch = 64;
+    c.demos_per_batch = 4;
+    c.lr = 1e-3;
+    c.env_steps = 3000;
+    c.warmup_steps = 200;
+    c.updates_per_step = 0.25;
+    c.num_envs = 4;
+    c.buffer_per_demo = 2000;
+    c.eval_every_rounds = 5;
+    c.eval_demos = 4;
+  } else if (budget == "quick") {
+    c.actor = net(obs, act, 64, 4, 128, 2, 2);
+    c.critic = net(obs, act, 64, 4, 128, 2, 2);
+    c.batch = 256;
+    c.demos_per_batch = 8;
+    c.lr = 3e-4;
+    c.env_steps = 400000;
+    c.updates_per_step = 0.25;
+    c.num_envs = 16;
+    c.buffer_per_demo = 20000;
+  } else if (budget == "standard") {
+    c.actor = net(obs, act, 128, 4, 256, 3, 3);
+    c.critic = net(obs, act, 128, 4, 256, 3, 3);
+    c.batch = 256;
+    c.demos_per_batch = 8;
+    c.lr = 3e-4;
+    c.env_steps = 1500000;
+    c.updates_per_step = 0.25;
+    c.num_envs = 16;
+    c.buffer_per_demo = 50000;
+  } else {
+    throw InputError("DDT has no preset for budget '" + budget + "'; expected one of: " + join(budget_names()));
+  }
+  return c;
+}
+
+json DdtConfig::to_json() const {
+  const auto n = [](const NetDef& d) {
+    return json{{"d_model", d.d_model}, {"heads", d.heads}, {"ff", d.ff}, {"encoder_layers", d.encoder_layers},
+                {"attention_layers", d.attention_layers}, {"action_scale", d.action_scale}};
+  };
+  return {{"preset", preset},
+          {"actor", n(actor)},
+          {"critic", n(critic)},
+          {"batch", batch},
+          {"demos_per_batch", demos_per_batch},
+          {"demo_share", demo_share},
+          {"gamma", gamma},
+          {"tau", tau},
+          {"optimizer", optimizer},
+          {"lr", lr},
+          {"init_alpha", init_alpha},
+          {"target_entropy", "-|A|"},
+          {"buffer_per_demo", buffer_per_demo},
+          {"total_buffer", total_buffer},
+          {"env_steps", env_steps},
+          {"updates_per_step", updates_per_step},
+          {"warmup_steps", warmup_steps},
+          {"num_envs", num_envs},
+          {"start", "uniform demo step + uniform noise"},
+          {"start_noise", start_noise},
+          {"reward",
+           {{"variant", to_string(reward.variant)}, {"eta", reward.eta}, {"alpha", reward.alpha}}},
+          {"curriculum", curriculum ? "failure-rate" : "uniform"}};
+}
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------------------------
+// Replay: one ring buffer per demo. Rows hold (obs, action, reward, next_obs, terminal); the demo is implied by
+// the buffer (paper Alg. 1, line 7: store the demo's index, not its copy).
+
+struct DemoBuffer {
+  int64_t capacity = 0, size = 0, head = 0;
+  std::vector<float> obs, act, rew, next, term;
+  void init(int64_t cap, size_t od, size_t ad) {
+    capacity = cap;
+    obs.assign(static_cast<size_t>(cap) * od, 0);
+    next.assign(static_cast<size_t>(cap) * od, 0);
+    act.assign(static_cast<size_t>(cap) * ad, 0);
+    rew.assign(static_cast<size_t>(cap), 0);
+    term.assign(static_cast<size_t>(cap), 0);
+  }
+  void push(const float* o, const float* a, float r, const float* n, bool t, size_t od, size_t ad) {
+    const size_t i = static_cast<size_t>(head);
+    std::copy(o, o + od, obs.begin() + static_cast<long>(i * od));
+    std::copy(n, n + od, next.begin() + static_cast<long>(i * od));
+    std::copy(a, a + ad, act.begin() + static_cast<long>(i * ad));
+    rew[i] = r;
+    term[i] = t ? 1.0f : 0.0f;
+    head = (head + 1) % capacity;
+    size = std::min(size + 1, capacity);
+  }
+};
+
+// The demonstration's own transitions, labelled with the same reward (the paper's 20% of each batch).
+struct DemoTransitions {
+  DemoBuffer rows;
+  torch::Tensor states, actions;  // [T, obs], [T, act]
+};
+
+void write_binary(std::ofstream& out, const std::vector<float>& v) {
+  const uint64_t n = v.size();
+  out.write(reinterpret_cast<const char*>(&n), sizeof n);
+  out.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(n * sizeof(float)));
+}
+
+void read_binary(std::ifstream& in, std::vector<float>& v, const std::string& path) {
+  uint64_t n = 0;
+  in.read(reinterpret_cast<char*>(&n), sizeof n);
+  if (!in || n > (1ull << 34)) throw InputError("checkpoint '" + path + "' is truncated or corrupt");
+  v.resize(n);
+  in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(float)));
+  if (!in) throw InputError("checkpoint '" + path + "' is truncated or corrupt");
+}
+
+bool all_finite(const torch::nn::Module& m) {
+  for (const auto& p : m.parameters())
+    if (!torch::isfinite(p).all().item<bool>()) return false;
+  return true;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------------------------
+// Learner state.
+
+struct DdtLearner::State {
+  Actor actor{nullptr};
+  Critic q1{nullptr}, q2{nullptr}, q1_target{nullptr}, q2_target{nullptr};
+  torch::Tensor log_alpha;
+  std::unique_ptr<torch::optim::Optimizer> actor_opt, critic_opt, alpha_opt;
+  at::Generator gen;
+  Rng rng;
+  Stats stats;
+  double update_debt = 0;
+  std::vector<DemoBuffer> buffers;
+  std::vector<DemoTransitions> demo_rows;
+  std::vector<double> failure_rate;
+  json curve = json::array();
+
+  explicit State(const DdtConfig& c, uint64_t seed) : gen(at::detail::createCPUGenerator(seed)), rng(seed) {
+    torch::manual_seed(seed);  // parameter initialisation
+    actor = Actor(c.actor);
+    q1 = Critic(c.critic);
+    q2 = Critic(c.critic);
+    q1_target = Critic(c.critic);
+    q2_target = Critic(c.critic);
+    hard_update(*q1_target, *q1);
+    hard_update(*q2_target, *q2);
+    log_alpha = torch::full({1}, std::log(c.init_alpha), torch::requires_grad());
+    std::vector<torch::Tensor> critic_params = q1->parameters();
+    for (auto& p : q2->parameters()) critic_params.push_back(p);
+    if (c.optimizer == "adam") {
+      actor_opt = std::make_unique<torch::optim::Adam>(actor->parameters(), torch::optim::AdamOptions(c.lr));
+      critic_opt = std::make_unique<torch::optim::Adam>(critic_params, torch::optim::AdamOptions(c.lr));
+    } else {
+      actor_opt = std::make_unique<torch::optim::RMSprop>(actor->parameters(), torch::optim::RMSpropOptions(c.lr));
+      critic_opt = std::make_unique<torch::optim::RMSprop>(critic_params, torch::optim::RMSpropOptions(c.lr));
+    }
+    alpha_opt = std::make_unique<torch::optim::Adam>(std::vector<torch::Tensor>{log_alpha},
+                                                     torch::optim::AdamOptions(c.lr));
+  }
+};
+
+DdtLearner::DdtLearner() = default;
+DdtLearner::~DdtLearner() = default;
+
+json DdtLearner::config() const { return config_.to_json(); }
+
+void DdtLearner::set_config(const DdtConfig& c) {
+  config_ = c;
+  config_fixed_ = true;
+}
+
+Actor DdtLearner::actor() const { return state_ ? state_->actor : Actor(nullptr); }
+
+const DdtLearner::Stats& DdtLearner::stats() const {
+  static const Stats empty;
+  return state_ ? state_->stats : empty;
+}
+
+void DdtLearner::setup(const TaskSpaces& spaces) {
+  Learner::setup(spaces);
+  torch::set_num_threads(1);
+  const int64_t od = static_cast<int64_t>(spaces.observation.dim()), ad = static_cast<int64_t>(spaces.action.dim());
+  if (!config_fixed_) config_ = ddt_preset(config_.preset, od, ad);
+  config_.actor.obs_dim = config_.critic.obs_dim = od;
+  config_.actor.act_dim = config_.critic.act_dim = ad;
+}
+
+namespace {
+
+// Demo tensors of a group of demos, padded to the longest: states [G, L, obs], actions [G, L, act], pad [G, L].
+struct DemoBatch {
+  torch::Tensor states, actions, pad;
+};
+
+DemoBatch stack_demos(const std::vector<const DemoTransitions*>& demos) {
+  int64_t L = 0;
+  for (const auto* d : demos) L = std::max(L, d->states.size(0));
+  std::vector<torch::Tensor> s, a, p;
+  bool any_pad = false;
+  for (const auto* d : demos) {
+    const int64_t T = d->states.size(0);
+    s.push_back(torch::constant_pad_nd(d->states, {0, 0, 0, L - T}));
+    a.push_back(torch::constant_pad_nd(d->actions, {0, 0, 0, L - T}));
+    torch::Tensor pad = torch::zeros({L}, torch::kBool);
+    if (T < L) pad.slice(0, T, L).fill_(true), any_pad = true;
+    p.push_back(pad);
+  }
+  return {torch::stack(s), torch::stack(a), any_pad ? torch::stack(p) : torch::Tensor()};
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------------------------
+// The training loop.
+
+void DdtLearner::train(const TrainContext& ctx) {
+  const DdtConfig& c = config_;
+  const size_t od = spaces_.observation.dim(), ad = spaces_.action.dim();
+  const std::vector<const Demo*>& demos = ctx.seen;
+  if (demos.empty()) throw InputError("DDT needs at least one training demo");
+  state_ = std::make_unique<State>(c, ctx.seed);
+  State& S = *state_;
+  const int n_demos = static_cast<int>(demos.size());
+  std::unique_ptr<Env> probe = ctx.make_env();
+  const size_t sim_dim = probe->sim_dim();
+
+  // Per-demo buffers and the demos' own transitions (replayed exactly in an undisturbed env).
+  const int64_t cap = std::max<int64_t>(256, std::min(c.buffer_per_demo, c.total_buffer / n_demos));
+  S.buffers.resize(static_cast<size_t>(n_demos));
+  S.demo_rows.resize(static_cast<size_t>(n_demos));
+  S.failure_rate.assign(static_cast<size_t>(n_demos), 1.0);
+  std::vector<double> sim(sim_dim);
+  for (int i = 0; i < n_demos; ++i) {
+    const Demo& d = *demos[static_cast<size_t>(i)];
+    S.buffers[static_cast<size_t>(i)].init(cap, od, ad);
+    DemoTransitions& dt = S.demo_rows[static_cast<size_t>(i)];
+    dt.rows.init(d.length, od, ad);
+    dt.states = torch::from_blob(const_cast<float*>(d.states.data()), {d.length, static_cast<int64_t>(od)}).clone();
+    dt.actions = torch::from_blob(const_cast<float*>(d.actions.data()), {d.length, static_cast<int64_t>(ad)}).clone();
+    EpisodeSpec spec{&d, 0, 0.0, 0, false};
+    const float* first = probe->reset(spec);
+    std::vector<float> obs(first, first + od);
+    for (int t = 0; t < d.length; ++t) {
+      probe->sim_state(sim.data());
+      const StepResult& r = probe->step(d.action(t, ad));
+      const OsilRewardTerms rw = osil_reward(c.reward, d, sim_dim, ad, sim.data(), d.action(t, ad), r.reward,
+                                             r.terminated || r.truncated);
+      dt.rows.push(obs.data(), d.action(t, ad), static_cast<float>(rw.reward), r.obs, r.terminated, od, ad);
+      obs.assign(r.obs, r.obs + od);
+      if (r.terminated || r.truncated) break;
+    }
+  }
+
+  // Resume from a checkpoint when one is there.
+  const std::string ckpt = ctx.checkpoint_dir;
+  const auto load_checkpoint = [&]() -> bool {
+    if (ckpt.empty() || !fs::exists(fs::path(ckpt) / "state.json")) return false;
+    const json st = read_json_file((fs::path(ckpt) / "state.json").string());
+    if (st.value("config", json()) != c.to_json())
+      throw InputError("checkpoint '" + ckpt + "' was written with another DDT configuration; remove it to start over");
+    torch::load(S.actor, (fs::path(ckpt) / "actor.pt").string());
+    torch::load(S.q1, (fs::path(ckpt) / "q1.pt").string());
+    torch::load(S.q2, (fs::path(ckpt) / "q2.pt").string());
+    torch::load(S.q1_target, (fs::path(ckpt) / "q1_target.pt").string());
+    torch::load(S.q2_target, (fs::path(ckpt) / "q2_target.pt").string());
+    torch::load(*S.actor_opt, (fs::path(ckpt) / "actor_opt.pt").string());
+    torch::load(*S.critic_opt, (fs::path(ckpt) / "critic_opt.pt").string());
+    torch::load(*S.alpha_opt, (fs::path(ckpt) / "alpha_opt.pt").string());
+    torch::Tensor la, gen_state;
+    torch::load(la, (fs::path(ckpt) / "log_alpha.pt").string());
+    torch::load(gen_state, (fs::path(ckpt) / "generator.pt").string());
+    {
+      torch::NoGradGuard g;
+      S.log_alpha.copy_(la);
+    }
+    S.gen.set_state(gen_state);
+    std::array<uint64_t, 4> rs;
+    for (size_t k = 0; k < 4; ++k) rs[k] = std::stoull(st["rng"][k].get<std::string>(), nullptr, 16);
+    S.rng.set_state(rs);
+    S.stats.env_steps = st["env_steps"];
+    S.stats.updates = st["updates"];
+    S.stats.rounds = st["rounds"];
+    S.update_debt = st["update_debt"];
+    S.failure_rate = st["failure_rate"].get<std::vector<double>>();
+    S.curve = st["curve"];
+    const std::string bpath = (fs::path(ckpt) / "buffers.bin").string();
+    std::ifstream in(bpath, std::ios::binary);
+    if (!in) throw InputError("checkpoint '" + ckpt + "' has no buffers.bin");
+    for (DemoBuffer& b : S.buffers) {
+      int64_t meta[3];
+      in.read(reinterpret_cast<char*>(meta), sizeof meta);
+      if (!in || meta[0] != b.capacity) throw InputError("checkpoint '" + bpath + "' does not match the dataset");
+      b.size = meta[1];
+      b.head = meta[2];
+      read_binary(in, b.obs, bpath);
+      read_binary(in, b.act, bpath);
+      read_binary(in, b.rew, bpath);
+      read_binary(in, b.next, bpath);
+      read_binary(in, b.term, bpath);
+    }
+    return true;
+  };
+  const auto save_checkpoint = [&]() {
+    if (ckpt.empty()) return;
+    if (!all_finite(*S.actor) || !all_finite(*S.q1) || !all_finite(*S.q2))
+      throw std::runtime_error("DDT: a parameter became NaN or Inf at update " + std::to_string(S.stats.updates) +
+                               "; the last good checkpoint is kept in " + ckpt);
+    const fs::path tmp = ckpt + ".tmp";
+    fs::remove_all(tmp);
+    fs::create_directories(tmp);
+    torch::save(S.actor, (tmp / "actor.pt").string());
+    torch::save(S.q1, (tmp / "q1.pt").string());
+    torch::save(S.q2, (tmp / "q2.pt").string());
+    torch::save(S.q1_target, (tmp / "q1_target.pt").string());
+    torch::save(S.q2_target, (tmp / "q2_target.pt").string());
+    torch::save(*S.actor_opt, (tmp / "actor_opt.pt").string());
+    torch::save(*S.critic_opt, (tmp / "critic_opt.pt").string());
+    torch::save(*S.alpha_opt, (tmp / "alpha_opt.pt").string());
+    torch::save(S.log_alpha.detach().clone(), (tmp / "log_alpha.pt").string());
+    torch::save(S.gen.get_state(), (tmp / "generator.pt").string());
+    {
+      std::ofstream out(tmp / "buffers.bin", std::ios::binary);
+      for (const DemoBuffer& b : S.buffers) {
+        const int64_t meta[3] = {b.capacity, b.size, b.head};
+        out.write(reinterpret_cast<const char*>(meta), sizeof meta);
+        write_binary(out, b.obs);
+        write_binary(out, b.act);
+        write_binary(out, b.rew);
+        write_binary(out, b.next);
+        write_binary(out, b.term);
+      }
+      if (!out) throw InputError("cannot write checkpoint buffers in '" + tmp.string() + "'");
+    }
+    json rng = json::array();
+    char hex[17];
+    for (uint64_t v : S.rng.state()) {
+      std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(v));
+      rng.push_back(hex);
+    }
+    const json st = {{"config", c.to_json()}, {"env_steps", S.stats.env_steps}, {"updates", S.stats.updates},
+                     {"rounds", S.stats.rounds}, {"update_debt", S.update_debt}, {"rng", rng},
+                     {"failure_rate", S.failure_rate}, {"curve", S.curve}};
+    write_json_file((tmp / "state.json").string(), st);  // written last: its presence marks a complete checkpoint
+    const fs::path old = ckpt + ".old";
+    fs::remove_all(old);
+    if (fs::exists(ckpt)) fs::rename(ckpt, old);
+    fs::rename(tmp, ckpt);
+    fs::remove_all(old);
+  };
+  load_checkpoint();
+
+  const float target_entropy = -static_cast<float>(ad);
+  // One SAC update on a batch grouped by demo (paper App. D.2; reference notes §7.2).
+  const auto update = [&]() {
+    std::vector<int> with_data;
+    for (int i = 0; i < n_demos; ++i)
+      if (S.buffers[static_cast<size_t>(i)].size > 0) with_data.push_back(i);
+    if (with_data.empty()) return;
+    const int K = std::min<int>(c.demos_per_batch, static_cast<int>(with_data.size()));
+    for (int k = 0; k < K; ++k)  // K distinct demos, partial Fisher-Yates
+      std::swap(with_data[static_cast<size_t>(k)],
+                with_data[static_cast<size_t>(k) + S.rng.index(with_data.size() - static_cast<size_t>(k))]);
+    const int64_t M = std::max<int64_t>(2, c.batch / K);
+    const int64_t m_demo = static_cast<int64_t>(std::llround(c.demo_share * static_cast<double>(M)));
+    std::vector<float> o(static_cast<size_t>(K * M) * od), a(static_cast<size_t>(K * M) * ad),
+        r(static_cast<size_t>(K * M)), n(static_cast<size_t>(K * M) * od), t(static_cast<size_t>(K * M));
+    std::vector<const DemoTransitions*> group;
+    for (int k = 0; k < K; ++k) {
+      const int di = with_data[static_cast<size_t>(k)];
+      group.push_back(&S.demo_rows[static_cast<size_t>(di)]);
+      for (int64_t m = 0; m < M; ++m) {
+        const DemoBuffer& b = m < m_demo ? S.demo_rows[static_cast<size_t>(di)].rows : S.buffers[static_cast<size_t>(di)];
+        const size_t row = static_cast<size_t>(S.rng.index(static_cast<uint64_t>(b.size)));
+        const size_t dst = static_cast<size_t>(k * M + m);
+        std::copy_n(b.obs.begin() + static_cast<long>(row * od), od, o.begin() + static_cast<long>(dst * od));
+        std::copy_n(b.next.begin() + static_cast<long>(row * od), od, n.begin() + static_cast<long>(dst * od));
+        std::copy_n(b.act.begin() + static_cast<long>(row * ad), ad, a.begin() + static_cast<long>(dst * ad));
+        r[dst] = b.rew[row];
+        t[dst] = b.term[row];
+      }
+    }
+    const auto T = [&](std::vector<float>& v, int64_t w) {
+      return torch::from_blob(v.data(), {K, M, w}, torch::kFloat);
+    };
+    const torch::Tensor obs = T(o, static_cast<int64_t>(od)), act = T(a, static_cast<int64_t>(ad));
+    const torch::Tensor next = T(n, static_cast<int64_t>(od));
+    const torch::Tensor rew = torch::from_blob(r.data(), {K, M}), term = torch::from_blob(t.data(), {K, M});
+    const DemoBatch db = stack_demos(group);
+    const torch::Tensor alpha = S.log_alpha.exp().detach();
+
+    // Critic: y = r + gamma (1 - terminated) (min Q_target(s', a') - alpha log pi(a' | s')). Truncation bootstraps.
+    torch::Tensor y;
+    {
+      torch::NoGradGuard guard;
+      const DemoMemory am = S.actor->trunk->encode_demo(db.states, db.actions, db.pad);
+      const PolicySample ns = S.actor->sample(next, am, S.gen);
+      const DemoMemory m1 = S.q1_target->trunk->encode_demo(db.states, db.actions, db.pad);
+      const DemoMemory m2 = S.q2_target->trunk->encode_demo(db.states, db.actions, db.pad);
+      const torch::Tensor qn = torch::min(S.q1_target->forward(next, ns.action, m1), S.q2_target->forward(next, ns.action, m2));
+      y = rew + c.gamma * (1 - term) * (qn - alpha * ns.log_prob);
+    }
+    const DemoMemory m1 = S.q1->trunk->encode_demo(db.states, db.actions, db.pad);
+    const DemoMemory m2 = S.q2->trunk->encode_demo(db.states, db.actions, db.pad);
+    const torch::Tensor critic_loss =
+        torch::mse_loss(S.q1->forward(obs, act, m1), y) + torch::mse_loss(S.q2->forward(obs, act, m2), y);
+    S.critic_opt->zero_grad();
+    critic_loss.backward();
+    S.critic_opt->step();
+
+    // Actor: mean(alpha log pi(a~ | s) - min Q(s, a~)), through the just-updated critics.
+    const DemoMemory am = S.actor->trunk->encode_demo(db.states, db.actions, db.pad);
+    const PolicySample ps = S.actor->sample(obs, am, S.gen);
+    const DemoMemory c1 = S.q1->trunk->encode_demo(db.states, db.actions, db.pad);
+    const DemoMemory c2 = S.q2->trunk->encode_demo(db.states, db.actions, db.pad);
+    const torch::Tensor q = torch::min(S.q1->forward(obs, ps.action, c1), S.q2->forward(obs, ps.action, c2));
+    const torch::Tensor actor_loss = (alpha * ps.log_prob - q).mean();
+    S.actor_opt->zero_grad();
+    actor_loss.backward();
+    S.actor_opt->step();
+    S.critic_opt->zero_grad();  // the actor loss left gradients in the critics; they are not applied
+
+    // Temperature: target entropy -|A|.
+    const torch::Tensor alpha_loss = -(S.log_alpha * (ps.log_prob.detach() + target_entropy)).mean();
+    S.alpha_opt->zero_grad();
+    alpha_loss.backward();
+    S.alpha_opt->step();
+
+    soft_update(*S.q1_target, *S.q1, c.tau);
+    soft_update(*S.q2_target, *S.q2, c.tau);
+    ++S.stats.updates;
+    S.stats.last_critic_loss = critic_loss.item<double>();
+    S.stats.last_actor_loss = actor_loss.item<double>();
+    S.stats.alpha = alpha.item<double>();
+    if (!std::isfinite(S.stats.last_critic_loss) || !std::isfinite(S.stats.last_actor_loss))
+      throw std::runtime_error("DDT: non-finite loss at update " + std::to_string(S.stats.updates) +
+                               " (critic " + std::to_string(S.stats.last_critic_loss) + ", actor " +
+                               std::to_string(S.stats.last_actor_loss) + "); the last good checkpoint is kept in " +
+                               (ckpt.empty() ? std::string("(none)") : ckpt));
+  };
+
+  // Learning curve: deterministic success on a few seen and held-out demos, fixed episode seeds.
+  const std::vector<const Demo*> held_out = ctx.dataset ? ctx.dataset->split("new_demo") : std::vector<const Demo*>{};
+  const auto learning_curve_point = [&]() {
+    int seen_ok = 0, seen_n = 0, new_ok = 0, new_n = 0;
+    std::unique_ptr<Env> env = ctx.make_env();
+    const auto run_one = [&](const Demo& d, uint64_t seed) {
+      auto im = imitator(d);
+      const float* obs = env->reset({&d, 0, c.start_noise, seed, true});
+      std::vector<float> a(ad);
+      while (true) {
+        im->act(obs, a.data());
+        const StepResult& r = env->step(a.data());
+        obs = r.obs;
+        if (r.terminated || r.truncated) return r.info.success;
+      }
+    };
+    for (int i = 0; i < std::min<int>(c.eval_demos, n_demos); ++i, ++seen_n)
+      seen_ok += run_one(*demos[static_cast<size_t>(i)], derive_seed(ctx.seed, "curve", static_cast<uint64_t>(i)));
+    for (int i = 0; i < std::min<int>(c.eval_demos, static_cast<int>(held_out.size())); ++i, ++new_n)
+      new_ok += run_one(*held_out[static_cast<size_t>(i)], derive_seed(ctx.seed, "curve-new", static_cast<uint64_t>(i)));
+    S.curve.push_back({{"env_steps", S.stats.env_steps},
+                       {"updates", S.stats.updates},
+                       {"seen_success", seen_n ? double(seen_ok) / seen_n : 0.0},
+                       {"new_demo_success", new_n ? double(new_ok) / new_n : 0.0},
+                       {"critic_loss", S.stats.last_critic_loss},
+                       {"actor_loss", S.stats.last_actor_loss},
+                       {"alpha", S.stats.alpha}});
+    if (!ckpt.empty()) {
+      std::string lines;
+      for (const json& p : S.curve) lines += p.dump() + "\n";
+      write_file_atomic(ckpt + ".curve.jsonl", lines);
+    }
+  };
+
+  // Rounds: num_envs episodes stepped together with one batched actor forward; a round ends when all have ended,
+  // so checkpoints never cut an episode.
+  std::vector<std::unique_ptr<Env>> envs;
+  for (int e = 0; e < c.num_envs; ++e) envs.push_back(ctx.make_env());
+  auto last_ckpt = Clock::now();
+  std::vector<float> obs_batch, act_out;
+  while (S.stats.env_steps < c.env_steps) {
+    std::vector<int> demo_of(static_cast<size_t>(c.num_envs));
+    std::vector<std::vector<float>> obs(static_cast<size_t>(c.num_envs));
+    std::vector<bool> active(static_cast<size_t>(c.num_envs), true);
+    for (int e = 0; e < c.num_envs; ++e) {
+      int di = static_cast<int>(S.rng.index(static_cast<uint64_t>(n_demos)));
+      if (c.curriculum && !S.rng.bernoulli(0.1)) {  // the authors' sampler: proportional to failure rate
+        double total = 0;
+        for (double f : S.failure_rate) total += f + 1e-6;
+        double u = S.rng.uniform() * total;
+        for (di = 0; di + 1 < n_demos && (u -= S.failure_rate[static_cast<size_t>(di)] + 1e-6) > 0; ++di) {
+        }
+      }
+      demo_of[static_cast<size_t>(e)] = di;
+      const Demo& d = *demos[static_cast<size_t>(di)];
+      EpisodeSpec spec{&d, static_cast<int>(S.rng.index(static_cast<uint64_t>(d.length))), c.start_noise, S.rng.next(),
+                       true};
+      const float* o = envs[static_cast<size_t>(e)]->reset(spec);
+      obs[static_cast<size_t>(e)].assign(o, o + od);
+    }
+    int n_active = c.num_envs;
+    while (n_active > 0) {
+      std::vector<int> idx;
+      std::vector<const DemoTransitions*> group;
+      obs_batch.clear();
+      for (int e = 0; e < c.num_envs; ++e)
+        if (active[static_cast<size_t>(e)]) {
+          idx.push_back(e);
+          group.push_back(&S.demo_rows[static_cast<size_t>(demo_of[static_cast<size_t>(e)])]);
+          obs_batch.insert(obs_batch.end(), obs[static_cast<size_t>(e)].begin(), obs[static_cast<size_t>(e)].end());
+        }
+      const int64_t A = static_cast<int64_t>(idx.size());
+      torch::Tensor action;
+      {
+        torch::NoGradGuard guard;
+        const DemoBatch db = stack_demos(group);
+        const DemoMemory mem = S.actor->trunk->encode_demo(db.states, db.actions, db.pad);
+        action = S.actor->sample(torch::from_blob(obs_batch.data(), {A, 1, static_cast<int64_t>(od)}), mem, S.gen)
+                     .action.contiguous();
+      }
+      const float* act = action.data_ptr<float>();
+      for (int64_t j = 0; j < A; ++j) {
+        const int e = idx[static_cast<size_t>(j)];
+        Env& env = *envs[static_cast<size_t>(e)];
+        const Demo& d = *demos[static_cast<size_t>(demo_of[static_cast<size_t>(e)])];
+        env.sim_state(sim.data());
+        const StepResult& r = env.step(act + j * static_cast<int64_t>(ad));
+        const bool end = r.terminated || r.truncated;
+        const OsilRewardTerms rw =
+            osil_reward(c.reward, d, sim_dim, ad, sim.data(), act + j * static_cast<int64_t>(ad), r.reward, end);
+        S.buffers[static_cast<size_t>(demo_of[static_cast<size_t>(e)])].push(
+            obs[static_cast<size_t>(e)].data(), act + j * static_cast<int64_t>(ad), static_cast<float>(rw.reward),
+            r.obs, r.terminated, od, ad);
+        obs[static_cast<size_t>(e)].assign(r.obs, r.obs + od);
+        if (end) {
+          active[static_cast<size_t>(e)] = false;
+          --n_active;
+          double& f = S.failure_rate[static_cast<size_t>(demo_of[static_cast<size_t>(e)])];
+          f = 0.99 * f + 0.01 * (r.info.success ? 0.0 : 1.0);
+        }
+      }
+      S.stats.env_steps += A;
+      if (S.stats.env_steps >= c.warmup_steps) {
+        S.update_debt += static_cast<double>(A) * c.updates_per_step;
+        while (S.update_debt >= 1.0) {
+          update();
+          S.update_debt -= 1.0;
+        }
+      }
+    }
+    ++S.stats.rounds;
+    if (c.eval_every_rounds > 0 && S.stats.rounds % c.eval_every_rounds == 0) learning_curve_point();
+    if (ctx.progress) {
+      char note[160];
+      std::snprintf(note, sizeof note, "steps %lld updates %lld q-loss %.3g alpha %.3g",
+                    static_cast<long long>(S.stats.env_steps), static_cast<long long>(S.stats.updates),
+                    S.stats.last_critic_loss, S.stats.alpha);
+      ctx.progress->training(std::min(1.0, double(S.stats.env_steps) / double(c.env_steps)), note);
+    }
+    if (std::chrono::duration<double>(Clock::now() - last_ckpt).count() >= c.checkpoint_every_s) {
+      save_checkpoint();
+      last_ckpt = Clock::now();
+    }
+  }
+  learning_curve_point();
+  save_checkpoint();
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// The imitator: keys and values of its demo are encoded and projected once, for the whole episode.
+
+namespace {
+
+class DdtImitator : public Imitator {
+ public:
+  DdtImitator(Actor actor, const Demo& demo, size_t od, size_t ad) : actor_(std::move(actor)), od_(od), ad_(ad) {
+    torch::NoGradGuard guard;
+    const torch::Tensor s =
+        torch::from_blob(const_cast<float*>(demo.states.data()), {1, demo.length, static_cast<int64_t>(od)}).clone();
+    const torch::Tensor a =
+        torch::from_blob(const_cast<float*>(demo.actions.data()), {1, demo.length, static_cast<int64_t>(ad)}).clone();
+    memory_ = actor_->trunk->encode_demo(s, a, torch::Tensor());
+  }
+  void act(const float* obs, float* action) override {
+    torch::NoGradGuard guard;
+    const torch::Tensor o = torch::from_blob(const_cast<float*>(obs), {1, 1, static_cast<int64_t>(od_)});
+    const torch::Tensor a = actor_->deterministic(o, memory_).contiguous();
+    std::copy_n(a.data_ptr<float>(), ad_, action);
+  }
+
+ private:
+  Actor actor_;
+  DemoMemory memory_;
+  size_t od_, ad_;
+};
+
+}  // namespace
+
+std::unique_ptr<Imitator> DdtLearner::imitator(const Demo& demo) const {
+  if (!state_) throw InputError("DDT: imitator() before train() or load()");
+  return std::make_unique<DdtImitator>(state_->actor, demo, spaces_.observation.dim(), spaces_.action.dim());
+}
+
+void DdtLearner::save(const std::string& dir) const {
+  if (!state_) throw InputError("DDT: nothing to save before train() or load()");
+  make_dirs(dir);
+  torch::save(state_->actor, (fs::path(dir) / "actor.pt.tmp").string());
+  fs::rename(fs::path(dir) / "actor.pt.tmp", fs::path(dir) / "actor.pt");
+  write_json_file((fs::path(dir) / "config.json").string(), config_.to_json());
+}
+
+void DdtLearner::load(const std::string& dir) {
+  const fs::path cfg = fs::path(dir) / "config.json", weights = fs::path(dir) / "actor.pt";
+  if (!fs::exists(cfg) || !fs::exists(weights))
+    throw InputError("DDT model folder '" + dir + "' needs config.json and actor.pt");
+  if (read_json_file(cfg.string()) != config_.to_json())
+    throw InputError("DDT model '" + dir + "' was trained with another configuration than this run's");
+  state_ = std::make_unique<State>(config_, 0);
+  try {
+    torch::load(state_->actor, weights.string());
+  } catch (const c10::Error& e) {
+    throw InputError("DDT model '" + weights.string() + "' cannot be read: " + std::string(e.what_without_backtrace()));
+  }
+}
+
+void DdtLearner::set_budget(const Budget& budget) {
+  if (!config_fixed_) config_ = ddt_preset(budget.name, config_.actor.obs_dim, config_.actor.act_dim);
+}
+
+OSIL_REGISTER_LEARNER(DdtLearner, "ddt", "Deep Demonstration Tracing: demonstration transformer + SAC + OSIL reward");
+
+}  // namespace osil::ddt

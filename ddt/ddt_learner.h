@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: MIT
+// DDT: the demonstration transformer trained by SAC with the OSIL reward (paper Alg. 1-2, App. D).
+// Read top to bottom in ddt_learner.cc: config and presets, buffers, the SAC update, the training loop,
+// checkpoints, the imitator.
+#pragma once
+
+#include <memory>
+
+#include "benchmark/learner.h"
+#include "ddt/networks.h"
+#include "ddt/osil_reward.h"
+
+namespace osil::ddt {
+
+struct DdtConfig {
+  std::string preset = "quick";
+  NetDef actor, critic;
+  int64_t batch = 256;            ///< Transitions per update, over all demos of the batch.
+  int demos_per_batch = 6;        ///< Demo buffers per batch (paper: 5 plus the current one).
+  double demo_share = 0.2;        ///< Share of each demo's rows taken from its demonstration (paper: 20%).
+  double gamma = 0.99, tau = 0.005;
+  std::string optimizer = "rmsprop";  ///< rmsprop (paper) or adam.
+  double lr = 5e-5;
+  double init_alpha = 0.2;        ///< Initial entropy temperature (the authors' log 0.2).
+  int64_t buffer_per_demo = 100000;
+  int64_t total_buffer = 2000000; ///< Per-demo capacity is min(buffer_per_demo, total_buffer / demos).
+  int64_t env_steps = 20000000;
+  double updates_per_step = 1.0;
+  int64_t warmup_steps = 1000;    ///< Env steps before the first update.
+  int num_envs = 8;               ///< Episodes stepped together with one batched actor forward.
+  double start_noise = 0.1;       ///< Uniform start noise at training [world units].
+  OsilRewardDef reward;
+  bool curriculum = false;        ///< The authors' failure-rate curriculum over demos.
+  int eval_every_rounds = 50;     ///< Learning-curve point every this many rounds (0: never).
+  int eval_demos = 20;            ///< Per split, for the learning curve.
+  double checkpoint_every_s = 300;
+  json to_json() const;
+};
+
+/// The named budget presets (smoke, quick, standard, paper) for an observation/action size.
+DdtConfig ddt_preset(const std::string& budget, int64_t obs_dim, int64_t act_dim);
+
+class DdtLearner : public Learner {
+ public:
+  DdtLearner();
+  ~DdtLearner() override;
+  json config() const override;
+  void set_budget(const Budget& budget) override;
+  void setup(const TaskSpaces& spaces) override;
+  void train(const TrainContext& ctx) override;
+  std::unique_ptr<Imitator> imitator(const Demo& demo) const override;
+  void save(const std::string& dir) const override;
+  void load(const std::string& dir) override;
+
+  /// Preset override (tests, benchmarks); call before setup().
+  void set_config(const DdtConfig& c);
+  const DdtConfig& ddt_config() const { return config_; }
+  Actor actor() const;
+  struct Stats {
+    int64_t env_steps = 0, updates = 0, rounds = 0;
+    double last_critic_loss = 0, last_actor_loss = 0, alpha = 0;
+  };
+  const Stats& stats() const;
+
+ private:
+  struct State;
+  DdtConfig config_;
+  bool config_fixed_ = false;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace osil::ddt

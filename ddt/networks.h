@@ -1,0 +1,116 @@
+// SPDX-License-Identifier: MIT
+// The demonstration transformer (paper Sec. 4.2, Fig. 3, Fig. 11) as LibTorch modules.
+//
+// Shapes: a batch is grouped by demonstration. G groups (demos), each with M queries (visited states) and the
+// demo's L tokens (padded to the longest demo of the batch; `pad` marks padding). Keys and values depend only on
+// the demo, so they are encoded and projected once per group (G L tokens), not once per query as the authors'
+// code does (G M L tokens): that is the whole speed-up, and `AttentionMode::kNaive` keeps the authors' way for the
+// benchmark and the equivalence test.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <vector>
+
+namespace osil::ddt {
+
+struct NetDef {
+  int64_t obs_dim = 10, act_dim = 2;
+  int64_t d_model = 128;        ///< Embedding width (paper: 128).
+  int64_t heads = 4;            ///< Attention heads (the authors' 64 heads of width 2 are pathological for BLAS).
+  int64_t ff = 256;             ///< Feed-forward width (paper: 256 hidden units).
+  int64_t encoder_layers = 3;   ///< K (paper: actor 3, critic 4).
+  int64_t attention_layers = 6; ///< N (paper: actor 6, critic 4).
+  double action_scale = 1.2;    ///< a = scale * tanh(u) (the authors' 1.2; the env clips to [-1, 1]).
+};
+
+enum class AttentionMode { kGrouped, kNaive };
+
+/// Token-wise encoder (paper Fig. 11): Linear + LeakyReLU, then K - 1 blocks x = LN(x + FFN(x)).
+struct TokenEncoderImpl : torch::nn::Module {
+  TokenEncoderImpl(int64_t in, const NetDef& def);
+  torch::Tensor forward(const torch::Tensor& x);
+  torch::nn::Linear input{nullptr};
+  std::vector<torch::nn::Linear> ff1, ff2;
+  std::vector<torch::nn::LayerNorm> norms;
+};
+TORCH_MODULE(TokenEncoder);
+
+/// Keys and values of a batch of demos, projected for every attention layer.
+struct DemoMemory {
+  std::vector<torch::Tensor> keys, values;  ///< Per layer: [G, heads, L, d_head].
+  torch::Tensor pad;                        ///< [G, L] bool, true on padding tokens (or undefined: none).
+};
+
+/// One demo-attention layer: c = LN(c + MHA(c, K, V)); c = LN(c + FFN(c)). The fusion "c_k = c_{k-1} (+) v''".
+struct DemoAttentionImpl : torch::nn::Module {
+  explicit DemoAttentionImpl(const NetDef& def);
+  /// Projects this layer's keys and values: [G, L, d] -> [G, h, L, d_head].
+  std::pair<torch::Tensor, torch::Tensor> project(const torch::Tensor& keys, const torch::Tensor& values);
+  /// c: [G, M, d]; k, v: this layer's projections.
+  torch::Tensor forward(const torch::Tensor& c, const torch::Tensor& k, const torch::Tensor& v,
+                        const torch::Tensor& pad);
+  /// The authors' way: keys and values tiled per query before projection ([G, M, L, d]). Same math.
+  torch::Tensor forward_naive(const torch::Tensor& c, const torch::Tensor& keys, const torch::Tensor& values,
+                              const torch::Tensor& pad);
+  int64_t heads, d_head;
+  torch::nn::Linear q{nullptr}, k{nullptr}, v{nullptr}, out{nullptr}, ff1{nullptr}, ff2{nullptr};
+  torch::nn::LayerNorm norm1{nullptr}, norm2{nullptr};
+};
+TORCH_MODULE(DemoAttention);
+
+/// The demonstration transformer trunk shared by the actor and the critic: a state encoder shared by the query
+/// (visited state) and the keys (expert states), a separate encoder of expert state-action pairs (values), and N
+/// demo-attention layers attending to the same keys and values.
+struct DemoTransformerImpl : torch::nn::Module {
+  explicit DemoTransformerImpl(const NetDef& def);
+  /// demo_states [G, L, obs], demo_actions [G, L, act], pad [G, L] (or undefined).
+  DemoMemory encode_demo(const torch::Tensor& demo_states, const torch::Tensor& demo_actions,
+                         const torch::Tensor& pad);
+  /// obs [G, M, obs] -> [G, M, d].
+  torch::Tensor forward(const torch::Tensor& obs, const DemoMemory& memory);
+  /// Naive attention from raw demo tensors (for the benchmark and the test).
+  torch::Tensor forward_naive(const torch::Tensor& obs, const torch::Tensor& demo_states,
+                              const torch::Tensor& demo_actions, const torch::Tensor& pad);
+  NetDef def;
+  TokenEncoder state_encoder{nullptr}, value_encoder{nullptr};
+  std::vector<DemoAttention> layers;
+  torch::nn::LayerNorm final_norm{nullptr};
+};
+TORCH_MODULE(DemoTransformer);
+
+struct PolicySample {
+  torch::Tensor action;    ///< scale * tanh(u), [G, M, act]
+  torch::Tensor log_prob;  ///< [G, M]
+  torch::Tensor mean_action;  ///< scale * tanh(mu), the deterministic action
+};
+
+/// Tanh-Gaussian actor.
+struct ActorImpl : torch::nn::Module {
+  explicit ActorImpl(const NetDef& def);
+  PolicySample sample(const torch::Tensor& obs, const DemoMemory& memory, at::Generator& gen);
+  torch::Tensor deterministic(const torch::Tensor& obs, const DemoMemory& memory);
+  std::pair<torch::Tensor, torch::Tensor> heads(const torch::Tensor& features);
+  NetDef def;
+  DemoTransformer trunk{nullptr};
+  torch::nn::Linear mu{nullptr}, log_std{nullptr};
+};
+TORCH_MODULE(Actor);
+
+/// Q(s, a; demo): the same trunk, the action joined after the attention (as the authors do).
+struct CriticImpl : torch::nn::Module {
+  explicit CriticImpl(const NetDef& def);
+  torch::Tensor forward(const torch::Tensor& obs, const torch::Tensor& action, const DemoMemory& memory);
+  NetDef def;
+  DemoTransformer trunk{nullptr};
+  torch::nn::Linear join{nullptr}, ff1{nullptr}, ff2{nullptr}, value{nullptr};
+  torch::nn::LayerNorm norm{nullptr};
+};
+TORCH_MODULE(Critic);
+
+/// Copies parameters and buffers (targets := sources).
+void hard_update(torch::nn::Module& target, const torch::nn::Module& source);
+/// target := (1 - tau) target + tau source.
+void soft_update(torch::nn::Module& target, const torch::nn::Module& source, double tau);
+
+}  // namespace osil::ddt

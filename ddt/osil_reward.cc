@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: MIT
+#include "ddt/osil_reward.h"
+
+#include <cmath>
+
+#include "suites/core/error.h"
+
+namespace osil::ddt {
+
+RewardVariant parse_reward_variant(const std::string& name) {
+  if (name == "paper") return RewardVariant::kPaper;
+  if (name == "authors") return RewardVariant::kAuthors;
+  if (name == "task") return RewardVariant::kTaskOnly;
+  throw InputError("unknown reward '" + name + "'; expected one of: paper, authors, task");
+}
+
+std::string to_string(RewardVariant v) {
+  switch (v) {
+    case RewardVariant::kPaper: return "paper";
+    case RewardVariant::kAuthors: return "authors";
+    default: return "task";
+  }
+}
+
+OsilRewardTerms osil_reward(const OsilRewardDef& def, const Demo& demo, size_t sim_dim, size_t act_dim,
+                            const double* sim, const float* action, double task_reward, bool terminal_or_end) {
+  OsilRewardTerms out;
+  if (def.variant == RewardVariant::kTaskOnly) {
+    out.reward = def.alpha * task_reward;
+    return out;
+  }
+  double best = INFINITY;
+  for (int t = 0; t < demo.length; ++t) {
+    const double* s = demo.sim_states.data() + static_cast<size_t>(t) * sim_dim;
+    double d2 = 0;
+    for (size_t k = 0; k < sim_dim; ++k) d2 += (sim[k] - s[k]) * (sim[k] - s[k]);
+    if (d2 < best) best = d2, out.nearest = t;  // first index on ties
+  }
+  const float* a_bar = demo.action(out.nearest, act_dim);
+  double da2 = 0;
+  for (size_t k = 0; k < act_dim; ++k) da2 += (action[k] - a_bar[k]) * (action[k] - a_bar[k]);
+  out.state_dist = std::sqrt(best);
+  out.action_dist = std::sqrt(da2);
+  if (def.variant == RewardVariant::kPaper) {
+    out.imitation = 1.0 - std::min(best + da2 / std::exp(best), def.eta);
+    out.reward = out.imitation + def.alpha * task_reward;
+  } else {
+    const double m = out.state_dist + std::exp(-out.state_dist) * out.action_dist;
+    out.imitation = 1.0 - std::min(m, def.eta);
+    if (terminal_or_end && m <= def.eta) out.imitation += def.progress_bonus * (out.nearest + 1) / demo.length;
+    const double task = task_reward > 0 ? def.goal_reward : task_reward < 0 ? def.death_reward : 0.0;
+    out.reward = (out.imitation + task) / def.scale;
+  }
+  return out;
+}
+
+}  // namespace osil::ddt
