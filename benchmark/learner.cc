@@ -28,6 +28,10 @@ Budget parse_budget(const std::string& name) {
   return b;
 }
 
+void Learner::set_options(const std::vector<std::pair<std::string, std::string>>& options) {
+  if (!options.empty()) throw InputError("this learner takes no --learner-option (got '" + options[0].first + "')");
+}
+
 LearnerRegistry& LearnerRegistry::instance() {
   static LearnerRegistry registry;
   return registry;

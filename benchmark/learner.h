@@ -73,6 +73,9 @@ class Learner {
   virtual ~Learner() = default;
   /// The run's budget, given before config() is read: learners size themselves from it (DDT's presets).
   virtual void set_budget(const Budget& budget) {}
+  /// Overrides from the command line (--learner-option key=value), applied after set_budget. Learners without
+  /// options refuse any; a learner with options throws InputError naming an unknown key or a bad value.
+  virtual void set_options(const std::vector<std::pair<std::string, std::string>>& options);
   /// Hyper-parameters, recorded in run files and hashed into the cell id.
   virtual json config() const { return json::object(); }
   /// Called once before train / imitator / load.

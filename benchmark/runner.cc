@@ -153,6 +153,7 @@ std::vector<Cell> plan(const RunRequest& req) {
   std::unique_ptr<Learner> learner = LearnerRegistry::instance().create(req.learner);
   const Budget budget = parse_budget(req.budget);
   learner->set_budget(budget);
+  learner->set_options(req.learner_options);
   std::vector<std::string> settings = req.settings;
   if (settings.empty())
     for (const SettingInfo& s : suite->settings()) settings.push_back(s.name);
@@ -287,6 +288,7 @@ int run(const RunRequest& req, std::string* table_out) {
     run_json["cell_id"] = c.cell_id;
     std::unique_ptr<Learner> learner = LearnerRegistry::instance().create(c.learner);
     learner->set_budget(budget);
+    learner->set_options(req.learner_options);
     run_json["spec"] = {{"suite", c.suite},
                         {"setting", c.setting},
                         {"setting_config", suite->setting_config(c.setting)},

@@ -27,6 +27,7 @@ struct RunRequest {
   int shard_index = 0, shard_count = 1;  ///< Run only cells with index % count == index.
   bool progress = false;                 ///< Draw a progress bar on stderr.
   bool force = false;                    ///< Rerun cells that already have a matching run file.
+  std::vector<std::pair<std::string, std::string>> learner_options;  ///< --learner-option key=value
 };
 
 struct Cell {

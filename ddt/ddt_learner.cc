@@ -61,7 +61,7 @@ DdtConfig ddt_preset(const std::string& budget, int64_t obs, int64_t act) {
     c.actor = net(obs, act, 64, 4, 128, 2, 2);
     c.critic = net(obs, act, 64, 4, 128, 2, 2);
     c.batch = 256;
-    c.demos_per_batch = 8;
+    c.demos_per_batch = 4;
     c.lr = 3e-4;
     c.env_steps = 400000;
     c.updates_per_step = 0.25;
@@ -231,7 +231,7 @@ const DdtLearner::Stats& DdtLearner::stats() const {
 
 void DdtLearner::setup(const TaskSpaces& spaces) {
   Learner::setup(spaces);
-  torch::set_num_threads(1);
+  use_one_thread();
   const int64_t od = static_cast<int64_t>(spaces.observation.dim()), ad = static_cast<int64_t>(spaces.action.dim());
   if (!config_fixed_) config_ = ddt_preset(config_.preset, od, ad);
   config_.actor.obs_dim = config_.critic.obs_dim = od;
@@ -262,6 +262,109 @@ DemoBatch stack_demos(const std::vector<const DemoTransitions*>& demos) {
 }
 
 }  // namespace
+
+// One SAC update on a batch grouped by demo (paper App. D.2; reference notes §7.2).
+void sac_update(DdtLearner::State& S, const DdtConfig& c, size_t od, size_t ad, const std::string& ckpt) {
+  const float target_entropy = -static_cast<float>(ad);
+  const int n_demos = static_cast<int>(S.buffers.size());
+  {
+    std::vector<int> with_data;
+    for (int i = 0; i < n_demos; ++i)
+      if (S.buffers[static_cast<size_t>(i)].size > 0) with_data.push_back(i);
+    if (with_data.empty()) return;
+    const int K = std::min<int>(c.demos_per_batch, static_cast<int>(with_data.size()));
+    for (int k = 0; k < K; ++k)  // K distinct demos, partial Fisher-Yates
+      std::swap(with_data[static_cast<size_t>(k)],
+                with_data[static_cast<size_t>(k) + S.rng.index(with_data.size() - static_cast<size_t>(k))]);
+    const int64_t M = std::max<int64_t>(2, c.batch / K);
+    const int64_t m_demo = static_cast<int64_t>(std::llround(c.demo_share * static_cast<double>(M)));
+    std::vector<float> o(static_cast<size_t>(K * M) * od), a(static_cast<size_t>(K * M) * ad),
+        r(static_cast<size_t>(K * M)), n(static_cast<size_t>(K * M) * od), t(static_cast<size_t>(K * M));
+    std::vector<const DemoTransitions*> group;
+    for (int k = 0; k < K; ++k) {
+      const int di = with_data[static_cast<size_t>(k)];
+      group.push_back(&S.demo_rows[static_cast<size_t>(di)]);
+      for (int64_t m = 0; m < M; ++m) {
+        const DemoBuffer& b = m < m_demo ? S.demo_rows[static_cast<size_t>(di)].rows : S.buffers[static_cast<size_t>(di)];
+        const size_t row = static_cast<size_t>(S.rng.index(static_cast<uint64_t>(b.size)));
+        const size_t dst = static_cast<size_t>(k * M + m);
+        std::copy_n(b.obs.begin() + static_cast<long>(row * od), od, o.begin() + static_cast<long>(dst * od));
+        std::copy_n(b.next.begin() + static_cast<long>(row * od), od, n.begin() + static_cast<long>(dst * od));
+        std::copy_n(b.act.begin() + static_cast<long>(row * ad), ad, a.begin() + static_cast<long>(dst * ad));
+        r[dst] = b.rew[row];
+        t[dst] = b.term[row];
+      }
+    }
+    const auto T = [&](std::vector<float>& v, int64_t w) {
+      return torch::from_blob(v.data(), {K, M, w}, torch::kFloat);
+    };
+    const torch::Tensor obs = T(o, static_cast<int64_t>(od)), act = T(a, static_cast<int64_t>(ad));
+    const torch::Tensor next = T(n, static_cast<int64_t>(od));
+    const torch::Tensor rew = torch::from_blob(r.data(), {K, M}), term = torch::from_blob(t.data(), {K, M});
+    const DemoBatch db = stack_demos(group);
+    const torch::Tensor alpha = S.log_alpha.exp().detach();
+
+    // The actor's demo memory, with gradients: its weights do not change during the critic step, so its detached
+    // copy serves the target computation exactly.
+    const DemoMemory am = S.actor->trunk->encode_demo(db.states, db.actions, db.pad);
+    DemoMemory am_fixed = am;
+    for (auto& k : am_fixed.keys) k = k.detach();
+    for (auto& v : am_fixed.values) v = v.detach();
+
+    // Critic: y = r + gamma (1 - terminated) (min Q_target(s', a') - alpha log pi(a' | s')). Truncation bootstraps.
+    torch::Tensor y;
+    {
+      torch::NoGradGuard guard;
+      const PolicySample ns = S.actor->sample(next, am_fixed, S.gen);
+      const DemoMemory m1 = S.q1_target->trunk->encode_demo(db.states, db.actions, db.pad);
+      const DemoMemory m2 = S.q2_target->trunk->encode_demo(db.states, db.actions, db.pad);
+      const torch::Tensor qn =
+          torch::min(S.q1_target->forward(next, ns.action, m1), S.q2_target->forward(next, ns.action, m2));
+      y = rew + c.gamma * (1 - term) * (qn - alpha * ns.log_prob);
+    }
+    const DemoMemory m1 = S.q1->trunk->encode_demo(db.states, db.actions, db.pad);
+    const DemoMemory m2 = S.q2->trunk->encode_demo(db.states, db.actions, db.pad);
+    const torch::Tensor critic_loss =
+        torch::mse_loss(S.q1->forward(obs, act, m1), y) + torch::mse_loss(S.q2->forward(obs, act, m2), y);
+    S.critic_opt->zero_grad();
+    critic_loss.backward();
+    S.critic_opt->step();
+
+    // Actor: mean(alpha log pi(a~ | s) - min Q(s, a~)), through the just-updated critics. The critics' demo
+    // memories are constants here (the actor loss trains no critic weight), which saves their backward pass.
+    const PolicySample ps = S.actor->sample(obs, am, S.gen);
+    DemoMemory c1, c2;
+    {
+      torch::NoGradGuard guard;
+      c1 = S.q1->trunk->encode_demo(db.states, db.actions, db.pad);
+      c2 = S.q2->trunk->encode_demo(db.states, db.actions, db.pad);
+    }
+    const torch::Tensor q = torch::min(S.q1->forward(obs, ps.action, c1), S.q2->forward(obs, ps.action, c2));
+    const torch::Tensor actor_loss = (alpha * ps.log_prob - q).mean();
+    S.actor_opt->zero_grad();
+    actor_loss.backward();
+    S.actor_opt->step();
+    S.critic_opt->zero_grad();  // the actor loss left gradients in the critics' query path; they are not applied
+
+    // Temperature: target entropy -|A|.
+    const torch::Tensor alpha_loss = -(S.log_alpha * (ps.log_prob.detach() + target_entropy)).mean();
+    S.alpha_opt->zero_grad();
+    alpha_loss.backward();
+    S.alpha_opt->step();
+
+    soft_update(*S.q1_target, *S.q1, c.tau);
+    soft_update(*S.q2_target, *S.q2, c.tau);
+    ++S.stats.updates;
+    S.stats.last_critic_loss = critic_loss.item<double>();
+    S.stats.last_actor_loss = actor_loss.item<double>();
+    S.stats.alpha = alpha.item<double>();
+    if (!std::isfinite(S.stats.last_critic_loss) || !std::isfinite(S.stats.last_actor_loss))
+      throw std::runtime_error("DDT: non-finite loss at update " + std::to_string(S.stats.updates) +
+                               " (critic " + std::to_string(S.stats.last_critic_loss) + ", actor " +
+                               std::to_string(S.stats.last_actor_loss) + "); the last good checkpoint is kept in " +
+                               (ckpt.empty() ? std::string("(none)") : ckpt));
+  }
+}
 
 // ---------------------------------------------------------------------------------------------------------------
 // The training loop.
@@ -309,7 +412,12 @@ void DdtLearner::train(const TrainContext& ctx) {
   const auto load_checkpoint = [&]() -> bool {
     if (ckpt.empty() || !fs::exists(fs::path(ckpt) / "state.json")) return false;
     const json st = read_json_file((fs::path(ckpt) / "state.json").string());
-    if (st.value("config", json()) != c.to_json())
+    // The run length may grow between a checkpoint and its resume; nothing else may change.
+    const auto resumable = [](json j) {
+      j.erase("env_steps");
+      return j;
+    };
+    if (resumable(st.value("config", json())) != resumable(c.to_json()))
       throw InputError("checkpoint '" + ckpt + "' was written with another DDT configuration; remove it to start over");
     torch::load(S.actor, (fs::path(ckpt) / "actor.pt").string());
     torch::load(S.q1, (fs::path(ckpt) / "q1.pt").string());
@@ -402,94 +510,7 @@ void DdtLearner::train(const TrainContext& ctx) {
   };
   load_checkpoint();
 
-  const float target_entropy = -static_cast<float>(ad);
-  // One SAC update on a batch grouped by demo (paper App. D.2; reference notes §7.2).
-  const auto update = [&]() {
-    std::vector<int> with_data;
-    for (int i = 0; i < n_demos; ++i)
-      if (S.buffers[static_cast<size_t>(i)].size > 0) with_data.push_back(i);
-    if (with_data.empty()) return;
-    const int K = std::min<int>(c.demos_per_batch, static_cast<int>(with_data.size()));
-    for (int k = 0; k < K; ++k)  // K distinct demos, partial Fisher-Yates
-      std::swap(with_data[static_cast<size_t>(k)],
-                with_data[static_cast<size_t>(k) + S.rng.index(with_data.size() - static_cast<size_t>(k))]);
-    const int64_t M = std::max<int64_t>(2, c.batch / K);
-    const int64_t m_demo = static_cast<int64_t>(std::llround(c.demo_share * static_cast<double>(M)));
-    std::vector<float> o(static_cast<size_t>(K * M) * od), a(static_cast<size_t>(K * M) * ad),
-        r(static_cast<size_t>(K * M)), n(static_cast<size_t>(K * M) * od), t(static_cast<size_t>(K * M));
-    std::vector<const DemoTransitions*> group;
-    for (int k = 0; k < K; ++k) {
-      const int di = with_data[static_cast<size_t>(k)];
-      group.push_back(&S.demo_rows[static_cast<size_t>(di)]);
-      for (int64_t m = 0; m < M; ++m) {
-        const DemoBuffer& b = m < m_demo ? S.demo_rows[static_cast<size_t>(di)].rows : S.buffers[static_cast<size_t>(di)];
-        const size_t row = static_cast<size_t>(S.rng.index(static_cast<uint64_t>(b.size)));
-        const size_t dst = static_cast<size_t>(k * M + m);
-        std::copy_n(b.obs.begin() + static_cast<long>(row * od), od, o.begin() + static_cast<long>(dst * od));
-        std::copy_n(b.next.begin() + static_cast<long>(row * od), od, n.begin() + static_cast<long>(dst * od));
-        std::copy_n(b.act.begin() + static_cast<long>(row * ad), ad, a.begin() + static_cast<long>(dst * ad));
-        r[dst] = b.rew[row];
-        t[dst] = b.term[row];
-      }
-    }
-    const auto T = [&](std::vector<float>& v, int64_t w) {
-      return torch::from_blob(v.data(), {K, M, w}, torch::kFloat);
-    };
-    const torch::Tensor obs = T(o, static_cast<int64_t>(od)), act = T(a, static_cast<int64_t>(ad));
-    const torch::Tensor next = T(n, static_cast<int64_t>(od));
-    const torch::Tensor rew = torch::from_blob(r.data(), {K, M}), term = torch::from_blob(t.data(), {K, M});
-    const DemoBatch db = stack_demos(group);
-    const torch::Tensor alpha = S.log_alpha.exp().detach();
-
-    // Critic: y = r + gamma (1 - terminated) (min Q_target(s', a') - alpha log pi(a' | s')). Truncation bootstraps.
-    torch::Tensor y;
-    {
-      torch::NoGradGuard guard;
-      const DemoMemory am = S.actor->trunk->encode_demo(db.states, db.actions, db.pad);
-      const PolicySample ns = S.actor->sample(next, am, S.gen);
-      const DemoMemory m1 = S.q1_target->trunk->encode_demo(db.states, db.actions, db.pad);
-      const DemoMemory m2 = S.q2_target->trunk->encode_demo(db.states, db.actions, db.pad);
-      const torch::Tensor qn = torch::min(S.q1_target->forward(next, ns.action, m1), S.q2_target->forward(next, ns.action, m2));
-      y = rew + c.gamma * (1 - term) * (qn - alpha * ns.log_prob);
-    }
-    const DemoMemory m1 = S.q1->trunk->encode_demo(db.states, db.actions, db.pad);
-    const DemoMemory m2 = S.q2->trunk->encode_demo(db.states, db.actions, db.pad);
-    const torch::Tensor critic_loss =
-        torch::mse_loss(S.q1->forward(obs, act, m1), y) + torch::mse_loss(S.q2->forward(obs, act, m2), y);
-    S.critic_opt->zero_grad();
-    critic_loss.backward();
-    S.critic_opt->step();
-
-    // Actor: mean(alpha log pi(a~ | s) - min Q(s, a~)), through the just-updated critics.
-    const DemoMemory am = S.actor->trunk->encode_demo(db.states, db.actions, db.pad);
-    const PolicySample ps = S.actor->sample(obs, am, S.gen);
-    const DemoMemory c1 = S.q1->trunk->encode_demo(db.states, db.actions, db.pad);
-    const DemoMemory c2 = S.q2->trunk->encode_demo(db.states, db.actions, db.pad);
-    const torch::Tensor q = torch::min(S.q1->forward(obs, ps.action, c1), S.q2->forward(obs, ps.action, c2));
-    const torch::Tensor actor_loss = (alpha * ps.log_prob - q).mean();
-    S.actor_opt->zero_grad();
-    actor_loss.backward();
-    S.actor_opt->step();
-    S.critic_opt->zero_grad();  // the actor loss left gradients in the critics; they are not applied
-
-    // Temperature: target entropy -|A|.
-    const torch::Tensor alpha_loss = -(S.log_alpha * (ps.log_prob.detach() + target_entropy)).mean();
-    S.alpha_opt->zero_grad();
-    alpha_loss.backward();
-    S.alpha_opt->step();
-
-    soft_update(*S.q1_target, *S.q1, c.tau);
-    soft_update(*S.q2_target, *S.q2, c.tau);
-    ++S.stats.updates;
-    S.stats.last_critic_loss = critic_loss.item<double>();
-    S.stats.last_actor_loss = actor_loss.item<double>();
-    S.stats.alpha = alpha.item<double>();
-    if (!std::isfinite(S.stats.last_critic_loss) || !std::isfinite(S.stats.last_actor_loss))
-      throw std::runtime_error("DDT: non-finite loss at update " + std::to_string(S.stats.updates) +
-                               " (critic " + std::to_string(S.stats.last_critic_loss) + ", actor " +
-                               std::to_string(S.stats.last_actor_loss) + "); the last good checkpoint is kept in " +
-                               (ckpt.empty() ? std::string("(none)") : ckpt));
-  };
+  const auto update = [&]() { sac_update(S, c, od, ad, ckpt); };
 
   // Learning curve: deterministic success on a few seen and held-out demos, fixed episode seeds.
   const std::vector<const Demo*> held_out = ctx.dataset ? ctx.dataset->split("new_demo") : std::vector<const Demo*>{};
@@ -517,7 +538,10 @@ void DdtLearner::train(const TrainContext& ctx) {
                        {"new_demo_success", new_n ? double(new_ok) / new_n : 0.0},
                        {"critic_loss", S.stats.last_critic_loss},
                        {"actor_loss", S.stats.last_actor_loss},
-                       {"alpha", S.stats.alpha}});
+                       {"alpha", S.stats.alpha},
+                       {"update_s", S.stats.update_s},
+                       {"act_s", S.stats.act_s},
+                       {"env_s", S.stats.env_s}});
     if (!ckpt.empty()) {
       std::string lines;
       for (const json& p : S.curve) lines += p.dump() + "\n";
@@ -564,14 +588,17 @@ void DdtLearner::train(const TrainContext& ctx) {
         }
       const int64_t A = static_cast<int64_t>(idx.size());
       torch::Tensor action;
+      const auto t_act = Clock::now();
       {
-        torch::NoGradGuard guard;
+        c10::InferenceMode guard;
         const DemoBatch db = stack_demos(group);
         const DemoMemory mem = S.actor->trunk->encode_demo(db.states, db.actions, db.pad);
         action = S.actor->sample(torch::from_blob(obs_batch.data(), {A, 1, static_cast<int64_t>(od)}), mem, S.gen)
                      .action.contiguous();
       }
       const float* act = action.data_ptr<float>();
+      const auto t_env = Clock::now();
+      S.stats.act_s += std::chrono::duration<double>(t_env - t_act).count();
       for (int64_t j = 0; j < A; ++j) {
         const int e = idx[static_cast<size_t>(j)];
         Env& env = *envs[static_cast<size_t>(e)];
@@ -593,6 +620,8 @@ void DdtLearner::train(const TrainContext& ctx) {
         }
       }
       S.stats.env_steps += A;
+      const auto t_update = Clock::now();
+      S.stats.env_s += std::chrono::duration<double>(t_update - t_env).count();
       if (S.stats.env_steps >= c.warmup_steps) {
         S.update_debt += static_cast<double>(A) * c.updates_per_step;
         while (S.update_debt >= 1.0) {
@@ -600,6 +629,7 @@ void DdtLearner::train(const TrainContext& ctx) {
           S.update_debt -= 1.0;
         }
       }
+      S.stats.update_s += std::chrono::duration<double>(Clock::now() - t_update).count();
     }
     ++S.stats.rounds;
     if (c.eval_every_rounds > 0 && S.stats.rounds % c.eval_every_rounds == 0) learning_curve_point();
@@ -619,6 +649,33 @@ void DdtLearner::train(const TrainContext& ctx) {
   save_checkpoint();
 }
 
+void DdtLearner::prepare_synthetic(int n_demos, int length, uint64_t seed) {
+  state_ = std::make_unique<State>(config_, seed);
+  const size_t od = spaces_.observation.dim(), ad = spaces_.action.dim();
+  Rng rng(seed);
+  state_->buffers.resize(static_cast<size_t>(n_demos));
+  state_->demo_rows.resize(static_cast<size_t>(n_demos));
+  std::vector<float> o(od), a(ad), n(od);
+  for (int d = 0; d < n_demos; ++d) {
+    DemoBuffer& b = state_->buffers[static_cast<size_t>(d)];
+    DemoTransitions& dt = state_->demo_rows[static_cast<size_t>(d)];
+    b.init(4096, od, ad);
+    dt.rows.init(length, od, ad);
+    for (int i = 0; i < 4096 + length; ++i) {
+      for (auto& x : o) x = static_cast<float>(rng.uniform(-5, 5));
+      for (auto& x : n) x = static_cast<float>(rng.uniform(-5, 5));
+      for (auto& x : a) x = static_cast<float>(rng.uniform(-1, 1));
+      (i < 4096 ? b : dt.rows).push(o.data(), a.data(), static_cast<float>(rng.uniform()), n.data(), false, od, ad);
+    }
+    dt.states = torch::from_blob(dt.rows.obs.data(), {length, static_cast<int64_t>(od)}).clone();
+    dt.actions = torch::from_blob(dt.rows.act.data(), {length, static_cast<int64_t>(ad)}).clone();
+  }
+}
+
+void DdtLearner::update_once() {
+  sac_update(*state_, config_, spaces_.observation.dim(), spaces_.action.dim(), "");
+}
+
 // ---------------------------------------------------------------------------------------------------------------
 // The imitator: keys and values of its demo are encoded and projected once, for the whole episode.
 
@@ -627,7 +684,7 @@ namespace {
 class DdtImitator : public Imitator {
  public:
   DdtImitator(Actor actor, const Demo& demo, size_t od, size_t ad) : actor_(std::move(actor)), od_(od), ad_(ad) {
-    torch::NoGradGuard guard;
+    c10::InferenceMode guard;
     const torch::Tensor s =
         torch::from_blob(const_cast<float*>(demo.states.data()), {1, demo.length, static_cast<int64_t>(od)}).clone();
     const torch::Tensor a =
@@ -635,7 +692,7 @@ class DdtImitator : public Imitator {
     memory_ = actor_->trunk->encode_demo(s, a, torch::Tensor());
   }
   void act(const float* obs, float* action) override {
-    torch::NoGradGuard guard;
+    c10::InferenceMode guard;
     const torch::Tensor o = torch::from_blob(const_cast<float*>(obs), {1, 1, static_cast<int64_t>(od_)});
     const torch::Tensor a = actor_->deterministic(o, memory_).contiguous();
     std::copy_n(a.data_ptr<float>(), ad_, action);
@@ -678,6 +735,66 @@ void DdtLearner::load(const std::string& dir) {
 
 void DdtLearner::set_budget(const Budget& budget) {
   if (!config_fixed_) config_ = ddt_preset(budget.name, config_.actor.obs_dim, config_.actor.act_dim);
+  apply_options();
+}
+
+void DdtLearner::set_options(const std::vector<std::pair<std::string, std::string>>& options) {
+  options_ = options;
+  apply_options();
+}
+
+void DdtLearner::apply_options() {
+  const auto number = [](const std::string& k, const std::string& v, double lo, double hi) {
+    size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(v, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != v.size() || !std::isfinite(x) || x < lo || x > hi)
+      throw InputError("ddt option " + k + "=" + v + " must be a number in [" + std::to_string(lo) + ", " +
+                       std::to_string(hi) + "]");
+    return x;
+  };
+  const auto integer = [&](const std::string& k, const std::string& v, double lo, double hi) {
+    const double x = number(k, v, lo, hi);
+    if (x != std::floor(x)) throw InputError("ddt option " + k + "=" + v + " must be an integer");
+    return static_cast<int64_t>(x);
+  };
+  DdtConfig& c = config_;
+  for (const auto& [k, v] : options_) {
+    if (k == "env_steps") c.env_steps = integer(k, v, 1, 1e10);
+    else if (k == "updates_per_step") c.updates_per_step = number(k, v, 0, 64);
+    else if (k == "lr") c.lr = number(k, v, 1e-7, 1);
+    else if (k == "batch") c.batch = integer(k, v, 2, 65536);
+    else if (k == "demos_per_batch") c.demos_per_batch = static_cast<int>(integer(k, v, 1, 1024));
+    else if (k == "demo_share") c.demo_share = number(k, v, 0, 1);
+    else if (k == "num_envs") c.num_envs = static_cast<int>(integer(k, v, 1, 4096));
+    else if (k == "warmup_steps") c.warmup_steps = integer(k, v, 0, 1e9);
+    else if (k == "buffer_per_demo") c.buffer_per_demo = integer(k, v, 16, 1e8);
+    else if (k == "gamma") c.gamma = number(k, v, 0, 1);
+    else if (k == "alpha") c.reward.alpha = number(k, v, 0, 1e6);
+    else if (k == "eta") c.reward.eta = number(k, v, 0, 1e6);
+    else if (k == "reward") c.reward.variant = parse_reward_variant(v);
+    else if (k == "optimizer") {
+      if (v != "adam" && v != "rmsprop") throw InputError("ddt option optimizer=" + v + " must be adam or rmsprop");
+      c.optimizer = v;
+    } else if (k == "curriculum") c.curriculum = integer(k, v, 0, 1) == 1;
+    else if (k == "eval_every_rounds") c.eval_every_rounds = static_cast<int>(integer(k, v, 0, 1e9));
+    else if (k == "d_model") c.actor.d_model = c.critic.d_model = integer(k, v, 4, 4096);
+    else if (k == "heads") c.actor.heads = c.critic.heads = integer(k, v, 1, 256);
+    else if (k == "ff") c.actor.ff = c.critic.ff = integer(k, v, 4, 16384);
+    else if (k == "attention_layers") c.actor.attention_layers = c.critic.attention_layers = integer(k, v, 1, 64);
+    else if (k == "encoder_layers") c.actor.encoder_layers = c.critic.encoder_layers = integer(k, v, 1, 64);
+    else if (k == "checkpoint_every_s") c.checkpoint_every_s = number(k, v, 0, 1e9);
+    else
+      throw InputError("unknown ddt option '" + k +
+                       "'; expected one of: env_steps, updates_per_step, lr, batch, demos_per_batch, demo_share, "
+                       "num_envs, warmup_steps, buffer_per_demo, gamma, alpha, eta, reward, optimizer, curriculum, "
+                       "eval_every_rounds, d_model, heads, ff, attention_layers, encoder_layers, checkpoint_every_s");
+  }
+  if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
 }
 
 OSIL_REGISTER_LEARNER(DdtLearner, "ddt", "Deep Demonstration Tracing: demonstration transformer + SAC + OSIL reward");

@@ -46,6 +46,7 @@ class DdtLearner : public Learner {
   ~DdtLearner() override;
   json config() const override;
   void set_budget(const Budget& budget) override;
+  void set_options(const std::vector<std::pair<std::string, std::string>>& options) override;
   void setup(const TaskSpaces& spaces) override;
   void train(const TrainContext& ctx) override;
   std::unique_ptr<Imitator> imitator(const Demo& demo) const override;
@@ -59,13 +60,22 @@ class DdtLearner : public Learner {
   struct Stats {
     int64_t env_steps = 0, updates = 0, rounds = 0;
     double last_critic_loss = 0, last_actor_loss = 0, alpha = 0;
+    double update_s = 0, act_s = 0, env_s = 0;  ///< Wall time in SAC updates, actor forwards, env steps + rewards.
   };
   const Stats& stats() const;
 
+  /// For benchmarks: fills n_demos buffers with random transitions and demos of `length` steps, then
+  /// update_once() runs one SAC update exactly as training does.
+  void prepare_synthetic(int n_demos, int length, uint64_t seed);
+  void update_once();
+
+  struct State;  // opaque
+
  private:
-  struct State;
+  void apply_options();
   DdtConfig config_;
   bool config_fixed_ = false;
+  std::vector<std::pair<std::string, std::string>> options_;
   std::unique_ptr<State> state_;
 };
 

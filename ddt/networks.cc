@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "ddt/networks.h"
 
+#include <dlfcn.h>
+
 #include <cmath>
 
 namespace osil::ddt {
@@ -160,6 +162,12 @@ torch::Tensor CriticImpl::forward(const torch::Tensor& obs, const torch::Tensor&
   torch::Tensor h = leaky(join(torch::cat({trunk(obs, memory), action}, -1)));
   h = norm(h + ff2(leaky(ff1(h))));
   return value(h).squeeze(-1);
+}
+
+void use_one_thread() {
+  torch::set_num_threads(1);
+  using SetThreads = void (*)(int);
+  if (auto f = reinterpret_cast<SetThreads>(::dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) f(1);
 }
 
 void hard_update(torch::nn::Module& target, const torch::nn::Module& source) {

@@ -108,6 +108,10 @@ struct CriticImpl : torch::nn::Module {
 };
 TORCH_MODULE(Critic);
 
+/// One compute thread: torch's intra-op pool and OpenBLAS's own pthread pool (Debian's LibTorch uses
+/// libopenblas0-pthread, which ignores torch::set_num_threads; two spinning pools on 2 vCPUs measured 2-3x slower).
+void use_one_thread();
+
 /// Copies parameters and buffers (targets := sources).
 void hard_update(torch::nn::Module& target, const torch::nn::Module& source);
 /// target := (1 - tau) target + tau source.

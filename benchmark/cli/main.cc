@@ -91,6 +91,8 @@ int main(int argc, char** argv) {
   run->add_option("--dataset-seed", seed, "Seed of the generated dataset")->capture_default_str();
   run->add_option("--shard", shard, "Run only cells i, i+n, ... of the plan (i/n)");
   run->add_flag("--force", force, "Rerun cells that already have a result");
+  std::vector<std::string> learner_options;
+  run->add_option("--learner-option", learner_options, "Learner hyper-parameter override key=value; repeatable");
   run->add_flag("--no-progress", no_progress, "No progress bar");
   run->add_flag("--quiet", quiet, "Do not print the table");
 
@@ -154,6 +156,11 @@ int main(int argc, char** argv) {
       req.force = force;
       req.progress = !no_progress;
       parse_shard(shard, req);
+      for (const std::string& kv : learner_options) {
+        const size_t eq = kv.find('=');
+        if (eq == std::string::npos || eq == 0) throw InputError("--learner-option '" + kv + "' must be key=value");
+        req.learner_options.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+      }
       std::string table;
       const int failed = osil::run(req, &table);
       if (!quiet) std::cout << table << std::flush;

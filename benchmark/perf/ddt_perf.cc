@@ -20,10 +20,10 @@ NetDef paper_actor() {
 
 // Actor action latency at paper size, demo of 40 steps cached (the imitator's per-step path).
 void BM_DdtActorActCached(benchmark::State& state) {
-  torch::set_num_threads(1);
+  use_one_thread();
   torch::manual_seed(0);
   Actor actor(paper_actor());
-  torch::NoGradGuard guard;
+  c10::InferenceMode guard;
   const auto demo_s = torch::randn({1, 40, 10}), demo_a = torch::randn({1, 40, 2});
   const DemoMemory mem = actor->trunk->encode_demo(demo_s, demo_a, torch::Tensor());
   const auto obs = torch::randn({1, 1, 10});
@@ -33,7 +33,7 @@ BENCHMARK(BM_DdtActorActCached)->Unit(benchmark::kMicrosecond);
 
 // Forward + backward of the actor trunk on a batch of G demos x M queries, grouped vs naive attention.
 void trunk_fwd_bwd(benchmark::State& state, bool naive) {
-  torch::set_num_threads(1);
+  use_one_thread();
   torch::manual_seed(0);
   const int64_t G = state.range(0), M = 256 / G, L = 40;
   DemoTransformer trunk(paper_actor());
@@ -49,5 +49,32 @@ void BM_DdtTrunkGrouped(benchmark::State& s) { trunk_fwd_bwd(s, false); }
 void BM_DdtTrunkNaive(benchmark::State& s) { trunk_fwd_bwd(s, true); }
 BENCHMARK(BM_DdtTrunkGrouped)->Arg(6)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DdtTrunkNaive)->Arg(6)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+
+namespace {
+
+// One full SAC update (both critics, targets, actor, temperature), batch 256, demos of 40 steps, at each preset.
+void BM_DdtSacUpdate(benchmark::State& state, const std::string& preset, int demos_per_batch) {
+  use_one_thread();
+  osil::ddt::DdtLearner learner;
+  osil::ddt::DdtConfig c = osil::ddt::ddt_preset(preset, 10, 2);
+  c.batch = 256;
+  c.demos_per_batch = demos_per_batch;
+  learner.set_config(c);
+  osil::TaskSpaces spaces;
+  spaces.observation.low.assign(10, 0.0f);
+  spaces.observation.high.assign(10, 1.0f);
+  spaces.action.low.assign(2, -1.0f);
+  spaces.action.high.assign(2, 1.0f);
+  learner.setup(spaces);
+  learner.prepare_synthetic(demos_per_batch, 40, 1);
+  for (auto _ : state) learner.update_once();
+}
+BENCHMARK_CAPTURE(BM_DdtSacUpdate, paper_6demos, std::string("paper"), 6)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK_CAPTURE(BM_DdtSacUpdate, paper_1demo, std::string("paper"), 1)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK_CAPTURE(BM_DdtSacUpdate, standard, std::string("standard"), 8)->Unit(benchmark::kMillisecond)->Iterations(10);
+BENCHMARK_CAPTURE(BM_DdtSacUpdate, quick, std::string("quick"), 4)->Unit(benchmark::kMillisecond)->Iterations(20);
+BENCHMARK_CAPTURE(BM_DdtSacUpdate, smoke, std::string("smoke"), 4)->Unit(benchmark::kMillisecond)->Iterations(50);
 
 }  // namespace

@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: MIT
+#include "ddt/ddt_learner.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "suites/core/error.h"
+#include "suites/core/rng.h"
+#include "suites/vpam/vpam_suite.h"
+
+namespace osil::ddt {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A tiny DDT: seconds per run.
+DdtConfig tiny(int64_t env_steps) {
+  DdtConfig c = ddt_preset("smoke", 10, 2);
+  c.actor.d_model = c.critic.d_model = 16;
+  c.actor.ff = c.critic.ff = 32;
+  c.actor.encoder_layers = c.critic.encoder_layers = 1;
+  c.env_steps = env_steps;
+  c.warmup_steps = 50;
+  c.updates_per_step = 0.25;
+  c.batch = 32;
+  c.demos_per_batch = 2;
+  c.num_envs = 2;
+  c.eval_every_rounds = 0;
+  c.checkpoint_every_s = 1e9;
+  return c;
+}
+
+struct Fixture {
+  vpam::VpamSuite suite;
+  std::string setting = "single-map/no-obstacles/coords";
+  Dataset data = suite.generate_dataset(setting, 0, "smoke");
+  TrainContext ctx(uint64_t seed, const std::string& ckpt, int n_seen = 4) {
+    TrainContext c;
+    c.suite = &suite;
+    c.setting = setting;
+    c.dataset = &data;
+    const auto seen = data.split("seen");
+    c.seen.assign(seen.begin(), seen.begin() + std::min<size_t>(seen.size(), static_cast<size_t>(n_seen)));
+    c.make_env = [this] { return suite.make_env(setting, data); };
+    c.seed = seed;
+    c.checkpoint_dir = ckpt;
+    return c;
+  }
+  std::unique_ptr<DdtLearner> learner(const DdtConfig& c) {
+    auto l = std::make_unique<DdtLearner>();
+    l->set_config(c);
+    auto env = suite.make_env(setting, data);
+    l->setup({env->observation_space(), env->action_space(), env->horizon()});
+    return l;
+  }
+};
+
+uint64_t params_hash(const Actor& a) {
+  uint64_t h = 0xCBF29CE484222325ull;
+  for (const auto& p : a->parameters()) {
+    const torch::Tensor t = p.detach().contiguous();
+    h = fnv1a64(std::string_view(static_cast<const char*>(t.data_ptr()), t.numel() * sizeof(float)), h);
+  }
+  return h;
+}
+
+std::string tmp(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("osil-ddt-" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  return d.string();
+}
+
+TEST(DdtLearner, SameSeedSameWeightsGoldenHash) {
+  Fixture f;
+  auto a = f.learner(tiny(400)), b = f.learner(tiny(400)), c = f.learner(tiny(400));
+  a->train(f.ctx(7, ""));
+  b->train(f.ctx(7, ""));
+  c->train(f.ctx(8, ""));
+  EXPECT_GT(a->stats().updates, 50);
+  EXPECT_EQ(params_hash(a->actor()), params_hash(b->actor()));
+  EXPECT_NE(params_hash(a->actor()), params_hash(c->actor()));
+  // Golden value: a change in the network, the update, the reward, the env or the data changes it. Update it
+  // deliberately and say why in the commit.
+  EXPECT_EQ(params_hash(a->actor()), 0x81742b4eda2233ccull) << std::hex << params_hash(a->actor());
+}
+
+TEST(DdtLearner, ResumedEqualsUninterrupted) {
+  Fixture f;
+  const std::string ckpt = tmp("resume");
+  auto first = f.learner(tiny(300));
+  first->train(f.ctx(3, ckpt));  // stops at 300 env steps and leaves a checkpoint, as a killed run would
+  ASSERT_TRUE(fs::exists(ckpt + "/state.json"));
+  auto resumed = f.learner(tiny(600));
+  resumed->train(f.ctx(3, ckpt));  // picks up the checkpoint and continues to 600
+  auto straight = f.learner(tiny(600));
+  straight->train(f.ctx(3, ""));
+  EXPECT_EQ(resumed->stats().env_steps, straight->stats().env_steps);
+  EXPECT_EQ(resumed->stats().updates, straight->stats().updates);
+  EXPECT_EQ(params_hash(resumed->actor()), params_hash(straight->actor()));
+}
+
+TEST(DdtLearner, CheckpointOfAnotherConfigurationIsRefused) {
+  Fixture f;
+  const std::string ckpt = tmp("other");
+  f.learner(tiny(200))->train(f.ctx(3, ckpt));
+  DdtConfig other = tiny(200);
+  other.lr = 0.5;
+  EXPECT_THROW(f.learner(other)->train(f.ctx(3, ckpt)), InputError);
+}
+
+TEST(DdtLearner, SaveLoadRoundTripGivesTheSameActions) {
+  Fixture f;
+  auto a = f.learner(tiny(300));
+  a->train(f.ctx(5, ""));
+  const std::string dir = tmp("model");
+  a->save(dir);
+  auto b = f.learner(tiny(300));
+  b->load(dir);
+  const Demo& demo = *f.data.split("new_demo")[0];
+  auto ia = a->imitator(demo), ib = b->imitator(demo);
+  float x[2], y[2];
+  for (int t = 0; t < demo.length; ++t) {
+    ia->act(demo.state(t, 10), x);
+    ib->act(demo.state(t, 10), y);
+    EXPECT_EQ(x[0], y[0]);
+    EXPECT_EQ(x[1], y[1]);
+  }
+  DdtConfig other = tiny(300);
+  other.actor.d_model = 32;
+  auto c = f.learner(other);
+  EXPECT_THROW(c->load(dir), InputError);
+  EXPECT_THROW(f.learner(tiny(300))->load(tmp("missing")), InputError);
+}
+
+TEST(DdtLearner, NonFiniteTrainingStopsWithAClearMessage) {
+  Fixture f;
+  DdtConfig c = tiny(2000);
+  c.lr = 1e6;  // diverges
+  c.reward.alpha = 1e30;
+  try {
+    f.learner(c)->train(f.ctx(1, ""));
+    FAIL() << "expected divergence to be caught";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("non-finite"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace osil::ddt

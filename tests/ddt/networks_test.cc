@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: MIT
+#include "ddt/networks.h"
+
+#include <gtest/gtest.h>
+
+namespace osil::ddt {
+namespace {
+
+NetDef small() {
+  NetDef d;
+  d.obs_dim = 10;
+  d.act_dim = 2;
+  d.d_model = 32;
+  d.heads = 4;
+  d.ff = 48;
+  d.encoder_layers = 3;
+  d.attention_layers = 3;
+  return d;
+}
+
+TEST(Networks, GroupedAttentionEqualsNaiveAttention) {
+  torch::manual_seed(1);
+  DemoTransformer trunk(small());
+  const int64_t G = 3, M = 5, L = 7;
+  const auto obs = torch::randn({G, M, 10}), ds = torch::randn({G, L, 10}), da = torch::randn({G, L, 2});
+  auto pad = torch::zeros({G, L}, torch::kBool);
+  pad.index_put_({1, torch::indexing::Slice(4, L)}, true);  // demo 1 is 4 steps long
+  pad.index_put_({2, torch::indexing::Slice(6, L)}, true);
+  const auto grouped = trunk->forward(obs, trunk->encode_demo(ds, da, pad));
+  const auto naive = trunk->forward_naive(obs, ds, da, pad);
+  EXPECT_LT((grouped - naive).abs().max().item<float>(), 1e-5);
+  // Padding is ignored: the padded tokens of demo 1 can hold anything.
+  auto ds2 = ds.clone();
+  ds2.index_put_({1, torch::indexing::Slice(4, L)}, 1000.0);
+  const auto grouped2 = trunk->forward(obs, trunk->encode_demo(ds2, da, pad));
+  EXPECT_LT((grouped2 - grouped).abs().max().item<float>(), 1e-5);
+  // And a demo evaluated alone equals the same demo in the padded batch.
+  const auto alone = trunk->forward(obs.slice(0, 1, 2), trunk->encode_demo(ds.slice(0, 1, 2).slice(1, 0, 4),
+                                                                           da.slice(0, 1, 2).slice(1, 0, 4), {}));
+  EXPECT_LT((alone - grouped.slice(0, 1, 2)).abs().max().item<float>(), 1e-5);
+}
+
+TEST(Networks, GradientsReachEveryParameter) {
+  torch::manual_seed(2);
+  Actor actor(small());
+  Critic critic(small());
+  auto gen = at::detail::createCPUGenerator(3);
+  const auto obs = torch::randn({2, 4, 10}), ds = torch::randn({2, 6, 10}), da = torch::randn({2, 6, 2});
+  const PolicySample ps = actor->sample(obs, actor->trunk->encode_demo(ds, da, {}), gen);
+  const auto q = critic->forward(obs, ps.action, critic->trunk->encode_demo(ds, da, {}));
+  (ps.log_prob.mean() - q.mean()).backward();
+  for (const auto& p : actor->named_parameters()) {
+    ASSERT_TRUE(p.value().grad().defined()) << "actor " << p.key();
+    EXPECT_GT(p.value().grad().abs().sum().item<float>(), 0.0f) << "actor " << p.key();
+  }
+  for (const auto& p : critic->named_parameters()) {
+    ASSERT_TRUE(p.value().grad().defined()) << "critic " << p.key();
+    EXPECT_GT(p.value().grad().abs().sum().item<float>(), 0.0f) << "critic " << p.key();
+  }
+}
+
+TEST(Networks, TanhGaussianLogProbMatchesChangeOfVariables) {
+  // For one dimension: log pi(a) = log N(u) - log(scale (1 - tanh^2 u)); check against a direct evaluation.
+  NetDef d = small();
+  d.act_dim = 1;
+  torch::manual_seed(4);
+  Actor actor(d);
+  auto gen = at::detail::createCPUGenerator(5);
+  const auto obs = torch::randn({1, 3, 10}), ds = torch::randn({1, 4, 10}), da = torch::randn({1, 4, 1});
+  const DemoMemory mem = actor->trunk->encode_demo(ds, da, {});
+  const PolicySample ps = actor->sample(obs, mem, gen);
+  auto [mu, log_std] = actor->heads(actor->trunk->forward(obs, mem));
+  const auto u = torch::atanh(ps.action / d.action_scale);
+  const auto sd = log_std.exp();
+  const auto direct = (-0.5 * ((u - mu) / sd).pow(2) - log_std - 0.5 * std::log(2 * M_PI) -
+                       torch::log(d.action_scale * (1 - torch::tanh(u).pow(2))))
+                          .sum(-1);
+  EXPECT_LT((direct - ps.log_prob).abs().max().item<float>(), 1e-3);
+}
+
+}  // namespace
+}  // namespace osil::ddt
