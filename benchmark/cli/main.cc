@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
 // osil-bench: the command line. Every user error is one line on stderr and exit code 2.
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -39,6 +41,47 @@ Dataset dataset_for(const Suite& suite, const std::string& setting, const std::s
     return d;
   }
   return suite.generate_dataset(setting, seed, parse_budget(budget).dataset_scale);
+}
+
+// --jobs N: N child processes of this binary, each running shard i/N of the plan with one thread, then one
+// leaderboard over everything. Processes, not threads: two torch threads in one process ran several times slower
+// on 2 vCPUs, two one-thread processes each kept full speed.
+int run_jobs(int jobs, int argc, char** argv, const RunRequest& req, bool quiet) {
+  std::vector<pid_t> children;
+  for (int i = 0; i < jobs; ++i) {
+    std::vector<std::string> args;
+    for (int a = 0; a < argc; ++a) {
+      const std::string s = argv[a];
+      if (s == "--jobs" || s == "--shard") {
+        ++a;
+        continue;
+      }
+      if (s.rfind("--jobs=", 0) == 0 || s.rfind("--shard=", 0) == 0) continue;
+      args.push_back(s);
+    }
+    for (const std::string& extra : {std::string("--shard"), std::to_string(i) + "/" + std::to_string(jobs),
+                                     std::string("--quiet"), std::string("--no-progress")})
+      args.push_back(extra);
+    std::vector<char*> cargs;
+    for (std::string& s : args) cargs.push_back(s.data());
+    cargs.push_back(nullptr);
+    pid_t pid = 0;
+    if (::posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, cargs.data(), environ) != 0)
+      throw std::runtime_error("cannot start a worker process");
+    children.push_back(pid);
+  }
+  int failed = 0;
+  for (pid_t pid : children) {
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    failed += !(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  }
+  const metrics::LoadedRuns loaded = metrics::load_runs({req.out_dir});
+  const json board = metrics::build_leaderboard(loaded, metrics::BootstrapDef{});
+  write_json_file(req.out_dir + "/leaderboard.json", board);
+  if (!quiet) std::cout << metrics::format_leaderboard(board, "text") << std::flush;
+  std::fprintf(stderr, "osil-bench: %d worker(s) finished, %d failed; results in %s\n", jobs, failed, req.out_dir.c_str());
+  return failed ? 1 : 0;
 }
 
 int cmd_list() {
@@ -95,6 +138,10 @@ int main(int argc, char** argv) {
   run->add_option("--learner-option", learner_options, "Learner hyper-parameter override key=value; repeatable");
   run->add_flag("--no-progress", no_progress, "No progress bar");
   run->add_flag("--quiet", quiet, "Do not print the table");
+  int jobs = 1;
+  run->add_option("--jobs", jobs, "Worker processes, one thread each (cells are split between them)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
 
   std::vector<std::string> inputs;
   auto* lb = app.add_subcommand("leaderboard", "Merge run files into a table (mean ± s.e. and IQM with bootstrap CI)");
@@ -160,6 +207,11 @@ int main(int argc, char** argv) {
         const size_t eq = kv.find('=');
         if (eq == std::string::npos || eq == 0) throw InputError("--learner-option '" + kv + "' must be key=value");
         req.learner_options.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+      }
+      if (jobs > 1) {
+        if (!shard.empty()) throw InputError("--jobs and --shard cannot be combined");
+        osil::plan(req);  // validate names before starting workers
+        return run_jobs(jobs, argc, argv, req, quiet);
       }
       std::string table;
       const int failed = osil::run(req, &table);

@@ -148,3 +148,47 @@ TEST(DdtLearner, NonFiniteTrainingStopsWithAClearMessage) {
 
 }  // namespace
 }  // namespace osil::ddt
+
+namespace osil::ddt {
+namespace {
+
+// A one-demo toy: the shortest demo of the smoke map, learned from scratch in seconds.
+TEST(DdtLearner, LearnsAOneDemoToyMaze) {
+  Fixture f;
+  const Demo* shortest = nullptr;
+  for (const Demo* d : f.data.split("seen"))
+    if (!shortest || d->length < shortest->length) shortest = d;
+  TrainContext ctx = f.ctx(11, "");
+  ctx.seen = {shortest};
+  DdtConfig c = tiny(std::getenv("OSIL_TOY_STEPS") ? std::atoi(std::getenv("OSIL_TOY_STEPS")) : 4000);
+  c.actor.d_model = c.critic.d_model = 32;
+  c.actor.ff = c.critic.ff = 64;
+  c.updates_per_step = 0.5;
+  c.demos_per_batch = 1;
+  c.batch = 64;
+  c.num_envs = 4;
+  auto l = f.learner(c);
+  l->train(ctx);
+  auto env = f.suite.make_env(f.setting, f.data);
+  int success = 0;
+  for (uint64_t e = 0; e < 20; ++e) {
+    auto im = l->imitator(*shortest);
+    const float* obs = env->reset({shortest, 0, 0.1, e, true});
+    float a[2];
+    while (true) {
+      im->act(obs, a);
+      const StepResult& r = env->step(a);
+      obs = r.obs;
+      if (r.terminated || r.truncated) {
+        success += r.info.success;
+        break;
+      }
+    }
+  }
+  std::printf("toy: demo length %d, %lld updates, success %d/20, critic loss %.3g, alpha %.3g\n", shortest->length,
+              static_cast<long long>(l->stats().updates), success, l->stats().last_critic_loss, l->stats().alpha);
+  EXPECT_GE(success, 16);
+}
+
+}  // namespace
+}  // namespace osil::ddt
