@@ -55,8 +55,9 @@ add_library(osil_baselines OBJECT baselines/replay/replay.cc baselines/match/mat
 target_link_libraries(osil_baselines PUBLIC osil_runner)
 
 # ddt: the DDT learner (LibTorch).
-add_library(osil_ddt OBJECT ddt/osil_reward.cc ddt/networks.cc ddt/ddt_learner.cc)
+add_library(osil_ddt OBJECT ddt/osil_reward.cc ddt/networks.cc ddt/fast_actor.cc ddt/ddt_learner.cc)
 target_link_libraries(osil_ddt PUBLIC osil_runner ${TORCH_LIBRARIES})
+target_include_directories(osil_ddt PUBLIC /usr/include/eigen3)
 
 set(OSIL_REGISTERED $<TARGET_OBJECTS:osil_vpam> $<TARGET_OBJECTS:osil_baselines> $<TARGET_OBJECTS:osil_ddt>)
 

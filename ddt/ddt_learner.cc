@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "ddt/fast_actor.h"
 #include "suites/core/error.h"
 #include "suites/core/rng.h"
 
@@ -681,34 +682,21 @@ void DdtLearner::update_once() {
 
 namespace {
 
+// The per-step path runs on FastActor (Eigen); the torch path computes the same numbers (fast_actor_test.cc).
 class DdtImitator : public Imitator {
  public:
-  DdtImitator(Actor actor, const Demo& demo, size_t od, size_t ad) : actor_(std::move(actor)), od_(od), ad_(ad) {
-    c10::InferenceMode guard;
-    const torch::Tensor s =
-        torch::from_blob(const_cast<float*>(demo.states.data()), {1, demo.length, static_cast<int64_t>(od)}).clone();
-    const torch::Tensor a =
-        torch::from_blob(const_cast<float*>(demo.actions.data()), {1, demo.length, static_cast<int64_t>(ad)}).clone();
-    memory_ = actor_->trunk->encode_demo(s, a, torch::Tensor());
-  }
-  void act(const float* obs, float* action) override {
-    c10::InferenceMode guard;
-    const torch::Tensor o = torch::from_blob(const_cast<float*>(obs), {1, 1, static_cast<int64_t>(od_)});
-    const torch::Tensor a = actor_->deterministic(o, memory_).contiguous();
-    std::copy_n(a.data_ptr<float>(), ad_, action);
-  }
+  DdtImitator(Actor actor, const Demo& demo) : fast_(*actor, demo.states.data(), demo.actions.data(), demo.length) {}
+  void act(const float* obs, float* action) override { fast_.act(obs, action); }
 
  private:
-  Actor actor_;
-  DemoMemory memory_;
-  size_t od_, ad_;
+  FastActor fast_;
 };
 
 }  // namespace
 
 std::unique_ptr<Imitator> DdtLearner::imitator(const Demo& demo) const {
   if (!state_) throw InputError("DDT: imitator() before train() or load()");
-  return std::make_unique<DdtImitator>(state_->actor, demo, spaces_.observation.dim(), spaces_.action.dim());
+  return std::make_unique<DdtImitator>(state_->actor, demo);
 }
 
 void DdtLearner::save(const std::string& dir) const {

@@ -5,6 +5,7 @@
 #include <torch/torch.h>
 
 #include "ddt/ddt_learner.h"
+#include "ddt/fast_actor.h"
 #include "ddt/networks.h"
 
 namespace {
@@ -30,6 +31,22 @@ void BM_DdtActorActCached(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(actor->deterministic(obs, mem).data_ptr<float>());
 }
 BENCHMARK(BM_DdtActorActCached)->Unit(benchmark::kMicrosecond);
+
+// The imitator's per-step path: the same actor on Eigen (FastActor), demo of 40 steps projected once.
+void BM_DdtFastActorAct(benchmark::State& state) {
+  use_one_thread();
+  torch::manual_seed(0);
+  Actor actor(paper_actor());
+  const auto demo_s = torch::randn({40, 10}), demo_a = torch::randn({40, 2});
+  FastActor fast(*actor, demo_s.data_ptr<float>(), demo_a.data_ptr<float>(), 40);
+  const auto obs = torch::randn({10});
+  float a[2];
+  for (auto _ : state) {
+    fast.act(obs.data_ptr<float>(), a);
+    benchmark::DoNotOptimize(a[0]);
+  }
+}
+BENCHMARK(BM_DdtFastActorAct)->Unit(benchmark::kMicrosecond);
 
 // Forward + backward of the actor trunk on a batch of G demos x M queries, grouped vs naive attention.
 void trunk_fwd_bwd(benchmark::State& state, bool naive) {

@@ -1,0 +1,106 @@
+// SPDX-License-Identifier: MIT
+#include "ddt/fast_actor.h"
+
+#include <cmath>
+
+namespace osil::ddt {
+namespace {
+
+Eigen::VectorXf leaky(Eigen::VectorXf x) {
+  for (Eigen::Index i = 0; i < x.size(); ++i) x[i] = x[i] > 0 ? x[i] : 0.01f * x[i];
+  return x;
+}
+
+}  // namespace
+
+Eigen::VectorXf FastActor::Norm::operator()(const Vec& x) const {
+  const float mean = x.mean();
+  const Vec c = x.array() - mean;
+  const float var = c.squaredNorm() / static_cast<float>(x.size());
+  return (c / std::sqrt(var + 1e-5f)).cwiseProduct(g) + b;
+}
+
+Eigen::VectorXf FastActor::Encoder::operator()(const Vec& x) const {
+  Vec h = leaky(input(x));
+  for (size_t k = 0; k < ff1.size(); ++k) h = norms[k](h + ff2[k](leaky(ff1[k](h))));
+  return h;
+}
+
+FastActor::Linear FastActor::copy(torch::nn::Linear& l) {
+  const torch::Tensor w = l->weight.detach().contiguous(), b = l->bias.detach().contiguous();
+  Linear out;
+  out.w = Eigen::Map<const Mat>(w.data_ptr<float>(), w.size(0), w.size(1));
+  out.b = Eigen::Map<const Vec>(b.data_ptr<float>(), b.size(0));
+  return out;
+}
+
+FastActor::Norm FastActor::copy(torch::nn::LayerNorm& n) {
+  const torch::Tensor g = n->weight.detach().contiguous(), b = n->bias.detach().contiguous();
+  return {Eigen::Map<const Vec>(g.data_ptr<float>(), g.size(0)), Eigen::Map<const Vec>(b.data_ptr<float>(), b.size(0))};
+}
+
+FastActor::Encoder FastActor::copy(TokenEncoderImpl& e) {
+  Encoder out;
+  out.input = copy(e.input);
+  for (size_t k = 0; k < e.ff1.size(); ++k) {
+    out.ff1.push_back(copy(e.ff1[k]));
+    out.ff2.push_back(copy(e.ff2[k]));
+    out.norms.push_back(copy(e.norms[k]));
+  }
+  return out;
+}
+
+FastActor::FastActor(ActorImpl& actor, const float* demo_states, const float* demo_actions, int64_t length)
+    : def_(actor.def) {
+  DemoTransformerImpl& trunk = *actor.trunk;
+  state_encoder_ = copy(*trunk.state_encoder);
+  const Encoder value_encoder = copy(*trunk.value_encoder);
+  const int64_t od = def_.obs_dim, ad = def_.act_dim, d = def_.d_model;
+  Mat keys(length, d), values(length, d);
+  Vec sa(od + ad);
+  for (int64_t t = 0; t < length; ++t) {
+    const Eigen::Map<const Vec> s(demo_states + t * od, od);
+    keys.row(t) = state_encoder_(s).transpose();
+    sa.head(od) = s;
+    sa.tail(ad) = Eigen::Map<const Vec>(demo_actions + t * ad, ad);
+    values.row(t) = value_encoder(sa).transpose();
+  }
+  for (DemoAttention& l : trunk.layers) {
+    Layer layer;
+    layer.q = copy(l->q);
+    layer.out = copy(l->out);
+    layer.ff1 = copy(l->ff1);
+    layer.ff2 = copy(l->ff2);
+    layer.norm1 = copy(l->norm1);
+    layer.norm2 = copy(l->norm2);
+    const Linear k = copy(l->k), v = copy(l->v);
+    layer.keys = (keys * k.w.transpose()).rowwise() + k.b.transpose();
+    layer.values = (values * v.w.transpose()).rowwise() + v.b.transpose();
+    layers_.push_back(std::move(layer));
+  }
+  final_norm_ = copy(trunk.final_norm);
+  mu_ = copy(actor.mu);
+}
+
+void FastActor::act(const float* obs, float* action) const {
+  const int64_t heads = def_.heads, dh = def_.d_model / def_.heads;
+  const float scale = 1.0f / std::sqrt(static_cast<float>(dh));
+  Vec c = state_encoder_(Eigen::Map<const Vec>(obs, def_.obs_dim));
+  Vec att(def_.d_model);
+  for (const Layer& l : layers_) {
+    const Vec q = l.q(c);
+    for (int64_t h = 0; h < heads; ++h) {
+      // scores over the demo for this head, softmax, weighted values
+      Vec s = l.keys.middleCols(h * dh, dh) * q.segment(h * dh, dh) * scale;
+      s = (s.array() - s.maxCoeff()).exp();
+      s /= s.sum();
+      att.segment(h * dh, dh) = l.values.middleCols(h * dh, dh).transpose() * s;
+    }
+    Vec x = l.norm1(c + l.out(att));
+    c = l.norm2(x + l.ff2(leaky(l.ff1(x))));
+  }
+  const Vec mu = mu_(final_norm_(c));
+  for (int64_t k = 0; k < def_.act_dim; ++k) action[k] = static_cast<float>(def_.action_scale) * std::tanh(mu[k]);
+}
+
+}  // namespace osil::ddt

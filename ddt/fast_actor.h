@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: MIT
+// The actor's per-step path without LibTorch's dispatcher: at one query per step, a torch forward is ~110 small
+// ops of ~4 us overhead each; the same math on Eigen matrices copied from the trained weights runs in a fraction
+// of that. Keys and values of the demo are projected once per imitator (per episode or demo), as in the torch
+// path. tests/ddt/fast_actor_test.cc checks it against ActorImpl::deterministic to 1e-5.
+#pragma once
+
+#include <Eigen/Dense>
+#include <vector>
+
+#include "ddt/networks.h"
+
+namespace osil::ddt {
+
+class FastActor {
+ public:
+  /// Copies the weights of a trained actor and projects the demo's keys and values (demo: T x obs, T x act).
+  FastActor(ActorImpl& actor, const float* demo_states, const float* demo_actions, int64_t length);
+  /// The deterministic action scale * tanh(mu) for one observation.
+  void act(const float* obs, float* action) const;
+
+ private:
+  using Mat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  using Vec = Eigen::VectorXf;
+  struct Linear {
+    Mat w;  // out x in
+    Vec b;
+    Vec operator()(const Vec& x) const { return w * x + b; }
+  };
+  struct Norm {
+    Vec g, b;
+    Vec operator()(const Vec& x) const;
+  };
+  struct Encoder {
+    Linear input;
+    std::vector<Linear> ff1, ff2;
+    std::vector<Norm> norms;
+    Vec operator()(const Vec& x) const;
+  };
+  struct Layer {
+    Linear q, out, ff1, ff2;
+    Norm norm1, norm2;
+    Mat keys, values;  // L x d, this layer's projections
+  };
+  static Linear copy(torch::nn::Linear& l);
+  static Norm copy(torch::nn::LayerNorm& n);
+  static Encoder copy(TokenEncoderImpl& e);
+
+  NetDef def_;
+  Encoder state_encoder_;
+  std::vector<Layer> layers_;
+  Norm final_norm_;
+  Linear mu_;
+};
+
+}  // namespace osil::ddt
