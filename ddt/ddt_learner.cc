@@ -64,10 +64,11 @@ DdtConfig ddt_preset(const std::string& budget, int64_t obs, int64_t act) {
     c.batch = 256;
     c.demos_per_batch = 4;
     c.lr = 3e-4;
-    c.env_steps = 400000;
+    c.env_steps = 140000;  // ~35k updates of ~30 ms: about 20 minutes on one core
     c.updates_per_step = 0.25;
     c.num_envs = 16;
     c.buffer_per_demo = 20000;
+    c.eval_every_rounds = 25;
   } else if (budget == "standard") {
     c.actor = net(obs, act, 128, 4, 256, 3, 3);
     c.critic = net(obs, act, 128, 4, 256, 3, 3);
@@ -234,7 +235,7 @@ void DdtLearner::setup(const TaskSpaces& spaces) {
   Learner::setup(spaces);
   use_one_thread();
   const int64_t od = static_cast<int64_t>(spaces.observation.dim()), ad = static_cast<int64_t>(spaces.action.dim());
-  if (!config_fixed_) config_ = ddt_preset(config_.preset, od, ad);
+  // The preset and the options were applied by set_budget / set_options; only the sizes come from the task.
   config_.actor.obs_dim = config_.critic.obs_dim = od;
   config_.actor.act_dim = config_.critic.act_dim = ad;
 }
