@@ -66,6 +66,8 @@ class Imitator {
   virtual void reset() {}
   /// obs: observation_space().dim() floats; action: action_space().dim() floats.
   virtual void act(const float* obs, float* action) = 0;
+  /// Attention-based imitators: the weights over the demo's steps behind the last act() (one per demo step).
+  virtual bool attention(std::vector<float>* weights) const { return false; }
 };
 
 class Learner {

@@ -70,6 +70,8 @@ std::string render_vpam(const Suite& suite, const RenderRequest& req) {
     ray_y = env->y();
   }
   // Rays at the chosen step need the world with this episode's obstacles, so they are cast during the rollout.
+  std::vector<std::vector<float>> attention_rows;  // rollout step x demo step
+  if (req.attention && !req.learner) throw InputError("--attention needs --learner");
   std::vector<float> rays(8);
   const vpam::VpamConfig& cfg = env->config();
   env->world().rays(ray_x, ray_y, cfg.ray_length, cfg.diagonal_length(), rays.data());
@@ -80,6 +82,11 @@ std::string render_vpam(const Suite& suite, const RenderRequest& req) {
     int steps = 0;
     while (true) {
       im->act(obs, action);
+      std::vector<float> w;
+      if (req.attention) {
+        if (!im->attention(&w)) throw InputError("--attention: this learner's imitator has no attention to draw");
+        attention_rows.push_back(w);
+      }
       const StepResult& r = env->step(action);
       ++steps;
       obs = r.obs;
@@ -98,7 +105,8 @@ std::string render_vpam(const Suite& suite, const RenderRequest& req) {
   }
 
   Canvas cv;
-  const double w = cv.size, h = cv.size + kTitle;
+  const double panel = req.attention ? cv.size : 0.0;  // the attention map sits right of the maze
+  const double w = cv.size + panel, h = cv.size + kTitle;
   cairo_surface_t* surface =
       ext == ".svg" ? cairo_svg_surface_create((out + ".tmp").c_str(), w, h)
                     : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(w), static_cast<int>(h));
@@ -160,6 +168,28 @@ std::string render_vpam(const Suite& suite, const RenderRequest& req) {
   cairo_arc(cr, cv.px(demo.variant.params[0]), cv.py(demo.variant.params[1]), cfg.goal_radius * kPixelsPerUnit, 0,
             2 * M_PI);
   cairo_fill(cr);
+  // Attention map (paper Fig. 7): rows are rollout steps (top to bottom), columns demo steps; darker = more weight.
+  if (req.attention && !attention_rows.empty()) {
+    const double x0 = cv.size + 40, y0 = kTitle + 30, side = cv.size - 80;
+    const double cw = side / demo.length, ch = side / static_cast<double>(attention_rows.size());
+    for (size_t r = 0; r < attention_rows.size(); ++r) {
+      float mx = 1e-9f;
+      for (float v : attention_rows[r]) mx = std::max(mx, v);
+      for (size_t c = 0; c < attention_rows[r].size(); ++c) {
+        const double v = attention_rows[r][c] / mx;
+        cairo_set_source_rgb(cr, 1 - 0.85 * v, 1 - 0.85 * v, 1 - 0.4 * v);
+        cairo_rectangle(cr, x0 + c * cw, y0 + r * ch, cw + 0.5, ch + 0.5);
+        cairo_fill(cr);
+      }
+    }
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_set_line_width(cr, 1);
+    cairo_rectangle(cr, x0, y0, side, side);
+    cairo_stroke(cr);
+    cairo_set_font_size(cr, 12);
+    cairo_move_to(cr, x0, y0 + side + 18);
+    cairo_show_text(cr, "demo step ->   (rows: rollout steps; each row scaled to its maximum)");
+  }
   // Title.
   const std::string line1 = req.setting + "   demo " + std::to_string(demo.id) + " (" + split + ", " +
                             std::to_string(demo.length) + " steps)";

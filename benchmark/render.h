@@ -17,7 +17,8 @@ struct RenderRequest {
   int run_seed = 0;                  ///< With the demo's split and `episode`, picks the evaluated episode.
   int episode = 0;
   int ray_step = 0;  ///< Draw the rays at this rollout step (demo step without a learner).
-  std::string out;   ///< .svg or .png
+  bool attention = false;  ///< Draw the imitator's attention over demo steps beside the rollout.
+  std::string out;         ///< .svg or .png
 };
 
 /// Returns a one-line summary of the episode (outcome, steps, obstacles). Throws InputError on bad input.

@@ -317,6 +317,7 @@ int run(const RunRequest& req, std::string* table_out) {
       ctx.checkpoint_dir = c.path.substr(0, c.path.size() - 5) + ".ckpt";
       const auto tt = Clock::now();
       learner->train(ctx);
+      learner->save(c.path.substr(0, c.path.size() - 5) + ".model");  // parameter-free learners write nothing
       train_s = seconds_since(tt);
       const auto te = Clock::now();
       const std::vector<metrics::EpisodeRecord> episodes = evaluate(

@@ -687,10 +687,15 @@ namespace {
 class DdtImitator : public Imitator {
  public:
   DdtImitator(Actor actor, const Demo& demo) : fast_(*actor, demo.states.data(), demo.actions.data(), demo.length) {}
-  void act(const float* obs, float* action) override { fast_.act(obs, action); }
+  void act(const float* obs, float* action) override { fast_.act(obs, action, &attention_); }
+  bool attention(std::vector<float>* weights) const override {
+    *weights = attention_;
+    return true;
+  }
 
  private:
   FastActor fast_;
+  std::vector<float> attention_;
 };
 
 }  // namespace
@@ -709,11 +714,17 @@ void DdtLearner::save(const std::string& dir) const {
 }
 
 void DdtLearner::load(const std::string& dir) {
-  const fs::path cfg = fs::path(dir) / "config.json", weights = fs::path(dir) / "actor.pt";
-  if (!fs::exists(cfg) || !fs::exists(weights))
-    throw InputError("DDT model folder '" + dir + "' needs config.json and actor.pt");
-  if (read_json_file(cfg.string()) != config_.to_json())
-    throw InputError("DDT model '" + dir + "' was trained with another configuration than this run's");
+  // A model folder (config.json + actor.pt, written after training) or a training checkpoint (state.json + actor.pt).
+  const fs::path cfg = fs::path(dir) / "config.json", st = fs::path(dir) / "state.json",
+                 weights = fs::path(dir) / "actor.pt";
+  if ((!fs::exists(cfg) && !fs::exists(st)) || !fs::exists(weights))
+    throw InputError("DDT model folder '" + dir + "' needs actor.pt and config.json (or a checkpoint's state.json)");
+  const json saved = fs::exists(cfg) ? read_json_file(cfg.string()) : read_json_file(st.string()).value("config", json());
+  json mine = config_.to_json(), theirs = saved;
+  mine.erase("env_steps");
+  theirs.erase("env_steps");
+  if (mine != theirs)
+    throw InputError("DDT model '" + dir + "' was trained with another configuration than this one (check --budget)");
   state_ = std::make_unique<State>(config_, 0);
   try {
     torch::load(state_->actor, weights.string());

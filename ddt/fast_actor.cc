@@ -82,19 +82,24 @@ FastActor::FastActor(ActorImpl& actor, const float* demo_states, const float* de
   mu_ = copy(actor.mu);
 }
 
-void FastActor::act(const float* obs, float* action) const {
+void FastActor::act(const float* obs, float* action, std::vector<float>* attention) const {
   const int64_t heads = def_.heads, dh = def_.d_model / def_.heads;
   const float scale = 1.0f / std::sqrt(static_cast<float>(dh));
   Vec c = state_encoder_(Eigen::Map<const Vec>(obs, def_.obs_dim));
   Vec att(def_.d_model);
-  for (const Layer& l : layers_) {
+  for (size_t li = 0; li < layers_.size(); ++li) {
+    const Layer& l = layers_[li];
     const Vec q = l.q(c);
+    const bool record = attention && li + 1 == layers_.size();
+    if (record) attention->assign(static_cast<size_t>(l.keys.rows()), 0.0f);
     for (int64_t h = 0; h < heads; ++h) {
       // scores over the demo for this head, softmax, weighted values
       Vec s = l.keys.middleCols(h * dh, dh) * q.segment(h * dh, dh) * scale;
       s = (s.array() - s.maxCoeff()).exp();
       s /= s.sum();
       att.segment(h * dh, dh) = l.values.middleCols(h * dh, dh).transpose() * s;
+      if (record)
+        for (Eigen::Index t = 0; t < s.size(); ++t) (*attention)[static_cast<size_t>(t)] += s[t] / heads;
     }
     Vec x = l.norm1(c + l.out(att));
     c = l.norm2(x + l.ff2(leaky(l.ff1(x))));

@@ -17,7 +17,8 @@ class FastActor {
   /// Copies the weights of a trained actor and projects the demo's keys and values (demo: T x obs, T x act).
   FastActor(ActorImpl& actor, const float* demo_states, const float* demo_actions, int64_t length);
   /// The deterministic action scale * tanh(mu) for one observation.
-  void act(const float* obs, float* action) const;
+  /// `attention`, when given, receives the last layer's attention over the demo steps, averaged over heads.
+  void act(const float* obs, float* action, std::vector<float>* attention = nullptr) const;
 
  private:
   using Mat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;

@@ -167,6 +167,10 @@ int main(int argc, char** argv) {
   render->add_option("--run-seed", run_seed, "Run seed of the evaluated episode")->check(CLI::NonNegativeNumber);
   render->add_option("--step", ray_step, "Draw the rays at this step")->check(CLI::NonNegativeNumber);
   render->add_option("--out", out, "Output .svg or .png")->required();
+  std::string model_dir;
+  bool attention = false;
+  render->add_option("--model", model_dir, "Trained model folder (a run's seed_<k>.model) for a trainable learner");
+  render->add_flag("--attention", attention, "Draw the attention over demo steps beside the rollout (DDT)");
 
   try {
     app.parse(argc, argv);
@@ -234,8 +238,10 @@ int main(int argc, char** argv) {
       std::unique_ptr<Learner> learner;
       if (!render_learner.empty()) {
         learner = LearnerRegistry::instance().create(render_learner);
+        learner->set_budget(parse_budget(budget));
         auto env = suite->make_env(setting, d);
         learner->setup({env->observation_space(), env->action_space(), env->horizon()});
+        if (!model_dir.empty()) learner->load(model_dir);
       }
       const std::filesystem::path parent = std::filesystem::path(out).parent_path();
       if (!parent.empty()) make_dirs(parent.string());
@@ -247,6 +253,7 @@ int main(int argc, char** argv) {
       req.run_seed = run_seed;
       req.episode = episode;
       req.ray_step = ray_step;
+      req.attention = attention;
       req.out = out;
       std::cout << render_vpam(*suite, req) << "\n";
       return 0;
