@@ -87,8 +87,13 @@ DdtConfig ddt_preset(const std::string& budget, int64_t obs, int64_t act) {
 
 json DdtConfig::to_json() const {
   const auto n = [](const NetDef& d) {
-    return json{{"d_model", d.d_model}, {"heads", d.heads}, {"ff", d.ff}, {"encoder_layers", d.encoder_layers},
-                {"attention_layers", d.attention_layers}, {"action_scale", d.action_scale}};
+    return json{{"d_model", d.d_model},
+                {"heads", d.heads},
+                {"ff", d.ff},
+                {"encoder_layers", d.encoder_layers},
+                {"attention_layers", d.attention_layers},
+                {"action_scale", d.action_scale},
+                {"architecture", d.demo_keys ? "demonstration-transformer" : "standard-transformer"}};
   };
   return {{"preset", preset},
           {"actor", n(actor)},
@@ -788,11 +793,17 @@ void DdtLearner::apply_options() {
     else if (k == "attention_layers") c.actor.attention_layers = c.critic.attention_layers = integer(k, v, 1, 64);
     else if (k == "encoder_layers") c.actor.encoder_layers = c.critic.encoder_layers = integer(k, v, 1, 64);
     else if (k == "checkpoint_every_s") c.checkpoint_every_s = number(k, v, 0, 1e9);
+    else if (k == "architecture") {
+      if (v != "demonstration-transformer" && v != "standard-transformer")
+        throw InputError("ddt option architecture=" + v + " must be demonstration-transformer or standard-transformer");
+      c.actor.demo_keys = c.critic.demo_keys = v == "demonstration-transformer";
+    }
     else
       throw InputError("unknown ddt option '" + k +
                        "'; expected one of: env_steps, updates_per_step, lr, batch, demos_per_batch, demo_share, "
                        "num_envs, warmup_steps, buffer_per_demo, gamma, alpha, eta, reward, optimizer, curriculum, "
-                       "eval_every_rounds, d_model, heads, ff, attention_layers, encoder_layers, checkpoint_every_s");
+                       "eval_every_rounds, d_model, heads, ff, attention_layers, encoder_layers, checkpoint_every_s, "
+                       "architecture");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
 }

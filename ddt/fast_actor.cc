@@ -53,17 +53,22 @@ FastActor::Encoder FastActor::copy(TokenEncoderImpl& e) {
 FastActor::FastActor(ActorImpl& actor, const float* demo_states, const float* demo_actions, int64_t length)
     : def_(actor.def) {
   DemoTransformerImpl& trunk = *actor.trunk;
-  state_encoder_ = copy(*trunk.state_encoder);
+  const Encoder key_encoder = copy(*trunk.state_encoder);
+  state_encoder_ = def_.demo_keys ? key_encoder : copy(*trunk.query_encoder);  // encodes the query
   const Encoder value_encoder = copy(*trunk.value_encoder);
   const int64_t od = def_.obs_dim, ad = def_.act_dim, d = def_.d_model;
   Mat keys(length, d), values(length, d);
   Vec sa(od + ad);
   for (int64_t t = 0; t < length; ++t) {
     const Eigen::Map<const Vec> s(demo_states + t * od, od);
-    keys.row(t) = state_encoder_(s).transpose();
     sa.head(od) = s;
     sa.tail(ad) = Eigen::Map<const Vec>(demo_actions + t * ad, ad);
     values.row(t) = value_encoder(sa).transpose();
+    if (def_.demo_keys) {
+      keys.row(t) = key_encoder(s).transpose();
+    } else {
+      keys.row(t) = values.row(t);
+    }
   }
   for (DemoAttention& l : trunk.layers) {
     Layer layer;

@@ -86,6 +86,7 @@ torch::Tensor DemoAttentionImpl::forward_naive(const torch::Tensor& c, const tor
 DemoTransformerImpl::DemoTransformerImpl(const NetDef& d) : def(d) {
   state_encoder = register_module("state_encoder", TokenEncoder(def.obs_dim, def));
   value_encoder = register_module("value_encoder", TokenEncoder(def.obs_dim + def.act_dim, def));
+  if (!def.demo_keys) query_encoder = register_module("query_encoder", TokenEncoder(def.obs_dim, def));
   for (int64_t n = 0; n < def.attention_layers; ++n)
     layers.push_back(register_module("attention_" + std::to_string(n), DemoAttention(def)));
   final_norm = register_module("final_norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({def.d_model})));
@@ -95,8 +96,8 @@ DemoMemory DemoTransformerImpl::encode_demo(const torch::Tensor& demo_states, co
                                             const torch::Tensor& pad) {
   DemoMemory m;
   m.pad = pad;
-  const torch::Tensor keys = state_encoder(demo_states);  // shared with the query
   const torch::Tensor values = value_encoder(torch::cat({demo_states, demo_actions}, -1));
+  const torch::Tensor keys = def.demo_keys ? state_encoder(demo_states) : values;  // shared with the query
   for (DemoAttention& layer : layers) {
     auto [kp, vp] = layer->project(keys, values);
     m.keys.push_back(kp);
@@ -106,16 +107,16 @@ DemoMemory DemoTransformerImpl::encode_demo(const torch::Tensor& demo_states, co
 }
 
 torch::Tensor DemoTransformerImpl::forward(const torch::Tensor& obs, const DemoMemory& memory) {
-  torch::Tensor c = state_encoder(obs);
+  torch::Tensor c = encode_query(obs);
   for (size_t n = 0; n < layers.size(); ++n) c = layers[n]->forward(c, memory.keys[n], memory.values[n], memory.pad);
   return final_norm(c);
 }
 
 torch::Tensor DemoTransformerImpl::forward_naive(const torch::Tensor& obs, const torch::Tensor& demo_states,
                                                  const torch::Tensor& demo_actions, const torch::Tensor& pad) {
-  const torch::Tensor keys = state_encoder(demo_states);
   const torch::Tensor values = value_encoder(torch::cat({demo_states, demo_actions}, -1));
-  torch::Tensor c = state_encoder(obs);
+  const torch::Tensor keys = def.demo_keys ? state_encoder(demo_states) : values;
+  torch::Tensor c = encode_query(obs);
   for (DemoAttention& layer : layers) c = layer->forward_naive(c, keys, values, pad);
   return final_norm(c);
 }

@@ -22,6 +22,10 @@ struct NetDef {
   int64_t encoder_layers = 3;   ///< K (paper: actor 3, critic 4).
   int64_t attention_layers = 6; ///< N (paper: actor 6, critic 4).
   double action_scale = 1.2;    ///< a = scale * tanh(u) (the authors' 1.2; the env clips to [-1, 1]).
+  /// true: the demonstration transformer (keys from the state encoder shared with the query). false: the
+  /// "standard transformer" ablation (paper Fig. 8a): a separate query encoder, keys = values = encoded
+  /// state-action tokens, so matching the visited state to expert states is not built in.
+  bool demo_keys = true;
 };
 
 enum class AttentionMode { kGrouped, kNaive };
@@ -74,6 +78,8 @@ struct DemoTransformerImpl : torch::nn::Module {
                               const torch::Tensor& demo_actions, const torch::Tensor& pad);
   NetDef def;
   TokenEncoder state_encoder{nullptr}, value_encoder{nullptr};
+  TokenEncoder query_encoder{nullptr};  ///< Only in the standard-transformer ablation.
+  torch::Tensor encode_query(const torch::Tensor& obs) { return def.demo_keys ? state_encoder(obs) : query_encoder(obs); }
   std::vector<DemoAttention> layers;
   torch::nn::LayerNorm final_norm{nullptr};
 };

@@ -6,8 +6,11 @@
 namespace osil::ddt {
 namespace {
 
-TEST(FastActor, EqualsTheTorchActor) {
+class FastActorArch : public ::testing::TestWithParam<bool> {};
+
+TEST_P(FastActorArch, EqualsTheTorchActor) {
   NetDef d;
+  d.demo_keys = GetParam();
   d.d_model = 64;
   d.heads = 4;
   d.ff = 96;
@@ -29,6 +32,8 @@ TEST(FastActor, EqualsTheTorchActor) {
     EXPECT_NEAR(a[1], ref[1].item<float>(), 1e-5);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Ddt, FastActorArch, ::testing::Values(true, false));
 
 }  // namespace
 }  // namespace osil::ddt
