@@ -19,8 +19,21 @@ namespace {
 
 using namespace osil;
 
-void parse_shard(const std::string& s, RunRequest& req) {
+// "auto": the shard from the scheduler's environment (Slurm array tasks, Open MPI or PMI ranks).
+std::string shard_from_environment() {
+  const auto env = [](const char* k) { return std::getenv(k) ? std::string(std::getenv(k)) : std::string(); };
+  if (!env("SLURM_ARRAY_TASK_ID").empty() && !env("SLURM_ARRAY_TASK_COUNT").empty()) {
+    const int first = env("SLURM_ARRAY_TASK_MIN").empty() ? 0 : std::stoi(env("SLURM_ARRAY_TASK_MIN"));
+    return std::to_string(std::stoi(env("SLURM_ARRAY_TASK_ID")) - first) + "/" + env("SLURM_ARRAY_TASK_COUNT");
+  }
+  if (!env("OMPI_COMM_WORLD_RANK").empty()) return env("OMPI_COMM_WORLD_RANK") + "/" + env("OMPI_COMM_WORLD_SIZE");
+  if (!env("PMI_RANK").empty()) return env("PMI_RANK") + "/" + env("PMI_SIZE");
+  throw InputError("--shard auto: no SLURM_ARRAY_TASK_ID/COUNT, OMPI_COMM_WORLD_RANK/SIZE or PMI_RANK/SIZE set");
+}
+
+void parse_shard(std::string s, RunRequest& req) {
   if (s.empty()) return;
+  if (s == "auto") s = shard_from_environment();
   const size_t slash = s.find('/');
   try {
     if (slash == std::string::npos) throw std::invalid_argument("no slash");
@@ -132,7 +145,7 @@ int main(int argc, char** argv) {
   run->add_option("--out", out, "Output folder (default out/<suite>-<learner>)");
   run->add_option("--dataset", dataset_path, "Use this dataset (from `demos`) instead of generating one");
   run->add_option("--dataset-seed", seed, "Seed of the generated dataset")->capture_default_str();
-  run->add_option("--shard", shard, "Run only cells i, i+n, ... of the plan (i/n)");
+  run->add_option("--shard", shard, "Run only cells i, i+n, ... of the plan (i/n, or auto from Slurm/MPI)");
   run->add_flag("--force", force, "Rerun cells that already have a result");
   std::vector<std::string> learner_options;
   run->add_option("--learner-option", learner_options, "Learner hyper-parameter override key=value; repeatable");
@@ -142,6 +155,14 @@ int main(int argc, char** argv) {
   run->add_option("--jobs", jobs, "Worker processes, one thread each (cells are split between them)")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
+
+  auto* plan_cmd = app.add_subcommand("plan", "List the cells a run would execute (JSON lines: stable order and ids)");
+  plan_cmd->add_option("--suite", suite_name, "Suite")->capture_default_str();
+  plan_cmd->add_option("--setting", settings, "Setting(s); default: every setting of the suite");
+  plan_cmd->add_option("--learner", learner_name, "Learner")->capture_default_str();
+  plan_cmd->add_option("--seeds", seeds, "Number of seeds")->capture_default_str()->check(CLI::Range(1, 1000));
+  plan_cmd->add_option("--budget", budget, "Budget")->capture_default_str();
+  plan_cmd->add_option("--out", out, "Output folder the run would use");
 
   std::vector<std::string> inputs;
   auto* lb = app.add_subcommand("leaderboard", "Merge run files into a table (mean ± s.e. and IQM with bootstrap CI)");
@@ -222,6 +243,23 @@ int main(int argc, char** argv) {
       if (!quiet) std::cout << table << std::flush;
       std::fprintf(stderr, "osil-bench: results in %s (leaderboard.json)\n", req.out_dir.c_str());
       return failed ? 1 : 0;
+    }
+    if (plan_cmd->parsed()) {
+      RunRequest req;
+      req.suite = suite_name;
+      req.settings = settings;
+      req.learner = learner_name;
+      req.seeds = seeds;
+      req.budget = budget;
+      req.out_dir = out.empty() ? "out/" + suite_name + "-" + learner_name : out;
+      const auto cells = osil::plan(req);
+      for (size_t i = 0; i < cells.size(); ++i)
+        std::cout << json{{"index", i}, {"suite", cells[i].suite}, {"setting", cells[i].setting},
+                          {"learner", cells[i].learner}, {"seed", cells[i].seed}, {"cell_id", cells[i].cell_id},
+                          {"path", cells[i].path}}
+                         .dump()
+                  << "\n";
+      return 0;
     }
     if (lb->parsed()) {
       const metrics::LoadedRuns loaded = metrics::load_runs(inputs);
