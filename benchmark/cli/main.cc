@@ -215,7 +215,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "osil-bench: wrote %zu demos (%s) to %s\n", d.demos.size(), setting.c_str(), out.c_str());
       return 0;
     }
-    if (run->parsed()) {
+    // The request `run` and `plan` share.
+    const auto base_request = [&] {
       RunRequest req;
       req.suite = suite_name;
       req.settings = settings;
@@ -223,6 +224,10 @@ int main(int argc, char** argv) {
       req.seeds = seeds;
       req.budget = budget;
       req.out_dir = out.empty() ? "out/" + suite_name + "-" + learner_name : out;
+      return req;
+    };
+    if (run->parsed()) {
+      RunRequest req = base_request();
       req.dataset_path = dataset_path;
       req.dataset_seed = seed;
       req.force = force;
@@ -245,14 +250,7 @@ int main(int argc, char** argv) {
       return failed ? 1 : 0;
     }
     if (plan_cmd->parsed()) {
-      RunRequest req;
-      req.suite = suite_name;
-      req.settings = settings;
-      req.learner = learner_name;
-      req.seeds = seeds;
-      req.budget = budget;
-      req.out_dir = out.empty() ? "out/" + suite_name + "-" + learner_name : out;
-      const auto cells = osil::plan(req);
+      const auto cells = osil::plan(base_request());
       for (size_t i = 0; i < cells.size(); ++i)
         std::cout << json{{"index", i}, {"suite", cells[i].suite}, {"setting", cells[i].setting},
                           {"learner", cells[i].learner}, {"seed", cells[i].seed}, {"cell_id", cells[i].cell_id},
