@@ -49,13 +49,18 @@ TEST(Cli, UnknownNamesGiveOneLineAndExitTwo) {
                            "run --learner match --setting single-map/foo/coords", "run --learner match --seeds 0",
                            "run --learner match --budget enormous", "demos --setting x --out /tmp/x.json",
                            "render --setting single-map/obstacles/coords --demo 100000 --budget smoke --out /tmp/x.svg",
-                           "leaderboard /nonexistent", "frobnicate"}) {
+                           "leaderboard /nonexistent", "frobnicate",
+                           "run --learner match --budget smoke --learner-option lr=1",
+                           "run --learner ddt --budget smoke --learner-option nosuch=1",
+                           "run --learner ddt --budget smoke --learner-option lr=abc",
+                           "run --learner ddt --budget smoke --learner-option lr",
+                           "run --learner match --jobs 0", "run --learner match --shard 3/2"}) {
     const Result r = cli(args);
     EXPECT_EQ(r.code, 2) << args << ": " << r.output;
     EXPECT_EQ(lines(r.output), 1) << args << ": " << r.output;
   }
   const Result r = cli("run --learner nosuch");
-  EXPECT_NE(r.output.find("expected one of: match, replay"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("expected one of: ddt, match, replay"), std::string::npos) << r.output;
 }
 
 TEST(Cli, DemosAreDeterministicBytes) {
@@ -123,6 +128,28 @@ TEST(Cli, RenderWritesSvgAndPng) {
   }
   EXPECT_EQ(cli("render --setting single-map/obstacles/coords --budget smoke --demo 2 --out " + tmp("fig.gif")).code,
             2);
+}
+
+TEST(Cli, PlanListsCellsInAStableOrder) {
+  const Result a = cli("plan --learner replay --seeds 2"), b = cli("plan --learner replay --seeds 2");
+  EXPECT_EQ(a.code, 0);
+  EXPECT_EQ(a.output, b.output);
+  EXPECT_EQ(lines(a.output), 16);  // 8 settings x 2 seeds
+}
+
+TEST(Cli, DdtTrainsAndScoresAtSmokeSize) {
+  const std::string out = tmp("ddt");
+  fs::remove_all(out);
+  const Result r = cli("run --learner ddt --setting single-map/obstacles/coords --budget smoke --seeds 1 --quiet --out " + out);
+  EXPECT_EQ(r.code, 0) << r.output;
+  const std::string cell = out + "/vpam/single-map/obstacles/coords/ddt/seed_0";
+  EXPECT_TRUE(fs::exists(cell + ".json"));
+  EXPECT_TRUE(fs::exists(cell + ".model/actor.pt"));
+  EXPECT_TRUE(fs::exists(cell + ".ckpt/state.json"));
+  EXPECT_TRUE(fs::exists(cell + ".ckpt.curve.jsonl"));
+  const Result img = cli("render --setting single-map/obstacles/coords --budget smoke --demo 1 --learner ddt --attention --model " +
+                         cell + ".model --out " + tmp("att.svg"));
+  EXPECT_EQ(img.code, 0) << img.output;
 }
 
 TEST(Cli, PluginLearnerRunsThroughTheCli) {
