@@ -162,7 +162,7 @@ std::vector<Cell> plan(const RunRequest& req) {
   std::vector<Cell> cells;
   for (const std::string& setting : settings) {
     const json setting_config = suite->setting_config(setting);  // validates the setting
-    for (int seed = 0; seed < req.seeds; ++seed) {
+    for (int seed = req.first_seed; seed < req.first_seed + req.seeds; ++seed) {
       Cell c;
       c.suite = req.suite;
       c.setting = setting;

@@ -19,7 +19,8 @@ struct RunRequest {
   std::string suite = "vpam";
   std::vector<std::string> settings;  ///< Empty: every setting of the suite.
   std::string learner = "match";
-  int seeds = 3;  ///< Run seeds 0 .. seeds-1.
+  int seeds = 3;  ///< Run seeds first_seed .. first_seed + seeds - 1.
+  int first_seed = 0;
   std::string budget = "quick";
   std::string out_dir = "out";
   std::string dataset_path;  ///< Use this dataset instead of generating one (one setting only).

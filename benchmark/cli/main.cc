@@ -142,6 +142,10 @@ int main(int argc, char** argv) {
   run->add_option("--learner", learner_name, "Learner")->capture_default_str();
   run->add_option("--seeds", seeds, "Number of seeds (0 .. N-1)")->capture_default_str()->check(CLI::Range(1, 1000));
   run->add_option("--budget", budget, "smoke, quick, standard or paper")->capture_default_str();
+  int first_seed = 0;
+  run->add_option("--first-seed", first_seed, "First run seed (seeds K .. K+N-1)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
   run->add_option("--out", out, "Output folder (default out/<suite>-<learner>)");
   run->add_option("--dataset", dataset_path, "Use this dataset (from `demos`) instead of generating one");
   run->add_option("--dataset-seed", seed, "Seed of the generated dataset")->capture_default_str();
@@ -222,6 +226,7 @@ int main(int argc, char** argv) {
       req.settings = settings;
       req.learner = learner_name;
       req.seeds = seeds;
+      req.first_seed = first_seed;
       req.budget = budget;
       req.out_dir = out.empty() ? "out/" + suite_name + "-" + learner_name : out;
       return req;
