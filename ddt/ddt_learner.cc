@@ -122,6 +122,15 @@ json DdtConfig::to_json() const {
 
 namespace {
 
+// Two configurations are compatible for resuming or loading when they differ at most in the run length. Older
+// files have no "architecture" field: they were all the demonstration transformer.
+json comparable(json j) {
+  j.erase("env_steps");
+  for (const char* net : {"actor", "critic"})
+    if (j.contains(net) && !j[net].contains("architecture")) j[net]["architecture"] = "demonstration-transformer";
+  return j;
+}
+
 // ---------------------------------------------------------------------------------------------------------------
 // Replay: one ring buffer per demo. Rows hold (obs, action, reward, next_obs, terminal); the demo is implied by
 // the buffer (paper Alg. 1, line 7: store the demo's index, not its copy).
@@ -420,11 +429,7 @@ void DdtLearner::train(const TrainContext& ctx) {
     if (ckpt.empty() || !fs::exists(fs::path(ckpt) / "state.json")) return false;
     const json st = read_json_file((fs::path(ckpt) / "state.json").string());
     // The run length may grow between a checkpoint and its resume; nothing else may change.
-    const auto resumable = [](json j) {
-      j.erase("env_steps");
-      return j;
-    };
-    if (resumable(st.value("config", json())) != resumable(c.to_json()))
+    if (comparable(st.value("config", json())) != comparable(c.to_json()))
       throw InputError("checkpoint '" + ckpt + "' was written with another DDT configuration; remove it to start over");
     torch::load(S.actor, (fs::path(ckpt) / "actor.pt").string());
     torch::load(S.q1, (fs::path(ckpt) / "q1.pt").string());
@@ -725,10 +730,7 @@ void DdtLearner::load(const std::string& dir) {
   if ((!fs::exists(cfg) && !fs::exists(st)) || !fs::exists(weights))
     throw InputError("DDT model folder '" + dir + "' needs actor.pt and config.json (or a checkpoint's state.json)");
   const json saved = fs::exists(cfg) ? read_json_file(cfg.string()) : read_json_file(st.string()).value("config", json());
-  json mine = config_.to_json(), theirs = saved;
-  mine.erase("env_steps");
-  theirs.erase("env_steps");
-  if (mine != theirs)
+  if (comparable(config_.to_json()) != comparable(saved))
     throw InputError("DDT model '" + dir + "' was trained with another configuration than this one (check --budget)");
   state_ = std::make_unique<State>(config_, 0);
   try {
