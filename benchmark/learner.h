@@ -85,6 +85,8 @@ class Learner {
   /// Parameter-free learners return at once.
   virtual void train(const TrainContext& context) {}
   virtual std::unique_ptr<Imitator> imitator(const Demo& demo) const = 0;
+  /// What training cost, for the run file: at least {"env_steps", "updates"} for learners that train.
+  virtual json training_summary() const { return {{"env_steps", 0}, {"updates", 0}}; }
   /// Everything imitator() needs; parameter-free learners write nothing.
   virtual void save(const std::string& dir) const {}
   virtual void load(const std::string& dir) {}

@@ -710,6 +710,13 @@ class DdtImitator : public Imitator {
 
 }  // namespace
 
+json DdtLearner::training_summary() const {
+  const Stats& s = stats();
+  return {{"env_steps", s.env_steps}, {"updates", s.updates},     {"rounds", s.rounds},
+          {"update_s", s.update_s},   {"act_s", s.act_s},         {"env_s", s.env_s},
+          {"final_critic_loss", s.last_critic_loss}, {"final_actor_loss", s.last_actor_loss}, {"alpha", s.alpha}};
+}
+
 std::unique_ptr<Imitator> DdtLearner::imitator(const Demo& demo) const {
   if (!state_) throw InputError("DDT: imitator() before train() or load()");
   return std::make_unique<DdtImitator>(state_->actor, demo);

@@ -50,6 +50,7 @@ class DdtLearner : public Learner {
   void setup(const TaskSpaces& spaces) override;
   void train(const TrainContext& ctx) override;
   std::unique_ptr<Imitator> imitator(const Demo& demo) const override;
+  json training_summary() const override;
   void save(const std::string& dir) const override;
   void load(const std::string& dir) override;
 
