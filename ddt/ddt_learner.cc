@@ -346,21 +346,22 @@ void sac_update(DdtLearner::State& S, const DdtConfig& c, size_t od, size_t ad, 
     critic_loss.backward();
     S.critic_opt->step();
 
-    // Actor: mean(alpha log pi(a~ | s) - min Q(s, a~)), through the just-updated critics. The critics' demo
-    // memories are constants here (the actor loss trains no critic weight), which saves their backward pass.
+    // Actor: mean(alpha log pi(a~ | s) - min Q(s, a~)), through the just-updated critics. The action joins the
+    // critic after its trunk and the actor loss trains no critic weight, so the critics' trunks (demo memory and
+    // query path) run without gradients: only their heads are differentiated, to carry dQ/da to the actor.
     const PolicySample ps = S.actor->sample(obs, am, S.gen);
-    DemoMemory c1, c2;
+    torch::Tensor f1, f2;
     {
       torch::NoGradGuard guard;
-      c1 = S.q1->trunk->encode_demo(db.states, db.actions, db.pad);
-      c2 = S.q2->trunk->encode_demo(db.states, db.actions, db.pad);
+      f1 = S.q1->trunk(obs, S.q1->trunk->encode_demo(db.states, db.actions, db.pad));
+      f2 = S.q2->trunk(obs, S.q2->trunk->encode_demo(db.states, db.actions, db.pad));
     }
-    const torch::Tensor q = torch::min(S.q1->forward(obs, ps.action, c1), S.q2->forward(obs, ps.action, c2));
+    const torch::Tensor q = torch::min(S.q1->head(f1, ps.action), S.q2->head(f2, ps.action));
     const torch::Tensor actor_loss = (alpha * ps.log_prob - q).mean();
     S.actor_opt->zero_grad();
     actor_loss.backward();
     S.actor_opt->step();
-    S.critic_opt->zero_grad();  // the actor loss left gradients in the critics' query path; they are not applied
+    S.critic_opt->zero_grad();  // the actor loss left gradients in the critics' heads; they are not applied
 
     // Temperature: target entropy -|A|.
     const torch::Tensor alpha_loss = -(S.log_alpha * (ps.log_prob.detach() + target_entropy)).mean();

@@ -160,7 +160,11 @@ CriticImpl::CriticImpl(const NetDef& d) : def(d) {
 }
 
 torch::Tensor CriticImpl::forward(const torch::Tensor& obs, const torch::Tensor& action, const DemoMemory& memory) {
-  torch::Tensor h = leaky(join(torch::cat({trunk(obs, memory), action}, -1)));
+  return head(trunk(obs, memory), action);
+}
+
+torch::Tensor CriticImpl::head(const torch::Tensor& features, const torch::Tensor& action) {
+  torch::Tensor h = leaky(join(torch::cat({features, action}, -1)));
   h = norm(h + ff2(leaky(ff1(h))));
   return value(h).squeeze(-1);
 }

@@ -107,6 +107,9 @@ TORCH_MODULE(Actor);
 struct CriticImpl : torch::nn::Module {
   explicit CriticImpl(const NetDef& def);
   torch::Tensor forward(const torch::Tensor& obs, const torch::Tensor& action, const DemoMemory& memory);
+  /// Q from the trunk's features: forward(obs, a, m) == head(trunk(obs, m), a). The actor loss needs dQ/da only,
+  /// and the action joins after the trunk, so its trunk pass can run without gradients.
+  torch::Tensor head(const torch::Tensor& features, const torch::Tensor& action);
   NetDef def;
   DemoTransformer trunk{nullptr};
   torch::nn::Linear join{nullptr}, ff1{nullptr}, ff2{nullptr}, value{nullptr};
