@@ -96,6 +96,7 @@ json DdtConfig::to_json() const {
                 {"architecture", d.demo_keys ? "demonstration-transformer" : "standard-transformer"}};
   };
   return {{"preset", preset},
+          {"network_format", kNetworkFormat},
           {"actor", n(actor)},
           {"critic", n(critic)},
           {"batch", batch},
@@ -115,8 +116,7 @@ json DdtConfig::to_json() const {
           {"num_envs", num_envs},
           {"start", "uniform demo step + uniform noise"},
           {"start_noise", start_noise},
-          {"reward",
-           {{"variant", to_string(reward.variant)}, {"eta", reward.eta}, {"alpha", reward.alpha}}},
+          {"reward", {{"variant", to_string(reward.variant)}, {"eta", reward.eta}, {"alpha", reward.alpha}}},
           {"curriculum", curriculum ? "failure-rate" : "uniform"}};
 }
 
@@ -126,6 +126,7 @@ namespace {
 // files have no "architecture" field: they were all the demonstration transformer.
 json comparable(json j) {
   j.erase("env_steps");
+  j.erase("network_format");  // checked apart, with its own message
   for (const char* net : {"actor", "critic"})
     if (j.contains(net) && !j[net].contains("architecture")) j[net]["architecture"] = "demonstration-transformer";
   return j;
@@ -179,6 +180,16 @@ void read_binary(std::ifstream& in, std::vector<float>& v, const std::string& pa
   if (!in) throw InputError("checkpoint '" + path + "' is truncated or corrupt");
 }
 
+// Files written before the ensemble layers (weights [E, out, in]) have no "network_format": format 1.
+void check_network_format(const json& saved, const std::string& what) {
+  const int format = saved.value("network_format", 1);
+  if (format != kNetworkFormat)
+    throw InputError(what + " holds network format " + std::to_string(format) + "; this osil-bench reads format " +
+                     std::to_string(kNetworkFormat) +
+                     " (ensemble layers since 2026-12); retrain it, or use the commit "
+                     "named in its run file's provenance");
+}
+
 bool all_finite(const torch::nn::Module& m) {
   for (const auto& p : m.parameters())
     if (!torch::isfinite(p).all().item<bool>()) return false;
@@ -192,7 +203,7 @@ bool all_finite(const torch::nn::Module& m) {
 
 struct DdtLearner::State {
   Actor actor{nullptr};
-  Critic q1{nullptr}, q2{nullptr}, q1_target{nullptr}, q2_target{nullptr};
+  Critic critics{nullptr}, critics_target{nullptr};  ///< The twin critics as one two-member ensemble, and targets.
   torch::Tensor log_alpha;
   std::unique_ptr<torch::optim::Optimizer> actor_opt, critic_opt, alpha_opt;
   at::Generator gen;
@@ -207,15 +218,13 @@ struct DdtLearner::State {
   explicit State(const DdtConfig& c, uint64_t seed) : gen(at::detail::createCPUGenerator(seed)), rng(seed) {
     torch::manual_seed(seed);  // parameter initialisation
     actor = Actor(c.actor);
-    q1 = Critic(c.critic);
-    q2 = Critic(c.critic);
-    q1_target = Critic(c.critic);
-    q2_target = Critic(c.critic);
-    hard_update(*q1_target, *q1);
-    hard_update(*q2_target, *q2);
+    NetDef twin = c.critic;
+    twin.members = 2;
+    critics = Critic(twin);
+    critics_target = Critic(twin);
+    hard_update(*critics_target, *critics);
     log_alpha = torch::full({1}, std::log(c.init_alpha), torch::requires_grad());
-    std::vector<torch::Tensor> critic_params = q1->parameters();
-    for (auto& p : q2->parameters()) critic_params.push_back(p);
+    const std::vector<torch::Tensor> critic_params = critics->parameters();
     if (c.optimizer == "adam") {
       actor_opt = std::make_unique<torch::optim::Adam>(actor->parameters(), torch::optim::AdamOptions(c.lr));
       critic_opt = std::make_unique<torch::optim::Adam>(critic_params, torch::optim::AdamOptions(c.lr));
@@ -223,8 +232,8 @@ struct DdtLearner::State {
       actor_opt = std::make_unique<torch::optim::RMSprop>(actor->parameters(), torch::optim::RMSpropOptions(c.lr));
       critic_opt = std::make_unique<torch::optim::RMSprop>(critic_params, torch::optim::RMSpropOptions(c.lr));
     }
-    alpha_opt = std::make_unique<torch::optim::Adam>(std::vector<torch::Tensor>{log_alpha},
-                                                     torch::optim::AdamOptions(c.lr));
+    alpha_opt =
+        std::make_unique<torch::optim::Adam>(std::vector<torch::Tensor>{log_alpha}, torch::optim::AdamOptions(c.lr));
   }
 };
 
@@ -301,7 +310,8 @@ void sac_update(DdtLearner::State& S, const DdtConfig& c, size_t od, size_t ad, 
       const int di = with_data[static_cast<size_t>(k)];
       group.push_back(&S.demo_rows[static_cast<size_t>(di)]);
       for (int64_t m = 0; m < M; ++m) {
-        const DemoBuffer& b = m < m_demo ? S.demo_rows[static_cast<size_t>(di)].rows : S.buffers[static_cast<size_t>(di)];
+        const DemoBuffer& b =
+            m < m_demo ? S.demo_rows[static_cast<size_t>(di)].rows : S.buffers[static_cast<size_t>(di)];
         const size_t row = static_cast<size_t>(S.rng.index(static_cast<uint64_t>(b.size)));
         const size_t dst = static_cast<size_t>(k * M + m);
         std::copy_n(b.obs.begin() + static_cast<long>(row * od), od, o.begin() + static_cast<long>(dst * od));
@@ -332,16 +342,13 @@ void sac_update(DdtLearner::State& S, const DdtConfig& c, size_t od, size_t ad, 
     {
       torch::NoGradGuard guard;
       const PolicySample ns = S.actor->sample(next, am_fixed, S.gen);
-      const DemoMemory m1 = S.q1_target->trunk->encode_demo(db.states, db.actions, db.pad);
-      const DemoMemory m2 = S.q2_target->trunk->encode_demo(db.states, db.actions, db.pad);
-      const torch::Tensor qn =
-          torch::min(S.q1_target->forward(next, ns.action, m1), S.q2_target->forward(next, ns.action, m2));
+      const DemoMemory mt = S.critics_target->trunk->encode_demo(db.states, db.actions, db.pad);
+      const torch::Tensor qn = S.critics_target->forward(next, ns.action, mt).amin(0);  // min over the twins
       y = rew + c.gamma * (1 - term) * (qn - alpha * ns.log_prob);
     }
-    const DemoMemory m1 = S.q1->trunk->encode_demo(db.states, db.actions, db.pad);
-    const DemoMemory m2 = S.q2->trunk->encode_demo(db.states, db.actions, db.pad);
-    const torch::Tensor critic_loss =
-        torch::mse_loss(S.q1->forward(obs, act, m1), y) + torch::mse_loss(S.q2->forward(obs, act, m2), y);
+    // MSE(Q1, y) + MSE(Q2, y): mean over the batch per critic, summed over the two.
+    const DemoMemory mc = S.critics->trunk->encode_demo(db.states, db.actions, db.pad);
+    const torch::Tensor critic_loss = (S.critics->forward(obs, act, mc) - y).pow(2).mean({1, 2}).sum();
     S.critic_opt->zero_grad();
     critic_loss.backward();
     S.critic_opt->step();
@@ -350,13 +357,12 @@ void sac_update(DdtLearner::State& S, const DdtConfig& c, size_t od, size_t ad, 
     // critic after its trunk and the actor loss trains no critic weight, so the critics' trunks (demo memory and
     // query path) run without gradients: only their heads are differentiated, to carry dQ/da to the actor.
     const PolicySample ps = S.actor->sample(obs, am, S.gen);
-    torch::Tensor f1, f2;
+    torch::Tensor features;
     {
       torch::NoGradGuard guard;
-      f1 = S.q1->trunk(obs, S.q1->trunk->encode_demo(db.states, db.actions, db.pad));
-      f2 = S.q2->trunk(obs, S.q2->trunk->encode_demo(db.states, db.actions, db.pad));
+      features = S.critics->trunk(obs, S.critics->trunk->encode_demo(db.states, db.actions, db.pad));
     }
-    const torch::Tensor q = torch::min(S.q1->head(f1, ps.action), S.q2->head(f2, ps.action));
+    const torch::Tensor q = S.critics->head(features, ps.action).amin(0);
     const torch::Tensor actor_loss = (alpha * ps.log_prob - q).mean();
     S.actor_opt->zero_grad();
     actor_loss.backward();
@@ -369,15 +375,14 @@ void sac_update(DdtLearner::State& S, const DdtConfig& c, size_t od, size_t ad, 
     alpha_loss.backward();
     S.alpha_opt->step();
 
-    soft_update(*S.q1_target, *S.q1, c.tau);
-    soft_update(*S.q2_target, *S.q2, c.tau);
+    soft_update(*S.critics_target, *S.critics, c.tau);
     ++S.stats.updates;
     S.stats.last_critic_loss = critic_loss.item<double>();
     S.stats.last_actor_loss = actor_loss.item<double>();
     S.stats.alpha = alpha.item<double>();
     if (!std::isfinite(S.stats.last_critic_loss) || !std::isfinite(S.stats.last_actor_loss))
-      throw std::runtime_error("DDT: non-finite loss at update " + std::to_string(S.stats.updates) +
-                               " (critic " + std::to_string(S.stats.last_critic_loss) + ", actor " +
+      throw std::runtime_error("DDT: non-finite loss at update " + std::to_string(S.stats.updates) + " (critic " +
+                               std::to_string(S.stats.last_critic_loss) + ", actor " +
                                std::to_string(S.stats.last_actor_loss) + "); the last good checkpoint is kept in " +
                                (ckpt.empty() ? std::string("(none)") : ckpt));
   }
@@ -416,8 +421,8 @@ void DdtLearner::train(const TrainContext& ctx) {
     for (int t = 0; t < d.length; ++t) {
       probe->sim_state(sim.data());
       const StepResult& r = probe->step(d.action(t, ad));
-      const OsilRewardTerms rw = osil_reward(c.reward, d, sim_dim, ad, sim.data(), d.action(t, ad), r.reward,
-                                             r.terminated || r.truncated);
+      const OsilRewardTerms rw =
+          osil_reward(c.reward, d, sim_dim, ad, sim.data(), d.action(t, ad), r.reward, r.terminated || r.truncated);
       dt.rows.push(obs.data(), d.action(t, ad), static_cast<float>(rw.reward), r.obs, r.terminated, od, ad);
       obs.assign(r.obs, r.obs + od);
       if (r.terminated || r.truncated) break;
@@ -430,19 +435,23 @@ void DdtLearner::train(const TrainContext& ctx) {
     if (ckpt.empty() || !fs::exists(fs::path(ckpt) / "state.json")) return false;
     const json st = read_json_file((fs::path(ckpt) / "state.json").string());
     // The run length may grow between a checkpoint and its resume; nothing else may change.
+    check_network_format(st.value("config", json()), "checkpoint '" + ckpt + "'");
     if (comparable(st.value("config", json())) != comparable(c.to_json()))
       throw InputError("checkpoint '" + ckpt + "' was written with another DDT configuration; remove it to start over");
-    torch::load(S.actor, (fs::path(ckpt) / "actor.pt").string());
-    torch::load(S.q1, (fs::path(ckpt) / "q1.pt").string());
-    torch::load(S.q2, (fs::path(ckpt) / "q2.pt").string());
-    torch::load(S.q1_target, (fs::path(ckpt) / "q1_target.pt").string());
-    torch::load(S.q2_target, (fs::path(ckpt) / "q2_target.pt").string());
-    torch::load(*S.actor_opt, (fs::path(ckpt) / "actor_opt.pt").string());
-    torch::load(*S.critic_opt, (fs::path(ckpt) / "critic_opt.pt").string());
-    torch::load(*S.alpha_opt, (fs::path(ckpt) / "alpha_opt.pt").string());
     torch::Tensor la, gen_state;
-    torch::load(la, (fs::path(ckpt) / "log_alpha.pt").string());
-    torch::load(gen_state, (fs::path(ckpt) / "generator.pt").string());
+    try {
+      torch::load(S.actor, (fs::path(ckpt) / "actor.pt").string());
+      torch::load(S.critics, (fs::path(ckpt) / "critics.pt").string());
+      torch::load(S.critics_target, (fs::path(ckpt) / "critics_target.pt").string());
+      torch::load(*S.actor_opt, (fs::path(ckpt) / "actor_opt.pt").string());
+      torch::load(*S.critic_opt, (fs::path(ckpt) / "critic_opt.pt").string());
+      torch::load(*S.alpha_opt, (fs::path(ckpt) / "alpha_opt.pt").string());
+      torch::load(la, (fs::path(ckpt) / "log_alpha.pt").string());
+      torch::load(gen_state, (fs::path(ckpt) / "generator.pt").string());
+    } catch (const c10::Error& e) {
+      throw InputError("checkpoint '" + ckpt + "' cannot be read (" + std::string(e.what_without_backtrace()) +
+                       "); remove it to start over");
+    }
     {
       torch::NoGradGuard g;
       S.log_alpha.copy_(la);
@@ -476,17 +485,15 @@ void DdtLearner::train(const TrainContext& ctx) {
   };
   const auto save_checkpoint = [&]() {
     if (ckpt.empty()) return;
-    if (!all_finite(*S.actor) || !all_finite(*S.q1) || !all_finite(*S.q2))
+    if (!all_finite(*S.actor) || !all_finite(*S.critics))
       throw std::runtime_error("DDT: a parameter became NaN or Inf at update " + std::to_string(S.stats.updates) +
                                "; the last good checkpoint is kept in " + ckpt);
     const fs::path tmp = ckpt + ".tmp";
     fs::remove_all(tmp);
     fs::create_directories(tmp);
     torch::save(S.actor, (tmp / "actor.pt").string());
-    torch::save(S.q1, (tmp / "q1.pt").string());
-    torch::save(S.q2, (tmp / "q2.pt").string());
-    torch::save(S.q1_target, (tmp / "q1_target.pt").string());
-    torch::save(S.q2_target, (tmp / "q2_target.pt").string());
+    torch::save(S.critics, (tmp / "critics.pt").string());
+    torch::save(S.critics_target, (tmp / "critics_target.pt").string());
     torch::save(*S.actor_opt, (tmp / "actor_opt.pt").string());
     torch::save(*S.critic_opt, (tmp / "critic_opt.pt").string());
     torch::save(*S.alpha_opt, (tmp / "alpha_opt.pt").string());
@@ -511,8 +518,9 @@ void DdtLearner::train(const TrainContext& ctx) {
       std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(v));
       rng.push_back(hex);
     }
-    const json st = {{"config", c.to_json()}, {"env_steps", S.stats.env_steps}, {"updates", S.stats.updates},
-                     {"rounds", S.stats.rounds}, {"update_debt", S.update_debt}, {"rng", rng},
+    const json st = {{"config", c.to_json()},          {"env_steps", S.stats.env_steps},
+                     {"updates", S.stats.updates},     {"rounds", S.stats.rounds},
+                     {"update_debt", S.update_debt},   {"rng", rng},
                      {"failure_rate", S.failure_rate}, {"curve", S.curve}};
     write_json_file((tmp / "state.json").string(), st);  // written last: its presence marks a complete checkpoint
     const fs::path old = ckpt + ".old";
@@ -544,7 +552,8 @@ void DdtLearner::train(const TrainContext& ctx) {
     for (int i = 0; i < std::min<int>(c.eval_demos, n_demos); ++i, ++seen_n)
       seen_ok += run_one(*demos[static_cast<size_t>(i)], derive_seed(ctx.seed, "curve", static_cast<uint64_t>(i)));
     for (int i = 0; i < std::min<int>(c.eval_demos, static_cast<int>(held_out.size())); ++i, ++new_n)
-      new_ok += run_one(*held_out[static_cast<size_t>(i)], derive_seed(ctx.seed, "curve-new", static_cast<uint64_t>(i)));
+      new_ok +=
+          run_one(*held_out[static_cast<size_t>(i)], derive_seed(ctx.seed, "curve-new", static_cast<uint64_t>(i)));
     S.curve.push_back({{"env_steps", S.stats.env_steps},
                        {"updates", S.stats.updates},
                        {"seen_success", seen_n ? double(seen_ok) / seen_n : 0.0},
@@ -685,9 +694,7 @@ void DdtLearner::prepare_synthetic(int n_demos, int length, uint64_t seed) {
   }
 }
 
-void DdtLearner::update_once() {
-  sac_update(*state_, config_, spaces_.observation.dim(), spaces_.action.dim(), "");
-}
+void DdtLearner::update_once() { sac_update(*state_, config_, spaces_.observation.dim(), spaces_.action.dim(), ""); }
 
 // ---------------------------------------------------------------------------------------------------------------
 // The imitator: keys and values of its demo are encoded and projected once, for the whole episode.
@@ -713,9 +720,15 @@ class DdtImitator : public Imitator {
 
 json DdtLearner::training_summary() const {
   const Stats& s = stats();
-  return {{"env_steps", s.env_steps}, {"updates", s.updates},     {"rounds", s.rounds},
-          {"update_s", s.update_s},   {"act_s", s.act_s},         {"env_s", s.env_s},
-          {"final_critic_loss", s.last_critic_loss}, {"final_actor_loss", s.last_actor_loss}, {"alpha", s.alpha}};
+  return {{"env_steps", s.env_steps},
+          {"updates", s.updates},
+          {"rounds", s.rounds},
+          {"update_s", s.update_s},
+          {"act_s", s.act_s},
+          {"env_s", s.env_s},
+          {"final_critic_loss", s.last_critic_loss},
+          {"final_actor_loss", s.last_actor_loss},
+          {"alpha", s.alpha}};
 }
 
 std::unique_ptr<Imitator> DdtLearner::imitator(const Demo& demo) const {
@@ -737,7 +750,9 @@ void DdtLearner::load(const std::string& dir) {
                  weights = fs::path(dir) / "actor.pt";
   if ((!fs::exists(cfg) && !fs::exists(st)) || !fs::exists(weights))
     throw InputError("DDT model folder '" + dir + "' needs actor.pt and config.json (or a checkpoint's state.json)");
-  const json saved = fs::exists(cfg) ? read_json_file(cfg.string()) : read_json_file(st.string()).value("config", json());
+  const json saved =
+      fs::exists(cfg) ? read_json_file(cfg.string()) : read_json_file(st.string()).value("config", json());
+  check_network_format(saved, "DDT model '" + dir + "'");
   if (comparable(config_.to_json()) != comparable(saved))
     throw InputError("DDT model '" + dir + "' was trained with another configuration than this one (check --budget)");
   state_ = std::make_unique<State>(config_, 0);
@@ -779,36 +794,56 @@ void DdtLearner::apply_options() {
   };
   DdtConfig& c = config_;
   for (const auto& [k, v] : options_) {
-    if (k == "env_steps") c.env_steps = integer(k, v, 1, 1e10);
-    else if (k == "updates_per_step") c.updates_per_step = number(k, v, 0, 64);
-    else if (k == "lr") c.lr = number(k, v, 1e-7, 1);
-    else if (k == "batch") c.batch = integer(k, v, 2, 65536);
-    else if (k == "demos_per_batch") c.demos_per_batch = static_cast<int>(integer(k, v, 1, 1024));
-    else if (k == "demo_share") c.demo_share = number(k, v, 0, 1);
-    else if (k == "num_envs") c.num_envs = static_cast<int>(integer(k, v, 1, 4096));
-    else if (k == "warmup_steps") c.warmup_steps = integer(k, v, 0, 1e9);
-    else if (k == "buffer_per_demo") c.buffer_per_demo = integer(k, v, 16, 1e8);
-    else if (k == "gamma") c.gamma = number(k, v, 0, 1);
-    else if (k == "alpha") c.reward.alpha = number(k, v, 0, 1e6);
-    else if (k == "eta") c.reward.eta = number(k, v, 0, 1e6);
-    else if (k == "reward") c.reward.variant = parse_reward_variant(v);
+    if (k == "env_steps")
+      c.env_steps = integer(k, v, 1, 1e10);
+    else if (k == "updates_per_step")
+      c.updates_per_step = number(k, v, 0, 64);
+    else if (k == "lr")
+      c.lr = number(k, v, 1e-7, 1);
+    else if (k == "batch")
+      c.batch = integer(k, v, 2, 65536);
+    else if (k == "demos_per_batch")
+      c.demos_per_batch = static_cast<int>(integer(k, v, 1, 1024));
+    else if (k == "demo_share")
+      c.demo_share = number(k, v, 0, 1);
+    else if (k == "num_envs")
+      c.num_envs = static_cast<int>(integer(k, v, 1, 4096));
+    else if (k == "warmup_steps")
+      c.warmup_steps = integer(k, v, 0, 1e9);
+    else if (k == "buffer_per_demo")
+      c.buffer_per_demo = integer(k, v, 16, 1e8);
+    else if (k == "gamma")
+      c.gamma = number(k, v, 0, 1);
+    else if (k == "alpha")
+      c.reward.alpha = number(k, v, 0, 1e6);
+    else if (k == "eta")
+      c.reward.eta = number(k, v, 0, 1e6);
+    else if (k == "reward")
+      c.reward.variant = parse_reward_variant(v);
     else if (k == "optimizer") {
       if (v != "adam" && v != "rmsprop") throw InputError("ddt option optimizer=" + v + " must be adam or rmsprop");
       c.optimizer = v;
-    } else if (k == "curriculum") c.curriculum = integer(k, v, 0, 1) == 1;
-    else if (k == "eval_every_rounds") c.eval_every_rounds = static_cast<int>(integer(k, v, 0, 1e9));
-    else if (k == "d_model") c.actor.d_model = c.critic.d_model = integer(k, v, 4, 4096);
-    else if (k == "heads") c.actor.heads = c.critic.heads = integer(k, v, 1, 256);
-    else if (k == "ff") c.actor.ff = c.critic.ff = integer(k, v, 4, 16384);
-    else if (k == "attention_layers") c.actor.attention_layers = c.critic.attention_layers = integer(k, v, 1, 64);
-    else if (k == "encoder_layers") c.actor.encoder_layers = c.critic.encoder_layers = integer(k, v, 1, 64);
-    else if (k == "checkpoint_every_s") c.checkpoint_every_s = number(k, v, 0, 1e9);
+    } else if (k == "curriculum")
+      c.curriculum = integer(k, v, 0, 1) == 1;
+    else if (k == "eval_every_rounds")
+      c.eval_every_rounds = static_cast<int>(integer(k, v, 0, 1e9));
+    else if (k == "d_model")
+      c.actor.d_model = c.critic.d_model = integer(k, v, 4, 4096);
+    else if (k == "heads")
+      c.actor.heads = c.critic.heads = integer(k, v, 1, 256);
+    else if (k == "ff")
+      c.actor.ff = c.critic.ff = integer(k, v, 4, 16384);
+    else if (k == "attention_layers")
+      c.actor.attention_layers = c.critic.attention_layers = integer(k, v, 1, 64);
+    else if (k == "encoder_layers")
+      c.actor.encoder_layers = c.critic.encoder_layers = integer(k, v, 1, 64);
+    else if (k == "checkpoint_every_s")
+      c.checkpoint_every_s = number(k, v, 0, 1e9);
     else if (k == "architecture") {
       if (v != "demonstration-transformer" && v != "standard-transformer")
         throw InputError("ddt option architecture=" + v + " must be demonstration-transformer or standard-transformer");
       c.actor.demo_keys = c.critic.demo_keys = v == "demonstration-transformer";
-    }
-    else
+    } else
       throw InputError("unknown ddt option '" + k +
                        "'; expected one of: env_steps, updates_per_step, lr, batch, demos_per_batch, demo_share, "
                        "num_envs, warmup_steps, buffer_per_demo, gamma, alpha, eta, reward, optimizer, curriculum, "

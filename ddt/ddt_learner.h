@@ -12,27 +12,31 @@
 
 namespace osil::ddt {
 
+/// Version of the saved network layout (2: ensemble layers, weights [E, out, in]; the critics are one two-member
+/// module). Models and checkpoints of another format are refused with a message.
+constexpr int kNetworkFormat = 2;
+
 struct DdtConfig {
   std::string preset = "quick";
   NetDef actor, critic;
-  int64_t batch = 256;            ///< Transitions per update, over all demos of the batch.
-  int demos_per_batch = 6;        ///< Demo buffers per batch (paper: 5 plus the current one).
-  double demo_share = 0.2;        ///< Share of each demo's rows taken from its demonstration (paper: 20%).
+  int64_t batch = 256;      ///< Transitions per update, over all demos of the batch.
+  int demos_per_batch = 6;  ///< Demo buffers per batch (paper: 5 plus the current one).
+  double demo_share = 0.2;  ///< Share of each demo's rows taken from its demonstration (paper: 20%).
   double gamma = 0.99, tau = 0.005;
   std::string optimizer = "rmsprop";  ///< rmsprop (paper) or adam.
   double lr = 5e-5;
-  double init_alpha = 0.2;        ///< Initial entropy temperature (the authors' log 0.2).
+  double init_alpha = 0.2;  ///< Initial entropy temperature (the authors' log 0.2).
   int64_t buffer_per_demo = 100000;
-  int64_t total_buffer = 2000000; ///< Per-demo capacity is min(buffer_per_demo, total_buffer / demos).
+  int64_t total_buffer = 2000000;  ///< Per-demo capacity is min(buffer_per_demo, total_buffer / demos).
   int64_t env_steps = 20000000;
   double updates_per_step = 1.0;
-  int64_t warmup_steps = 1000;    ///< Env steps before the first update.
-  int num_envs = 8;               ///< Episodes stepped together with one batched actor forward.
-  double start_noise = 0.1;       ///< Uniform start noise at training [world units].
+  int64_t warmup_steps = 1000;  ///< Env steps before the first update.
+  int num_envs = 8;             ///< Episodes stepped together with one batched actor forward.
+  double start_noise = 0.1;     ///< Uniform start noise at training [world units].
   OsilRewardDef reward;
-  bool curriculum = false;        ///< The authors' failure-rate curriculum over demos.
-  int eval_every_rounds = 50;     ///< Learning-curve point every this many rounds (0: never).
-  int eval_demos = 20;            ///< Per split, for the learning curve.
+  bool curriculum = false;     ///< The authors' failure-rate curriculum over demos.
+  int eval_every_rounds = 50;  ///< Learning-curve point every this many rounds (0: never).
+  int eval_demos = 20;         ///< Per split, for the learning curve.
   double checkpoint_every_s = 300;
   json to_json() const;
 };

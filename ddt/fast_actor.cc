@@ -26,16 +26,16 @@ Eigen::VectorXf FastActor::Encoder::operator()(const Vec& x) const {
   return h;
 }
 
-FastActor::Linear FastActor::copy(torch::nn::Linear& l) {
-  const torch::Tensor w = l->weight.detach().contiguous(), b = l->bias.detach().contiguous();
+FastActor::Linear FastActor::copy(LinearE& l) {
+  const torch::Tensor w = l->weight[0].detach().contiguous(), b = l->bias[0].detach().contiguous();
   Linear out;
   out.w = Eigen::Map<const Mat>(w.data_ptr<float>(), w.size(0), w.size(1));
   out.b = Eigen::Map<const Vec>(b.data_ptr<float>(), b.size(0));
   return out;
 }
 
-FastActor::Norm FastActor::copy(torch::nn::LayerNorm& n) {
-  const torch::Tensor g = n->weight.detach().contiguous(), b = n->bias.detach().contiguous();
+FastActor::Norm FastActor::copy(LayerNormE& n) {
+  const torch::Tensor g = n->weight[0].detach().contiguous(), b = n->bias[0].detach().contiguous();
   return {Eigen::Map<const Vec>(g.data_ptr<float>(), g.size(0)), Eigen::Map<const Vec>(b.data_ptr<float>(), b.size(0))};
 }
 

@@ -43,8 +43,8 @@ class FastActor {
     Norm norm1, norm2;
     Mat keys, values;  // L x d, this layer's projections
   };
-  static Linear copy(torch::nn::Linear& l);
-  static Norm copy(torch::nn::LayerNorm& n);
+  static Linear copy(LinearE& l);  // member 0 (the actor has one)
+  static Norm copy(LayerNormE& n);
   static Encoder copy(TokenEncoderImpl& e);
 
   NetDef def_;

@@ -10,26 +10,62 @@ namespace {
 
 torch::Tensor leaky(const torch::Tensor& x) { return torch::leaky_relu(x, 0.01); }
 
+// scores [E, G, ..., L]; pad [G, L] broadcast over the member and the middle dimensions.
 torch::Tensor masked_softmax(torch::Tensor scores, const torch::Tensor& pad) {
-  // scores [..., L]; pad [G, L] broadcast over the middle dimensions.
   if (pad.defined()) {
     std::vector<int64_t> shape(static_cast<size_t>(scores.dim()), 1);
-    shape[0] = pad.size(0);
+    shape[1] = pad.size(0);
     shape.back() = pad.size(1);
     scores = scores.masked_fill(pad.view(shape), -std::numeric_limits<float>::infinity());
   }
   return torch::softmax(scores, -1);
 }
 
+// [G, ..., n] -> [E, G, ..., n], the same input for every member.
+torch::Tensor for_members(const torch::Tensor& x, int64_t members) {
+  std::vector<int64_t> shape = x.sizes().vec();
+  shape.insert(shape.begin(), members);
+  return x.unsqueeze(0).expand(shape);
+}
+
 }  // namespace
 
+LinearEImpl::LinearEImpl(int64_t members, int64_t in, int64_t out) {
+  // nn::Linear's initialisation: kaiming_uniform(a = sqrt 5) = U(+-1/sqrt(in)) for the weight, the same for the bias.
+  const double bound = 1.0 / std::sqrt(static_cast<double>(in));
+  weight = register_parameter("weight", torch::empty({members, out, in}).uniform_(-bound, bound));
+  bias = register_parameter("bias", torch::empty({members, out}).uniform_(-bound, bound));
+}
+
+torch::Tensor LinearEImpl::forward(const torch::Tensor& x) {
+  std::vector<int64_t> shape = x.sizes().vec();
+  const int64_t members = weight.size(0), in = weight.size(2);
+  shape.back() = weight.size(1);
+  return torch::baddbmm(bias.unsqueeze(1), x.reshape({members, -1, in}), weight.transpose(1, 2)).view(shape);
+}
+
+LayerNormEImpl::LayerNormEImpl(int64_t members, int64_t d) {
+  weight = register_parameter("weight", torch::ones({members, d}));
+  bias = register_parameter("bias", torch::zeros({members, d}));
+}
+
+torch::Tensor LayerNormEImpl::forward(const torch::Tensor& x) {
+  const int64_t members = weight.size(0), d = weight.size(1);
+  if (members == 1) return torch::layer_norm(x, {d}, weight[0], bias[0]);  // one fused call
+  std::vector<int64_t> shape(static_cast<size_t>(x.dim()), 1);
+  shape[0] = members;
+  shape.back() = d;
+  return torch::addcmul(bias.view(shape), torch::layer_norm(x, {d}), weight.view(shape));
+}
+
 TokenEncoderImpl::TokenEncoderImpl(int64_t in, const NetDef& def) {
-  input = register_module("input", torch::nn::Linear(in, def.d_model));
+  const int64_t E = def.members;
+  input = register_module("input", LinearE(E, in, def.d_model));
   for (int64_t k = 1; k < def.encoder_layers; ++k) {
     const std::string n = std::to_string(k);
-    ff1.push_back(register_module("ff1_" + n, torch::nn::Linear(def.d_model, def.ff)));
-    ff2.push_back(register_module("ff2_" + n, torch::nn::Linear(def.ff, def.d_model)));
-    norms.push_back(register_module("norm_" + n, torch::nn::LayerNorm(torch::nn::LayerNormOptions({def.d_model}))));
+    ff1.push_back(register_module("ff1_" + n, LinearE(E, def.d_model, def.ff)));
+    ff2.push_back(register_module("ff2_" + n, LinearE(E, def.ff, def.d_model)));
+    norms.push_back(register_module("norm_" + n, LayerNormE(E, def.d_model)));
   }
 }
 
@@ -41,44 +77,46 @@ torch::Tensor TokenEncoderImpl::forward(const torch::Tensor& x) {
 
 DemoAttentionImpl::DemoAttentionImpl(const NetDef& def) : heads(def.heads), d_head(def.d_model / def.heads) {
   TORCH_CHECK(def.d_model % def.heads == 0, "d_model must be a multiple of heads");
-  q = register_module("q", torch::nn::Linear(def.d_model, def.d_model));
-  k = register_module("k", torch::nn::Linear(def.d_model, def.d_model));
-  v = register_module("v", torch::nn::Linear(def.d_model, def.d_model));
-  out = register_module("out", torch::nn::Linear(def.d_model, def.d_model));
-  ff1 = register_module("ff1", torch::nn::Linear(def.d_model, def.ff));
-  ff2 = register_module("ff2", torch::nn::Linear(def.ff, def.d_model));
-  norm1 = register_module("norm1", torch::nn::LayerNorm(torch::nn::LayerNormOptions({def.d_model})));
-  norm2 = register_module("norm2", torch::nn::LayerNorm(torch::nn::LayerNormOptions({def.d_model})));
+  const int64_t E = def.members, d = def.d_model;
+  q = register_module("q", LinearE(E, d, d));
+  k = register_module("k", LinearE(E, d, d));
+  v = register_module("v", LinearE(E, d, d));
+  out = register_module("out", LinearE(E, d, d));
+  ff1 = register_module("ff1", LinearE(E, d, def.ff));
+  ff2 = register_module("ff2", LinearE(E, def.ff, d));
+  norm1 = register_module("norm1", LayerNormE(E, d));
+  norm2 = register_module("norm2", LayerNormE(E, d));
 }
 
 std::pair<torch::Tensor, torch::Tensor> DemoAttentionImpl::project(const torch::Tensor& keys,
                                                                    const torch::Tensor& values) {
-  const int64_t G = keys.size(0), L = keys.size(1);
-  return {k(keys).view({G, L, heads, d_head}).transpose(1, 2), v(values).view({G, L, heads, d_head}).transpose(1, 2)};
+  const int64_t E = keys.size(0), G = keys.size(1), L = keys.size(2);
+  return {k(keys).view({E, G, L, heads, d_head}).transpose(2, 3),
+          v(values).view({E, G, L, heads, d_head}).transpose(2, 3)};
 }
 
 torch::Tensor DemoAttentionImpl::forward(const torch::Tensor& c, const torch::Tensor& kp, const torch::Tensor& vp,
                                          const torch::Tensor& pad) {
-  const int64_t G = c.size(0), M = c.size(1);
-  const torch::Tensor qp = q(c).view({G, M, heads, d_head}).transpose(1, 2);  // [G, h, M, dh]
+  const int64_t E = c.size(0), G = c.size(1), M = c.size(2);
+  const torch::Tensor qp = q(c).view({E, G, M, heads, d_head}).transpose(2, 3);  // [E, G, h, M, dh]
   const torch::Tensor w = masked_softmax(torch::matmul(qp, kp.transpose(-1, -2)) / std::sqrt(double(d_head)), pad);
-  const torch::Tensor att = torch::matmul(w, vp).transpose(1, 2).reshape({G, M, heads * d_head});
+  const torch::Tensor att = torch::matmul(w, vp).transpose(2, 3).reshape({E, G, M, heads * d_head});
   torch::Tensor h = norm1(c + out(att));
   return norm2(h + ff2(leaky(ff1(h))));
 }
 
 torch::Tensor DemoAttentionImpl::forward_naive(const torch::Tensor& c, const torch::Tensor& keys,
                                                const torch::Tensor& values, const torch::Tensor& pad) {
-  const int64_t G = c.size(0), M = c.size(1), L = keys.size(1), D = keys.size(2);
-  // Tile the demo for every query, then project: [G, M, L, d] (the authors' cost).
-  const torch::Tensor kt = keys.unsqueeze(1).expand({G, M, L, D}).contiguous();
-  const torch::Tensor vt = values.unsqueeze(1).expand({G, M, L, D}).contiguous();
-  const torch::Tensor kp = k(kt).view({G, M, L, heads, d_head}).permute({0, 1, 3, 2, 4});  // [G, M, h, L, dh]
-  const torch::Tensor vp = v(vt).view({G, M, L, heads, d_head}).permute({0, 1, 3, 2, 4});
-  const torch::Tensor qp = q(c).view({G, M, heads, 1, d_head});                             // [G, M, h, 1, dh]
+  const int64_t E = c.size(0), G = c.size(1), M = c.size(2), L = keys.size(2), D = keys.size(3);
+  // Tile the demo for every query, then project: [E, G, M, L, d] (the authors' cost).
+  const torch::Tensor kt = keys.unsqueeze(2).expand({E, G, M, L, D}).contiguous();
+  const torch::Tensor vt = values.unsqueeze(2).expand({E, G, M, L, D}).contiguous();
+  const torch::Tensor kp = k(kt).view({E, G, M, L, heads, d_head}).permute({0, 1, 2, 4, 3, 5});  // [E,G,M,h,L,dh]
+  const torch::Tensor vp = v(vt).view({E, G, M, L, heads, d_head}).permute({0, 1, 2, 4, 3, 5});
+  const torch::Tensor qp = q(c).view({E, G, M, heads, 1, d_head});  // [E,G,M,h,1,dh]
   const torch::Tensor w =
-      masked_softmax(torch::matmul(qp, kp.transpose(-1, -2)) / std::sqrt(double(d_head)), pad);  // [G, M, h, 1, L]
-  const torch::Tensor att = torch::matmul(w, vp).reshape({G, M, heads * d_head});
+      masked_softmax(torch::matmul(qp, kp.transpose(-1, -2)) / std::sqrt(double(d_head)), pad);  // [E,G,M,h,1,L]
+  const torch::Tensor att = torch::matmul(w, vp).reshape({E, G, M, heads * d_head});
   torch::Tensor h = norm1(c + out(att));
   return norm2(h + ff2(leaky(ff1(h))));
 }
@@ -89,15 +127,21 @@ DemoTransformerImpl::DemoTransformerImpl(const NetDef& d) : def(d) {
   if (!def.demo_keys) query_encoder = register_module("query_encoder", TokenEncoder(def.obs_dim, def));
   for (int64_t n = 0; n < def.attention_layers; ++n)
     layers.push_back(register_module("attention_" + std::to_string(n), DemoAttention(def)));
-  final_norm = register_module("final_norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({def.d_model})));
+  final_norm = register_module("final_norm", LayerNormE(def.members, def.d_model));
+}
+
+torch::Tensor DemoTransformerImpl::encode_query(const torch::Tensor& obs) {
+  const torch::Tensor x = for_members(obs, def.members);
+  return def.demo_keys ? state_encoder(x) : query_encoder(x);
 }
 
 DemoMemory DemoTransformerImpl::encode_demo(const torch::Tensor& demo_states, const torch::Tensor& demo_actions,
                                             const torch::Tensor& pad) {
   DemoMemory m;
   m.pad = pad;
-  const torch::Tensor values = value_encoder(torch::cat({demo_states, demo_actions}, -1));
-  const torch::Tensor keys = def.demo_keys ? state_encoder(demo_states) : values;  // shared with the query
+  const torch::Tensor values = value_encoder(for_members(torch::cat({demo_states, demo_actions}, -1), def.members));
+  const torch::Tensor keys =
+      def.demo_keys ? state_encoder(for_members(demo_states, def.members)) : values;  // shared with the query
   for (DemoAttention& layer : layers) {
     auto [kp, vp] = layer->project(keys, values);
     m.keys.push_back(kp);
@@ -114,21 +158,22 @@ torch::Tensor DemoTransformerImpl::forward(const torch::Tensor& obs, const DemoM
 
 torch::Tensor DemoTransformerImpl::forward_naive(const torch::Tensor& obs, const torch::Tensor& demo_states,
                                                  const torch::Tensor& demo_actions, const torch::Tensor& pad) {
-  const torch::Tensor values = value_encoder(torch::cat({demo_states, demo_actions}, -1));
-  const torch::Tensor keys = def.demo_keys ? state_encoder(demo_states) : values;
+  const torch::Tensor values = value_encoder(for_members(torch::cat({demo_states, demo_actions}, -1), def.members));
+  const torch::Tensor keys = def.demo_keys ? state_encoder(for_members(demo_states, def.members)) : values;
   torch::Tensor c = encode_query(obs);
   for (DemoAttention& layer : layers) c = layer->forward_naive(c, keys, values, pad);
   return final_norm(c);
 }
 
 ActorImpl::ActorImpl(const NetDef& d) : def(d) {
+  TORCH_CHECK(def.members == 1, "the actor has one member");
   trunk = register_module("trunk", DemoTransformer(def));
-  mu = register_module("mu", torch::nn::Linear(def.d_model, def.act_dim));
-  log_std = register_module("log_std", torch::nn::Linear(def.d_model, def.act_dim));
+  mu = register_module("mu", LinearE(1, def.d_model, def.act_dim));
+  log_std = register_module("log_std", LinearE(1, def.d_model, def.act_dim));
 }
 
 std::pair<torch::Tensor, torch::Tensor> ActorImpl::heads(const torch::Tensor& features) {
-  return {mu(features), torch::clamp(log_std(features), -20.0, 2.0)};
+  return {mu(features).squeeze(0), torch::clamp(log_std(features), -20.0, 2.0).squeeze(0)};
 }
 
 PolicySample ActorImpl::sample(const torch::Tensor& obs, const DemoMemory& memory, at::Generator& gen) {
@@ -151,12 +196,13 @@ torch::Tensor ActorImpl::deterministic(const torch::Tensor& obs, const DemoMemor
 }
 
 CriticImpl::CriticImpl(const NetDef& d) : def(d) {
+  const int64_t E = def.members;
   trunk = register_module("trunk", DemoTransformer(def));
-  join = register_module("join", torch::nn::Linear(def.d_model + def.act_dim, def.d_model));
-  ff1 = register_module("ff1", torch::nn::Linear(def.d_model, def.ff));
-  ff2 = register_module("ff2", torch::nn::Linear(def.ff, def.d_model));
-  norm = register_module("norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({def.d_model})));
-  value = register_module("value", torch::nn::Linear(def.d_model, 1));
+  join = register_module("join", LinearE(E, def.d_model + def.act_dim, def.d_model));
+  ff1 = register_module("ff1", LinearE(E, def.d_model, def.ff));
+  ff2 = register_module("ff2", LinearE(E, def.ff, def.d_model));
+  norm = register_module("norm", LayerNormE(E, def.d_model));
+  value = register_module("value", LinearE(E, def.d_model, 1));
 }
 
 torch::Tensor CriticImpl::forward(const torch::Tensor& obs, const torch::Tensor& action, const DemoMemory& memory) {
@@ -164,7 +210,7 @@ torch::Tensor CriticImpl::forward(const torch::Tensor& obs, const torch::Tensor&
 }
 
 torch::Tensor CriticImpl::head(const torch::Tensor& features, const torch::Tensor& action) {
-  torch::Tensor h = leaky(join(torch::cat({features, action}, -1)));
+  torch::Tensor h = leaky(join(torch::cat({features, for_members(action, def.members)}, -1)));
   h = norm(h + ff2(leaky(ff1(h))));
   return value(h).squeeze(-1);
 }

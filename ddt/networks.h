@@ -6,6 +6,11 @@
 // the demo, so they are encoded and projected once per group (G L tokens), not once per query as the authors'
 // code does (G M L tokens): that is the whole speed-up, and `AttentionMode::kNaive` keeps the authors' way for the
 // benchmark and the equivalence test.
+//
+// Ensembles: every layer holds E independent members (weights [E, ...]) evaluated by one batched matmul, and every
+// activation carries a leading member dimension [E, G, M, d]. The actor has E = 1; the twin critics are one module
+// with E = 2, which halves the number of operator calls per update (at the quick size the update is dominated by
+// LibTorch's per-operator cost, not by FLOPs). The members are as independent as two separate networks.
 #pragma once
 
 #include <torch/torch.h>
@@ -16,50 +21,68 @@ namespace osil::ddt {
 
 struct NetDef {
   int64_t obs_dim = 10, act_dim = 2;
-  int64_t d_model = 128;        ///< Embedding width (paper: 128).
-  int64_t heads = 4;            ///< Attention heads (the authors' 64 heads of width 2 are pathological for BLAS).
-  int64_t ff = 256;             ///< Feed-forward width (paper: 256 hidden units).
-  int64_t encoder_layers = 3;   ///< K (paper: actor 3, critic 4).
-  int64_t attention_layers = 6; ///< N (paper: actor 6, critic 4).
-  double action_scale = 1.2;    ///< a = scale * tanh(u) (the authors' 1.2; the env clips to [-1, 1]).
+  int64_t d_model = 128;         ///< Embedding width (paper: 128).
+  int64_t heads = 4;             ///< Attention heads (the authors' 64 heads of width 2 are pathological for BLAS).
+  int64_t ff = 256;              ///< Feed-forward width (paper: 256 hidden units).
+  int64_t encoder_layers = 3;    ///< K (paper: actor 3, critic 4).
+  int64_t attention_layers = 6;  ///< N (paper: actor 6, critic 4).
+  double action_scale = 1.2;     ///< a = scale * tanh(u) (the authors' 1.2; the env clips to [-1, 1]).
   /// true: the demonstration transformer (keys from the state encoder shared with the query). false: the
   /// "standard transformer" ablation (paper Fig. 8a): a separate query encoder, keys = values = encoded
   /// state-action tokens, so matching the visited state to expert states is not built in.
   bool demo_keys = true;
+  int64_t members = 1;  ///< Ensemble size E: 1 for the actor, 2 for the twin critics.
 };
+
+/// E independent linear maps y_e = x_e W_e^T + b_e as one batched matmul. x: [E, ..., in] -> [E, ..., out].
+/// Weight [E, out, in] (member e's slice is laid out as torch::nn::Linear's weight); initialised as nn::Linear.
+struct LinearEImpl : torch::nn::Module {
+  LinearEImpl(int64_t members, int64_t in, int64_t out);
+  torch::Tensor forward(const torch::Tensor& x);
+  torch::Tensor weight, bias;  ///< [E, out, in], [E, out]
+};
+TORCH_MODULE(LinearE);
+
+/// Layer norm over the last dimension with a per-member affine map. x: [E, ..., d].
+struct LayerNormEImpl : torch::nn::Module {
+  LayerNormEImpl(int64_t members, int64_t d);
+  torch::Tensor forward(const torch::Tensor& x);
+  torch::Tensor weight, bias;  ///< [E, d]
+};
+TORCH_MODULE(LayerNormE);
 
 enum class AttentionMode { kGrouped, kNaive };
 
-/// Token-wise encoder (paper Fig. 11): Linear + LeakyReLU, then K - 1 blocks x = LN(x + FFN(x)).
+/// Token-wise encoder (paper Fig. 11): Linear + LeakyReLU, then K - 1 blocks x = LN(x + FFN(x)). x: [E, ..., in].
 struct TokenEncoderImpl : torch::nn::Module {
   TokenEncoderImpl(int64_t in, const NetDef& def);
   torch::Tensor forward(const torch::Tensor& x);
-  torch::nn::Linear input{nullptr};
-  std::vector<torch::nn::Linear> ff1, ff2;
-  std::vector<torch::nn::LayerNorm> norms;
+  LinearE input{nullptr};
+  std::vector<LinearE> ff1, ff2;
+  std::vector<LayerNormE> norms;
 };
 TORCH_MODULE(TokenEncoder);
 
 /// Keys and values of a batch of demos, projected for every attention layer.
 struct DemoMemory {
-  std::vector<torch::Tensor> keys, values;  ///< Per layer: [G, heads, L, d_head].
+  std::vector<torch::Tensor> keys, values;  ///< Per layer: [E, G, heads, L, d_head].
   torch::Tensor pad;                        ///< [G, L] bool, true on padding tokens (or undefined: none).
 };
 
 /// One demo-attention layer: c = LN(c + MHA(c, K, V)); c = LN(c + FFN(c)). The fusion "c_k = c_{k-1} (+) v''".
 struct DemoAttentionImpl : torch::nn::Module {
   explicit DemoAttentionImpl(const NetDef& def);
-  /// Projects this layer's keys and values: [G, L, d] -> [G, h, L, d_head].
+  /// Projects this layer's keys and values: [E, G, L, d] -> [E, G, h, L, d_head].
   std::pair<torch::Tensor, torch::Tensor> project(const torch::Tensor& keys, const torch::Tensor& values);
-  /// c: [G, M, d]; k, v: this layer's projections.
+  /// c: [E, G, M, d]; k, v: this layer's projections.
   torch::Tensor forward(const torch::Tensor& c, const torch::Tensor& k, const torch::Tensor& v,
                         const torch::Tensor& pad);
-  /// The authors' way: keys and values tiled per query before projection ([G, M, L, d]). Same math.
+  /// The authors' way: keys and values tiled per query before projection ([E, G, M, L, d]). Same math.
   torch::Tensor forward_naive(const torch::Tensor& c, const torch::Tensor& keys, const torch::Tensor& values,
                               const torch::Tensor& pad);
   int64_t heads, d_head;
-  torch::nn::Linear q{nullptr}, k{nullptr}, v{nullptr}, out{nullptr}, ff1{nullptr}, ff2{nullptr};
-  torch::nn::LayerNorm norm1{nullptr}, norm2{nullptr};
+  LinearE q{nullptr}, k{nullptr}, v{nullptr}, out{nullptr}, ff1{nullptr}, ff2{nullptr};
+  LayerNormE norm1{nullptr}, norm2{nullptr};
 };
 TORCH_MODULE(DemoAttention);
 
@@ -69,9 +92,8 @@ TORCH_MODULE(DemoAttention);
 struct DemoTransformerImpl : torch::nn::Module {
   explicit DemoTransformerImpl(const NetDef& def);
   /// demo_states [G, L, obs], demo_actions [G, L, act], pad [G, L] (or undefined).
-  DemoMemory encode_demo(const torch::Tensor& demo_states, const torch::Tensor& demo_actions,
-                         const torch::Tensor& pad);
-  /// obs [G, M, obs] -> [G, M, d].
+  DemoMemory encode_demo(const torch::Tensor& demo_states, const torch::Tensor& demo_actions, const torch::Tensor& pad);
+  /// obs [G, M, obs] (the same for every member) -> [E, G, M, d].
   torch::Tensor forward(const torch::Tensor& obs, const DemoMemory& memory);
   /// Naive attention from raw demo tensors (for the benchmark and the test).
   torch::Tensor forward_naive(const torch::Tensor& obs, const torch::Tensor& demo_states,
@@ -79,31 +101,34 @@ struct DemoTransformerImpl : torch::nn::Module {
   NetDef def;
   TokenEncoder state_encoder{nullptr}, value_encoder{nullptr};
   TokenEncoder query_encoder{nullptr};  ///< Only in the standard-transformer ablation.
-  torch::Tensor encode_query(const torch::Tensor& obs) { return def.demo_keys ? state_encoder(obs) : query_encoder(obs); }
+  /// obs [G, M, obs] -> [E, G, M, d].
+  torch::Tensor encode_query(const torch::Tensor& obs);
   std::vector<DemoAttention> layers;
-  torch::nn::LayerNorm final_norm{nullptr};
+  LayerNormE final_norm{nullptr};
 };
 TORCH_MODULE(DemoTransformer);
 
 struct PolicySample {
-  torch::Tensor action;    ///< scale * tanh(u), [G, M, act]
-  torch::Tensor log_prob;  ///< [G, M]
+  torch::Tensor action;       ///< scale * tanh(u), [G, M, act]
+  torch::Tensor log_prob;     ///< [G, M]
   torch::Tensor mean_action;  ///< scale * tanh(mu), the deterministic action
 };
 
-/// Tanh-Gaussian actor.
+/// Tanh-Gaussian actor (one member). obs [G, M, obs] -> actions [G, M, act].
 struct ActorImpl : torch::nn::Module {
   explicit ActorImpl(const NetDef& def);
   PolicySample sample(const torch::Tensor& obs, const DemoMemory& memory, at::Generator& gen);
   torch::Tensor deterministic(const torch::Tensor& obs, const DemoMemory& memory);
+  /// features [1, G, M, d] (the trunk's output) -> mu, log std [G, M, act].
   std::pair<torch::Tensor, torch::Tensor> heads(const torch::Tensor& features);
   NetDef def;
   DemoTransformer trunk{nullptr};
-  torch::nn::Linear mu{nullptr}, log_std{nullptr};
+  LinearE mu{nullptr}, log_std{nullptr};
 };
 TORCH_MODULE(Actor);
 
-/// Q(s, a; demo): the same trunk, the action joined after the attention (as the authors do).
+/// Q(s, a; demo) of each of def.members critics: the same trunk, the action joined after the attention (as the
+/// authors do). obs [G, M, obs], action [G, M, act] -> Q [E, G, M].
 struct CriticImpl : torch::nn::Module {
   explicit CriticImpl(const NetDef& def);
   torch::Tensor forward(const torch::Tensor& obs, const torch::Tensor& action, const DemoMemory& memory);
@@ -112,8 +137,8 @@ struct CriticImpl : torch::nn::Module {
   torch::Tensor head(const torch::Tensor& features, const torch::Tensor& action);
   NetDef def;
   DemoTransformer trunk{nullptr};
-  torch::nn::Linear join{nullptr}, ff1{nullptr}, ff2{nullptr}, value{nullptr};
-  torch::nn::LayerNorm norm{nullptr};
+  LinearE join{nullptr}, ff1{nullptr}, ff2{nullptr}, value{nullptr};
+  LayerNormE norm{nullptr};
 };
 TORCH_MODULE(Critic);
 

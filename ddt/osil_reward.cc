@@ -16,9 +16,12 @@ RewardVariant parse_reward_variant(const std::string& name) {
 
 std::string to_string(RewardVariant v) {
   switch (v) {
-    case RewardVariant::kPaper: return "paper";
-    case RewardVariant::kAuthors: return "authors";
-    default: return "task";
+    case RewardVariant::kPaper:
+      return "paper";
+    case RewardVariant::kAuthors:
+      return "authors";
+    default:
+      return "task";
   }
 }
 

@@ -22,8 +22,8 @@ std::string to_string(RewardVariant v);
 
 struct OsilRewardDef {
   RewardVariant variant = RewardVariant::kPaper;
-  double eta = 2.0;     ///< Clip of the distance penalty.
-  double alpha = 100.0; ///< Task-reward scale: 1 / (c (1 - gamma)) with c = 1, gamma = 0.99 (paper Table 5).
+  double eta = 2.0;      ///< Clip of the distance penalty.
+  double alpha = 100.0;  ///< Task-reward scale: 1 / (c (1 - gamma)) with c = 1, gamma = 0.99 (paper Table 5).
   // kAuthors only:
   double progress_bonus = 20.0;
   double goal_reward = 100.0, death_reward = -20.0, scale = 10.0;

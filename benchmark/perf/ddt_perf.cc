@@ -88,10 +88,28 @@ void BM_DdtSacUpdate(benchmark::State& state, const std::string& preset, int dem
   learner.prepare_synthetic(demos_per_batch, 40, 1);
   for (auto _ : state) learner.update_once();
 }
-BENCHMARK_CAPTURE(BM_DdtSacUpdate, paper_6demos, std::string("paper"), 6)->Arg(256)->Unit(benchmark::kMillisecond)->Iterations(5);
-BENCHMARK_CAPTURE(BM_DdtSacUpdate, paper_1demo, std::string("paper"), 1)->Arg(256)->Unit(benchmark::kMillisecond)->Iterations(5);
-BENCHMARK_CAPTURE(BM_DdtSacUpdate, standard, std::string("standard"), 8)->Arg(256)->Unit(benchmark::kMillisecond)->Iterations(10);
-BENCHMARK_CAPTURE(BM_DdtSacUpdate, quick, std::string("quick"), 4)->Arg(64)->Arg(128)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond)->Iterations(20);
-BENCHMARK_CAPTURE(BM_DdtSacUpdate, smoke, std::string("smoke"), 4)->Arg(256)->Unit(benchmark::kMillisecond)->Iterations(50);
+BENCHMARK_CAPTURE(BM_DdtSacUpdate, paper_6demos, std::string("paper"), 6)
+    ->Arg(256)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
+BENCHMARK_CAPTURE(BM_DdtSacUpdate, paper_1demo, std::string("paper"), 1)
+    ->Arg(256)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
+BENCHMARK_CAPTURE(BM_DdtSacUpdate, standard, std::string("standard"), 8)
+    ->Arg(256)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(10);
+BENCHMARK_CAPTURE(BM_DdtSacUpdate, quick, std::string("quick"), 4)
+    ->Arg(64)
+    ->Arg(128)
+    ->Arg(256)
+    ->Arg(512)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(20);
+BENCHMARK_CAPTURE(BM_DdtSacUpdate, smoke, std::string("smoke"), 4)
+    ->Arg(256)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(50);
 
 }  // namespace

@@ -82,7 +82,7 @@ TEST(DdtLearner, SameSeedSameWeightsGoldenHash) {
   EXPECT_NE(params_hash(a->actor()), params_hash(c->actor()));
   // Golden value: a change in the network, the update, the reward, the env or the data changes it. Update it
   // deliberately and say why in the commit.
-  EXPECT_EQ(params_hash(a->actor()), 0x81742b4eda2233ccull) << std::hex << params_hash(a->actor());
+  EXPECT_EQ(params_hash(a->actor()), 0x69b84947705bd740ull) << std::hex << params_hash(a->actor());
 }
 
 TEST(DdtLearner, ResumedEqualsUninterrupted) {
@@ -131,6 +131,16 @@ TEST(DdtLearner, SaveLoadRoundTripGivesTheSameActions) {
   auto c = f.learner(other);
   EXPECT_THROW(c->load(dir), InputError);
   EXPECT_THROW(f.learner(tiny(300))->load(tmp("missing")), InputError);
+  // A model of the older network layout (no "network_format" field) is refused by name, not by a torch error.
+  json old = read_json_file(dir + "/config.json");
+  old.erase("network_format");
+  write_json_file(dir + "/config.json", old);
+  try {
+    f.learner(tiny(300))->load(dir);
+    ADD_FAILURE() << "an old-format model was loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("network format 1"), std::string::npos) << e.what();
+  }
 }
 
 TEST(DdtLearner, NonFiniteTrainingStopsWithAClearMessage) {

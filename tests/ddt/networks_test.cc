@@ -35,9 +35,37 @@ TEST(Networks, GroupedAttentionEqualsNaiveAttention) {
   const auto grouped2 = trunk->forward(obs, trunk->encode_demo(ds2, da, pad));
   EXPECT_LT((grouped2 - grouped).abs().max().item<float>(), 1e-5);
   // And a demo evaluated alone equals the same demo in the padded batch.
-  const auto alone = trunk->forward(obs.slice(0, 1, 2), trunk->encode_demo(ds.slice(0, 1, 2).slice(1, 0, 4),
-                                                                           da.slice(0, 1, 2).slice(1, 0, 4), {}));
-  EXPECT_LT((alone - grouped.slice(0, 1, 2)).abs().max().item<float>(), 1e-5);
+  const auto alone = trunk->forward(
+      obs.slice(0, 1, 2), trunk->encode_demo(ds.slice(0, 1, 2).slice(1, 0, 4), da.slice(0, 1, 2).slice(1, 0, 4), {}));
+  EXPECT_LT((alone - grouped.slice(1, 1, 2)).abs().max().item<float>(), 1e-5);
+}
+
+TEST(Networks, EnsembleMembersAreIndependentNetworks) {
+  // A two-member critic equals two one-member critics holding the members' weights, on every output.
+  torch::manual_seed(6);
+  NetDef twin = small();
+  twin.members = 2;
+  Critic pair(twin);
+  Critic single[2] = {Critic(small()), Critic(small())};
+  {
+    torch::NoGradGuard g;
+    auto from = pair->named_parameters();
+    for (int e = 0; e < 2; ++e)
+      for (auto& p : single[e]->named_parameters()) p.value().copy_(from[p.key()][e].unsqueeze(0));
+  }
+  const auto obs = torch::randn({2, 4, 10}), act = torch::randn({2, 4, 2}), ds = torch::randn({2, 6, 10}),
+             da = torch::randn({2, 6, 2});
+  const auto q = pair->forward(obs, act, pair->trunk->encode_demo(ds, da, {}));
+  ASSERT_EQ(q.sizes(), (std::vector<int64_t>{2, 2, 4}));
+  for (int e = 0; e < 2; ++e) {
+    const auto qe = single[e]->forward(obs, act, single[e]->trunk->encode_demo(ds, da, {}));
+    EXPECT_LT((q[e] - qe[0]).abs().max().item<float>(), 1e-5) << "member " << e;
+  }
+  // Members differ (independent initialisation), and a loss on member 0 leaves member 1's gradients at zero.
+  EXPECT_GT((q[0] - q[1]).abs().max().item<float>(), 1e-3);
+  q[0].sum().backward();
+  for (const auto& p : pair->named_parameters())
+    EXPECT_EQ(p.value().grad()[1].abs().sum().item<float>(), 0.0f) << p.key();
 }
 
 TEST(Networks, GradientsReachEveryParameter) {
