@@ -753,11 +753,26 @@ void DdtLearner::load(const std::string& dir) {
   const json saved =
       fs::exists(cfg) ? read_json_file(cfg.string()) : read_json_file(st.string()).value("config", json());
   check_network_format(saved, "DDT model '" + dir + "'");
-  if (comparable(config_.to_json()) != comparable(saved))
-    throw InputError("DDT model '" + dir + "' was trained with another configuration than this one (check --budget)");
+  // The imitator needs the actor only: take its network from the model's own configuration, so a model trained with
+  // any options or budget loads without repeating them.
+  try {
+    const json& a = saved.at("actor");
+    NetDef& n = config_.actor;
+    n.d_model = a.at("d_model").get<int64_t>();
+    n.heads = a.at("heads").get<int64_t>();
+    n.ff = a.at("ff").get<int64_t>();
+    n.encoder_layers = a.at("encoder_layers").get<int64_t>();
+    n.attention_layers = a.at("attention_layers").get<int64_t>();
+    n.action_scale = a.at("action_scale").get<double>();
+    n.demo_keys = a.value("architecture", std::string("demonstration-transformer")) == "demonstration-transformer";
+    if (n.d_model < 1 || n.heads < 1 || n.d_model % n.heads != 0 || n.encoder_layers < 1 || n.attention_layers < 1)
+      throw InputError("its actor sizes are inconsistent");
+  } catch (const std::exception& e) {
+    throw InputError("DDT model '" + dir + "' has an unreadable actor configuration: " + e.what());
+  }
   state_ = std::make_unique<State>(config_, 0);
   try {
-    torch::load(state_->actor, weights.string());
+    torch::load(state_->actor, weights.string());  // a size mismatch (other obs/action dims) throws here
   } catch (const c10::Error& e) {
     throw InputError("DDT model '" + weights.string() + "' cannot be read: " + std::string(e.what_without_backtrace()));
   }

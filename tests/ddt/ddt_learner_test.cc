@@ -126,10 +126,17 @@ TEST(DdtLearner, SaveLoadRoundTripGivesTheSameActions) {
     EXPECT_EQ(x[0], y[0]);
     EXPECT_EQ(x[1], y[1]);
   }
+  // The model's own configuration decides the actor: a learner set up with another size loads it all the same.
   DdtConfig other = tiny(300);
   other.actor.d_model = 32;
+  other.lr = 0.5;
   auto c = f.learner(other);
-  EXPECT_THROW(c->load(dir), InputError);
+  c->load(dir);
+  auto ic = c->imitator(demo);
+  ia->reset(), ic->reset();
+  ia->act(demo.state(0, 10), x);
+  ic->act(demo.state(0, 10), y);
+  EXPECT_EQ(x[0], y[0]);
   EXPECT_THROW(f.learner(tiny(300))->load(tmp("missing")), InputError);
   // A model of the older network layout (no "network_format" field) is refused by name, not by a torch error.
   json old = read_json_file(dir + "/config.json");
