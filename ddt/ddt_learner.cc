@@ -39,6 +39,9 @@ NetDef net(int64_t obs, int64_t act, int64_t d, int64_t heads, int64_t ff, int64
 DdtConfig ddt_preset(const std::string& budget, int64_t obs, int64_t act) {
   DdtConfig c;
   c.preset = budget;
+  // The authors' reward (plain distances, terminal progress bonus, /10) in every preset: at the quick budget it
+  // doubles success over Eq. 3 (docs/results-vpam.md, 3 seeds each); `reward=paper` gives Eq. 3.
+  c.reward.variant = RewardVariant::kAuthors;
   if (budget == "paper") {
     c.actor = net(obs, act, 128, 4, 256, 3, 6);
     c.critic = net(obs, act, 128, 4, 256, 4, 4);
@@ -70,15 +73,18 @@ DdtConfig ddt_preset(const std::string& budget, int64_t obs, int64_t act) {
     c.buffer_per_demo = 20000;
     c.eval_every_rounds = 25;
   } else if (budget == "standard") {
-    c.actor = net(obs, act, 128, 4, 256, 3, 3);
-    c.critic = net(obs, act, 128, 4, 256, 3, 3);
+    // The quick networks trained ~6x longer, with more demos per batch for the multi-map settings: ~200k updates
+    // of ~30 ms fit the 2-hour target on one core; the d = 128 trunk (113 ms per update) would allow only ~60k.
+    c.actor = net(obs, act, 64, 4, 128, 2, 2);
+    c.critic = net(obs, act, 64, 4, 128, 2, 2);
     c.batch = 256;
     c.demos_per_batch = 8;
     c.lr = 3e-4;
-    c.env_steps = 1500000;
+    c.env_steps = 800000;
     c.updates_per_step = 0.25;
     c.num_envs = 16;
     c.buffer_per_demo = 50000;
+    c.eval_every_rounds = 100;
   } else {
     throw InputError("DDT has no preset for budget '" + budget + "'; expected one of: " + join(budget_names()));
   }

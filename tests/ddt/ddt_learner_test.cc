@@ -82,7 +82,7 @@ TEST(DdtLearner, SameSeedSameWeightsGoldenHash) {
   EXPECT_NE(params_hash(a->actor()), params_hash(c->actor()));
   // Golden value: a change in the network, the update, the reward, the env or the data changes it. Update it
   // deliberately and say why in the commit.
-  EXPECT_EQ(params_hash(a->actor()), 0x69b84947705bd740ull) << std::hex << params_hash(a->actor());
+  EXPECT_EQ(params_hash(a->actor()), 0x8ccedeb3fca72498ull) << std::hex << params_hash(a->actor());
 }
 
 TEST(DdtLearner, ResumedEqualsUninterrupted) {
