@@ -138,7 +138,7 @@ int main(int argc, char** argv) {
       app.add_subcommand("run", "Train and evaluate a learner on every split; write run files and a leaderboard");
   run->add_option("--suite", suite_name, "Suite")->capture_default_str();
   run->add_option("--setting", settings, "Setting(s); default: every setting of the suite");
-  learner_name = "match";
+  learner_name = "ddt";  // the flagship learner (issue 3)
   run->add_option("--learner", learner_name, "Learner")->capture_default_str();
   run->add_option("--seeds", seeds, "Number of seeds (0 .. N-1)")->capture_default_str()->check(CLI::Range(1, 1000));
   run->add_option("--budget", budget, "smoke, quick, standard or paper")->capture_default_str();
