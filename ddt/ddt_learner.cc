@@ -218,7 +218,15 @@ struct DdtLearner::State {
   double update_debt = 0;
   std::vector<DemoBuffer> buffers;
   std::vector<DemoTransitions> demo_rows;
-  std::vector<double> failure_rate;
+  /// The curriculum's record: per demo, its last (up to) 100 training episodes, 1 = failed (the authors' window).
+  std::vector<std::vector<uint8_t>> outcomes;
+  double failure_rate(size_t demo) const {
+    const std::vector<uint8_t>& o = outcomes[demo];
+    if (o.empty()) return 1.0;  // untried demos first, as the authors initialise to 1
+    double failures = 0;
+    for (uint8_t f : o) failures += f;
+    return failures / static_cast<double>(o.size());
+  }
   json curve = json::array();
 
   explicit State(const DdtConfig& c, uint64_t seed) : gen(at::detail::createCPUGenerator(seed)), rng(seed) {
@@ -412,7 +420,7 @@ void DdtLearner::train(const TrainContext& ctx) {
   const int64_t cap = std::max<int64_t>(256, std::min(c.buffer_per_demo, c.total_buffer / n_demos));
   S.buffers.resize(static_cast<size_t>(n_demos));
   S.demo_rows.resize(static_cast<size_t>(n_demos));
-  S.failure_rate.assign(static_cast<size_t>(n_demos), 1.0);
+  S.outcomes.assign(static_cast<size_t>(n_demos), {});
   std::vector<double> sim(sim_dim);
   for (int i = 0; i < n_demos; ++i) {
     const Demo& d = *demos[static_cast<size_t>(i)];
@@ -470,7 +478,9 @@ void DdtLearner::train(const TrainContext& ctx) {
     S.stats.updates = st["updates"];
     S.stats.rounds = st["rounds"];
     S.update_debt = st["update_debt"];
-    S.failure_rate = st["failure_rate"].get<std::vector<double>>();
+    S.outcomes = st["outcomes"].get<std::vector<std::vector<uint8_t>>>();
+    if (S.outcomes.size() != static_cast<size_t>(n_demos))
+      throw InputError("checkpoint '" + ckpt + "' does not match the dataset (curriculum record)");
     S.curve = st["curve"];
     const std::string bpath = (fs::path(ckpt) / "buffers.bin").string();
     std::ifstream in(bpath, std::ios::binary);
@@ -527,7 +537,7 @@ void DdtLearner::train(const TrainContext& ctx) {
     const json st = {{"config", c.to_json()},          {"env_steps", S.stats.env_steps},
                      {"updates", S.stats.updates},     {"rounds", S.stats.rounds},
                      {"update_debt", S.update_debt},   {"rng", rng},
-                     {"failure_rate", S.failure_rate}, {"curve", S.curve}};
+                     {"outcomes", S.outcomes}, {"curve", S.curve}};
     write_json_file((tmp / "state.json").string(), st);  // written last: its presence marks a complete checkpoint
     const fs::path old = ckpt + ".old";
     fs::remove_all(old);
@@ -590,10 +600,11 @@ void DdtLearner::train(const TrainContext& ctx) {
     for (int e = 0; e < c.num_envs; ++e) {
       int di = static_cast<int>(S.rng.index(static_cast<uint64_t>(n_demos)));
       if (c.curriculum && !S.rng.bernoulli(0.1)) {  // the authors' sampler: proportional to failure rate
+        std::vector<double> rate(static_cast<size_t>(n_demos));
         double total = 0;
-        for (double f : S.failure_rate) total += f + 1e-6;
+        for (size_t i = 0; i < rate.size(); ++i) total += rate[i] = S.failure_rate(i) + 1e-6;
         double u = S.rng.uniform() * total;
-        for (di = 0; di + 1 < n_demos && (u -= S.failure_rate[static_cast<size_t>(di)] + 1e-6) > 0; ++di) {
+        for (di = 0; di + 1 < n_demos && (u -= rate[static_cast<size_t>(di)]) > 0; ++di) {
         }
       }
       demo_of[static_cast<size_t>(e)] = di;
@@ -643,8 +654,9 @@ void DdtLearner::train(const TrainContext& ctx) {
         if (end) {
           active[static_cast<size_t>(e)] = false;
           --n_active;
-          double& f = S.failure_rate[static_cast<size_t>(demo_of[static_cast<size_t>(e)])];
-          f = 0.99 * f + 0.01 * (r.info.success ? 0.0 : 1.0);
+          std::vector<uint8_t>& o = S.outcomes[static_cast<size_t>(demo_of[static_cast<size_t>(e)])];
+          o.push_back(r.info.success ? 0 : 1);
+          if (o.size() > 100) o.erase(o.begin());
         }
       }
       S.stats.env_steps += A;

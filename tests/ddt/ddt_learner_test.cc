@@ -88,12 +88,18 @@ TEST(DdtLearner, SameSeedSameWeightsGoldenHash) {
 TEST(DdtLearner, ResumedEqualsUninterrupted) {
   Fixture f;
   const std::string ckpt = tmp("resume");
-  auto first = f.learner(tiny(300));
+  // With the curriculum on, so that its per-demo record is part of what must survive the checkpoint.
+  const auto cfg = [](int64_t steps) {
+    DdtConfig c = tiny(steps);
+    c.curriculum = true;
+    return c;
+  };
+  auto first = f.learner(cfg(300));
   first->train(f.ctx(3, ckpt));  // stops at 300 env steps and leaves a checkpoint, as a killed run would
   ASSERT_TRUE(fs::exists(ckpt + "/state.json"));
-  auto resumed = f.learner(tiny(600));
+  auto resumed = f.learner(cfg(600));
   resumed->train(f.ctx(3, ckpt));  // picks up the checkpoint and continues to 600
-  auto straight = f.learner(tiny(600));
+  auto straight = f.learner(cfg(600));
   straight->train(f.ctx(3, ""));
   EXPECT_EQ(resumed->stats().env_steps, straight->stats().env_steps);
   EXPECT_EQ(resumed->stats().updates, straight->stats().updates);
