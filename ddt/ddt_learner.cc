@@ -99,7 +99,8 @@ json DdtConfig::to_json() const {
                 {"encoder_layers", d.encoder_layers},
                 {"attention_layers", d.attention_layers},
                 {"action_scale", d.action_scale},
-                {"architecture", d.demo_keys ? "demonstration-transformer" : "standard-transformer"}};
+                {"architecture", d.demo_keys ? "demonstration-transformer" : "standard-transformer"},
+                {"attention_scores", d.tied_distance ? "tied-distance" : "dot-product"}};
   };
   return {{"preset", preset},
           {"network_format", kNetworkFormat},
@@ -135,6 +136,8 @@ json comparable(json j) {
   j.erase("network_format");  // checked apart, with its own message
   for (const char* net : {"actor", "critic"})
     if (j.contains(net) && !j[net].contains("architecture")) j[net]["architecture"] = "demonstration-transformer";
+  for (const char* net : {"actor", "critic"})
+    if (j.contains(net) && !j[net].contains("attention_scores")) j[net]["attention_scores"] = "dot-product";
   return j;
 }
 
@@ -534,10 +537,10 @@ void DdtLearner::train(const TrainContext& ctx) {
       std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(v));
       rng.push_back(hex);
     }
-    const json st = {{"config", c.to_json()},          {"env_steps", S.stats.env_steps},
-                     {"updates", S.stats.updates},     {"rounds", S.stats.rounds},
-                     {"update_debt", S.update_debt},   {"rng", rng},
-                     {"outcomes", S.outcomes}, {"curve", S.curve}};
+    const json st = {{"config", c.to_json()},        {"env_steps", S.stats.env_steps},
+                     {"updates", S.stats.updates},   {"rounds", S.stats.rounds},
+                     {"update_debt", S.update_debt}, {"rng", rng},
+                     {"outcomes", S.outcomes},       {"curve", S.curve}};
     write_json_file((tmp / "state.json").string(), st);  // written last: its presence marks a complete checkpoint
     const fs::path old = ckpt + ".old";
     fs::remove_all(old);
@@ -783,6 +786,7 @@ void DdtLearner::load(const std::string& dir) {
     n.attention_layers = a.at("attention_layers").get<int64_t>();
     n.action_scale = a.at("action_scale").get<double>();
     n.demo_keys = a.value("architecture", std::string("demonstration-transformer")) == "demonstration-transformer";
+    n.tied_distance = a.value("attention_scores", std::string("dot-product")) == "tied-distance";
     if (n.d_model < 1 || n.heads < 1 || n.d_model % n.heads != 0 || n.encoder_layers < 1 || n.attention_layers < 1)
       throw InputError("its actor sizes are inconsistent");
   } catch (const std::exception& e) {
@@ -876,12 +880,16 @@ void DdtLearner::apply_options() {
       if (v != "demonstration-transformer" && v != "standard-transformer")
         throw InputError("ddt option architecture=" + v + " must be demonstration-transformer or standard-transformer");
       c.actor.demo_keys = c.critic.demo_keys = v == "demonstration-transformer";
+    } else if (k == "attention_scores") {
+      if (v != "dot-product" && v != "tied-distance")
+        throw InputError("ddt option attention_scores=" + v + " must be dot-product or tied-distance");
+      c.actor.tied_distance = c.critic.tied_distance = v == "tied-distance";
     } else
       throw InputError("unknown ddt option '" + k +
                        "'; expected one of: env_steps, updates_per_step, lr, batch, demos_per_batch, demo_share, "
                        "num_envs, warmup_steps, buffer_per_demo, gamma, alpha, eta, reward, optimizer, curriculum, "
                        "eval_every_rounds, d_model, heads, ff, attention_layers, encoder_layers, checkpoint_every_s, "
-                       "architecture");
+                       "architecture, attention_scores");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
 }

@@ -72,7 +72,7 @@ FastActor::FastActor(ActorImpl& actor, const float* demo_states, const float* de
   }
   for (DemoAttention& l : trunk.layers) {
     Layer layer;
-    layer.q = copy(l->q);
+    layer.q = def_.tied_distance ? copy(l->k) : copy(l->q);
     layer.out = copy(l->out);
     layer.ff1 = copy(l->ff1);
     layer.ff2 = copy(l->ff2);
@@ -81,6 +81,10 @@ FastActor::FastActor(ActorImpl& actor, const float* demo_states, const float* de
     const Linear k = copy(l->k), v = copy(l->v);
     layer.keys = (keys * k.w.transpose()).rowwise() + k.b.transpose();
     layer.values = (values * v.w.transpose()).rowwise() + v.b.transpose();
+    const int64_t dh = d / def_.heads;
+    layer.key_sq.resize(length, def_.heads);
+    for (int64_t h = 0; h < def_.heads; ++h)
+      layer.key_sq.col(h) = layer.keys.middleCols(h * dh, dh).rowwise().squaredNorm();
     layers_.push_back(std::move(layer));
   }
   final_norm_ = copy(trunk.final_norm);
@@ -99,7 +103,9 @@ void FastActor::act(const float* obs, float* action, std::vector<float>* attenti
     if (record) attention->assign(static_cast<size_t>(l.keys.rows()), 0.0f);
     for (int64_t h = 0; h < heads; ++h) {
       // scores over the demo for this head, softmax, weighted values
-      Vec s = l.keys.middleCols(h * dh, dh) * q.segment(h * dh, dh) * scale;
+      Vec s = l.keys.middleCols(h * dh, dh) * q.segment(h * dh, dh);
+      if (def_.tied_distance) s = 2.0f * s - l.key_sq.col(h);  // -|q - k|^2 up to a per-query constant
+      s *= scale;
       s = (s.array() - s.maxCoeff()).exp();
       s /= s.sum();
       att.segment(h * dh, dh) = l.values.middleCols(h * dh, dh).transpose() * s;

@@ -42,6 +42,7 @@ class FastActor {
     Linear q, out, ff1, ff2;
     Norm norm1, norm2;
     Mat keys, values;  // L x d, this layer's projections
+    Mat key_sq;        // L x heads: |k|^2 per head (tied-distance scores)
   };
   static Linear copy(LinearE& l);  // member 0 (the actor has one)
   static Norm copy(LayerNormE& n);

@@ -78,7 +78,8 @@ torch::Tensor TokenEncoderImpl::forward(const torch::Tensor& x) {
 DemoAttentionImpl::DemoAttentionImpl(const NetDef& def) : heads(def.heads), d_head(def.d_model / def.heads) {
   TORCH_CHECK(def.d_model % def.heads == 0, "d_model must be a multiple of heads");
   const int64_t E = def.members, d = def.d_model;
-  q = register_module("q", LinearE(E, d, d));
+  tied_distance = def.tied_distance;
+  if (!tied_distance) q = register_module("q", LinearE(E, d, d));
   k = register_module("k", LinearE(E, d, d));
   v = register_module("v", LinearE(E, d, d));
   out = register_module("out", LinearE(E, d, d));
@@ -95,11 +96,19 @@ std::pair<torch::Tensor, torch::Tensor> DemoAttentionImpl::project(const torch::
           v(values).view({E, G, L, heads, d_head}).transpose(2, 3)};
 }
 
+torch::Tensor DemoAttentionImpl::scores(const torch::Tensor& qp, const torch::Tensor& kp) const {
+  const torch::Tensor dot = torch::matmul(qp, kp.transpose(-1, -2));  // [..., M or 1, L]
+  const double scale = 1.0 / std::sqrt(double(d_head));
+  if (!tied_distance) return dot * scale;
+  // -|q - k|^2 = 2 q.k - |k|^2 - |q|^2; the |q|^2 term is the same for every key of a query: softmax drops it.
+  return (2.0 * dot - kp.pow(2).sum(-1).unsqueeze(-2)) * scale;
+}
+
 torch::Tensor DemoAttentionImpl::forward(const torch::Tensor& c, const torch::Tensor& kp, const torch::Tensor& vp,
                                          const torch::Tensor& pad) {
   const int64_t E = c.size(0), G = c.size(1), M = c.size(2);
-  const torch::Tensor qp = q(c).view({E, G, M, heads, d_head}).transpose(2, 3);  // [E, G, h, M, dh]
-  const torch::Tensor w = masked_softmax(torch::matmul(qp, kp.transpose(-1, -2)) / std::sqrt(double(d_head)), pad);
+  const torch::Tensor qp = (tied_distance ? k(c) : q(c)).view({E, G, M, heads, d_head}).transpose(2, 3);
+  const torch::Tensor w = masked_softmax(scores(qp, kp), pad);  // [E, G, h, M, L]
   const torch::Tensor att = torch::matmul(w, vp).transpose(2, 3).reshape({E, G, M, heads * d_head});
   torch::Tensor h = norm1(c + out(att));
   return norm2(h + ff2(leaky(ff1(h))));
@@ -113,9 +122,8 @@ torch::Tensor DemoAttentionImpl::forward_naive(const torch::Tensor& c, const tor
   const torch::Tensor vt = values.unsqueeze(2).expand({E, G, M, L, D}).contiguous();
   const torch::Tensor kp = k(kt).view({E, G, M, L, heads, d_head}).permute({0, 1, 2, 4, 3, 5});  // [E,G,M,h,L,dh]
   const torch::Tensor vp = v(vt).view({E, G, M, L, heads, d_head}).permute({0, 1, 2, 4, 3, 5});
-  const torch::Tensor qp = q(c).view({E, G, M, heads, 1, d_head});  // [E,G,M,h,1,dh]
-  const torch::Tensor w =
-      masked_softmax(torch::matmul(qp, kp.transpose(-1, -2)) / std::sqrt(double(d_head)), pad);  // [E,G,M,h,1,L]
+  const torch::Tensor qp = (tied_distance ? k(c) : q(c)).view({E, G, M, heads, 1, d_head});  // [E,G,M,h,1,dh]
+  const torch::Tensor w = masked_softmax(scores(qp, kp), pad);                               // [E,G,M,h,1,L]
   const torch::Tensor att = torch::matmul(w, vp).reshape({E, G, M, heads * d_head});
   torch::Tensor h = norm1(c + out(att));
   return norm2(h + ff2(leaky(ff1(h))));

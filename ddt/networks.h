@@ -32,6 +32,11 @@ struct NetDef {
   /// state-action tokens, so matching the visited state to expert states is not built in.
   bool demo_keys = true;
   int64_t members = 1;  ///< Ensemble size E: 1 for the actor, 2 for the twin critics.
+  /// false: scaled dot-product scores q.k / sqrt(d_head) (the paper). true: the "tied-distance" option, scores
+  /// -|W c - W k|^2 / sqrt(d_head) with one projection W shared by query and keys, which makes the first layer a
+  /// soft nearest neighbour in the shared encoder's feature space from initialisation (a deviation, for the
+  /// diagnosis in docs/ddt.md).
+  bool tied_distance = false;
 };
 
 /// E independent linear maps y_e = x_e W_e^T + b_e as one batched matmul. x: [E, ..., in] -> [E, ..., out].
@@ -80,7 +85,10 @@ struct DemoAttentionImpl : torch::nn::Module {
   /// The authors' way: keys and values tiled per query before projection ([E, G, M, L, d]). Same math.
   torch::Tensor forward_naive(const torch::Tensor& c, const torch::Tensor& keys, const torch::Tensor& values,
                               const torch::Tensor& pad);
+  /// Attention logits from projected queries [..., M, dh] and keys [..., L, dh] -> [..., M, L].
+  torch::Tensor scores(const torch::Tensor& qp, const torch::Tensor& kp) const;
   int64_t heads, d_head;
+  bool tied_distance = false;
   LinearE q{nullptr}, k{nullptr}, v{nullptr}, out{nullptr}, ff1{nullptr}, ff2{nullptr};
   LayerNormE norm1{nullptr}, norm2{nullptr};
 };

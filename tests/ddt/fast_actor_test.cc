@@ -6,11 +6,13 @@
 namespace osil::ddt {
 namespace {
 
-class FastActorArch : public ::testing::TestWithParam<bool> {};
+// (demonstration transformer?, tied-distance attention scores?)
+class FastActorArch : public ::testing::TestWithParam<std::pair<bool, bool>> {};
 
 TEST_P(FastActorArch, EqualsTheTorchActor) {
   NetDef d;
-  d.demo_keys = GetParam();
+  d.demo_keys = GetParam().first;
+  d.tied_distance = GetParam().second;
   d.d_model = 64;
   d.heads = 4;
   d.ff = 96;
@@ -33,7 +35,8 @@ TEST_P(FastActorArch, EqualsTheTorchActor) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Ddt, FastActorArch, ::testing::Values(true, false));
+INSTANTIATE_TEST_SUITE_P(Ddt, FastActorArch,
+                         ::testing::Values(std::pair{true, false}, std::pair{false, false}, std::pair{true, true}));
 
 }  // namespace
 }  // namespace osil::ddt

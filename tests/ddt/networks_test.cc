@@ -18,9 +18,13 @@ NetDef small() {
   return d;
 }
 
-TEST(Networks, GroupedAttentionEqualsNaiveAttention) {
+class Scores : public ::testing::TestWithParam<bool> {};  // tied-distance scores?
+
+TEST_P(Scores, GroupedAttentionEqualsNaiveAttention) {
   torch::manual_seed(1);
-  DemoTransformer trunk(small());
+  NetDef def = small();
+  def.tied_distance = GetParam();
+  DemoTransformer trunk(def);
   const int64_t G = 3, M = 5, L = 7;
   const auto obs = torch::randn({G, M, 10}), ds = torch::randn({G, L, 10}), da = torch::randn({G, L, 2});
   auto pad = torch::zeros({G, L}, torch::kBool);
@@ -38,6 +42,26 @@ TEST(Networks, GroupedAttentionEqualsNaiveAttention) {
   const auto alone = trunk->forward(
       obs.slice(0, 1, 2), trunk->encode_demo(ds.slice(0, 1, 2).slice(1, 0, 4), da.slice(0, 1, 2).slice(1, 0, 4), {}));
   EXPECT_LT((alone - grouped.slice(1, 1, 2)).abs().max().item<float>(), 1e-5);
+}
+
+INSTANTIATE_TEST_SUITE_P(Networks, Scores, ::testing::Values(false, true));
+
+TEST(Networks, TiedDistanceScoresPickTheNearestKey) {
+  // With one projection for query and keys, the first layer's scores are -|W (e(s) - e(s_i))|^2 / sqrt(dh) up to a
+  // per-query constant: a query equal to a demo state scores that state highest, at initialisation.
+  torch::manual_seed(7);
+  NetDef def = small();
+  def.tied_distance = true;
+  DemoTransformer trunk(def);
+  const auto ds = torch::randn({1, 9, 10}) * 2;
+  const torch::Tensor keys = trunk->state_encoder(ds.unsqueeze(0));  // [1, 1, L, d]
+  auto [kp, vp] = trunk->layers[0]->project(keys, keys);
+  for (int i = 0; i < 9; ++i) {
+    const torch::Tensor c = trunk->state_encoder(ds.slice(1, i, i + 1).unsqueeze(0));  // [1, 1, 1, d]
+    const torch::Tensor qp = trunk->layers[0]->k(c).view({1, 1, 1, def.heads, 8}).transpose(2, 3);
+    const torch::Tensor s = trunk->layers[0]->scores(qp, kp).sum(2);  // summed over heads: [1, 1, 1, L]
+    EXPECT_EQ(s.flatten().argmax().item<int64_t>(), i);
+  }
 }
 
 TEST(Networks, EnsembleMembersAreIndependentNetworks) {
@@ -68,10 +92,12 @@ TEST(Networks, EnsembleMembersAreIndependentNetworks) {
     EXPECT_EQ(p.value().grad()[1].abs().sum().item<float>(), 0.0f) << p.key();
 }
 
-TEST(Networks, GradientsReachEveryParameter) {
+TEST_P(Scores, GradientsReachEveryParameter) {
   torch::manual_seed(2);
-  Actor actor(small());
-  Critic critic(small());
+  NetDef def = small();
+  def.tied_distance = GetParam();
+  Actor actor(def);
+  Critic critic(def);
   auto gen = at::detail::createCPUGenerator(3);
   const auto obs = torch::randn({2, 4, 10}), ds = torch::randn({2, 6, 10}), da = torch::randn({2, 6, 2});
   const PolicySample ps = actor->sample(obs, actor->trunk->encode_demo(ds, da, {}), gen);
