@@ -40,6 +40,12 @@ add_library(osil_vpam OBJECT suites/vpam/maze.cc suites/vpam/world.cc suites/vpa
 target_link_libraries(osil_vpam PUBLIC osil_core box2d::box2d fcl)
 
 # metrics: episode records -> scores, statistics, leaderboards.
+# MuJoCo suites (Debian libmujoco-dev 2.2.2: headers in /usr/include/mujoco, no CMake package).
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+add_library(osil_mujoco STATIC suites/mujoco/mj_model.cc)
+target_link_libraries(osil_mujoco PUBLIC osil_core ${MUJOCO_LIBRARY})
+target_compile_definitions(osil_mujoco PRIVATE OSIL_MUJOCO_ASSETS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/suites/mujoco/assets")
+
 add_library(osil_metrics STATIC metrics/stats.cc metrics/scores.cc metrics/leaderboard.cc metrics/schema.cc)
 target_link_libraries(osil_metrics PUBLIC osil_core)
 
@@ -71,7 +77,8 @@ if(OSIL_BUILD_TESTS)
   find_package(GTest REQUIRED)
   file(GLOB_RECURSE OSIL_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cc)
   add_executable(osil_tests ${OSIL_TEST_SOURCES} ${OSIL_REGISTERED})
-  target_link_libraries(osil_tests PRIVATE osil_runner ${TORCH_LIBRARIES} GTest::gtest GTest::gtest_main Threads::Threads)
+  target_link_libraries(osil_tests PRIVATE osil_runner osil_mujoco ${TORCH_LIBRARIES} GTest::gtest GTest::gtest_main
+                        Threads::Threads)
   target_compile_definitions(osil_tests PRIVATE OSIL_TESTDATA_DIR="${CMAKE_SOURCE_DIR}/tests/testdata"
                              OSIL_CLI_PATH="$<TARGET_FILE:osil-bench>"
                              OSIL_TEST_PLUGIN_PATH="$<TARGET_FILE:osil_test_plugin>"

@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: MIT
+#include "suites/mujoco/mj_model.h"
+
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <mutex>
+
+#include "suites/core/error.h"
+
+namespace osil::mujoco {
+
+std::string assets_dir() {
+  if (const char* env = std::getenv("OSIL_MUJOCO_ASSETS"); env && *env) return env;
+  return OSIL_MUJOCO_ASSETS_DIR;
+}
+
+ModelPtr load_model_file(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw InputError("MuJoCo model '" + path + "' does not exist");
+  char error[1024] = "";
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
+  if (!m) throw InputError("MuJoCo model '" + path + "' cannot be loaded: " + std::string(error));
+  return ModelPtr(m, [](const mjModel* p) { mj_deleteModel(const_cast<mjModel*>(p)); });
+}
+
+ModelPtr bundled_model(const std::string& name) {
+  static std::mutex mutex;
+  static std::map<std::string, ModelPtr> cache;
+  std::lock_guard<std::mutex> lock(mutex);
+  ModelPtr& m = cache[name];
+  if (!m) m = load_model_file((std::filesystem::path(assets_dir()) / (name + ".xml")).string());
+  return m;
+}
+
+std::unique_ptr<mjData, void (*)(mjData*)> make_data(const mjModel& model) {
+  return {mj_makeData(&model), mj_deleteData};
+}
+
+}  // namespace osil::mujoco
