@@ -98,10 +98,10 @@ std::pair<torch::Tensor, torch::Tensor> DemoAttentionImpl::project(const torch::
 
 torch::Tensor DemoAttentionImpl::scores(const torch::Tensor& qp, const torch::Tensor& kp) const {
   const torch::Tensor dot = torch::matmul(qp, kp.transpose(-1, -2));  // [..., M or 1, L]
-  const double scale = 1.0 / std::sqrt(double(d_head));
-  if (!tied_distance) return dot * scale;
+  const double root = std::sqrt(double(d_head));
+  if (!tied_distance) return dot / root;
   // -|q - k|^2 = 2 q.k - |k|^2 - |q|^2; the |q|^2 term is the same for every key of a query: softmax drops it.
-  return (2.0 * dot - kp.pow(2).sum(-1).unsqueeze(-2)) * scale;
+  return (2.0 * dot - kp.pow(2).sum(-1).unsqueeze(-2)) / root;
 }
 
 torch::Tensor DemoAttentionImpl::forward(const torch::Tensor& c, const torch::Tensor& kp, const torch::Tensor& vp,
