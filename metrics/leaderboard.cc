@@ -103,21 +103,32 @@ LoadedRuns load_runs(const std::vector<std::string>& inputs) {
 }
 
 json build_leaderboard(const LoadedRuns& loaded, const BootstrapDef& bootstrap) {
-  // (suite, setting, learner) -> seed -> run
+  // A learner run with several configurations (e.g. DDT with and without an option) is shown as one row per
+  // configuration, labelled "learner@<first 6 hex digits of its config hash>"; with one configuration, by its name.
+  std::map<std::pair<std::string, std::string>, std::set<std::string>> configs;
+  for (const json& r : loaded.runs)
+    configs[{r["spec"]["suite"].get<std::string>(), r["spec"]["learner"].get<std::string>()}].insert(
+        r["spec"].value("learner_config_hash", ""));
+  const auto label = [&](const json& s) {
+    const std::string learner = s["learner"].get<std::string>();
+    if (configs[{s["suite"].get<std::string>(), learner}].size() < 2) return learner;
+    return learner + "@" + s.value("learner_config_hash", std::string("?")).substr(0, 6);
+  };
+  // (suite, setting, learner label) -> seed -> run
   std::map<std::tuple<std::string, std::string, std::string>, std::map<uint64_t, const json*>> groups;
   json failed = json::array(), duplicates = json::array();
-  std::set<std::string> present;
+  std::set<std::string> present;  // by learner name: plans name learners, not configurations
   for (size_t i = 0; i < loaded.runs.size(); ++i) {
     const json& r = loaded.runs[i];
     const json& s = r["spec"];
-    const auto key = std::make_tuple(s["suite"].get<std::string>(), s["setting"].get<std::string>(),
-                                     s["learner"].get<std::string>());
+    const auto key = std::make_tuple(s["suite"].get<std::string>(), s["setting"].get<std::string>(), label(s));
     const uint64_t seed = s["seed"].get<uint64_t>();
     if (r["status"] != "ok") {
       failed.push_back({{"path", loaded.paths[i]}, {"status", r["status"]}, {"error", r.value("error", "")}});
       continue;
     }
-    present.insert(std::get<0>(key) + "|" + std::get<1>(key) + "|" + std::get<2>(key) + "|" + std::to_string(seed));
+    present.insert(std::get<0>(key) + "|" + std::get<1>(key) + "|" + s["learner"].get<std::string>() + "|" +
+                   std::to_string(seed));
     if (groups[key].count(seed)) {
       duplicates.push_back(loaded.paths[i]);
       continue;

@@ -54,6 +54,28 @@ TEST(Leaderboard, MeanSeAndIqmOverSeeds) {
   EXPECT_EQ(validate_schema(lb, schema), std::vector<std::string>{});
 }
 
+TEST(Leaderboard, ConfigurationsOfOneLearnerAreSeparateRows) {
+  // Two DDT configurations with the same seeds: two rows labelled by config hash, not one row and duplicates.
+  LoadedRuns runs;
+  for (int s = 0; s < 2; ++s)
+    for (const auto& [hash, seen] : {std::pair<std::string, double>{"aaaaaa11", 0.9}, {"bbbbbb22", 0.3}}) {
+      json r = fake_run("a/b/c", "ddt", s, seen, 0.5);
+      r["spec"]["learner_config_hash"] = hash;
+      runs.runs.push_back(r);
+      runs.paths.push_back(hash + std::to_string(s));
+    }
+  runs.runs.push_back(fake_run("a/b/c", "match", 0, 1.0, 1.0));  // one configuration: labelled by its name
+  runs.paths.push_back("m0");
+  BootstrapDef def;
+  def.reps = 100;
+  const json lb = build_leaderboard(runs, def);
+  EXPECT_TRUE(lb["duplicates"].empty());
+  std::map<std::string, double> seen;
+  for (const json& x : lb["entries"])
+    if (x["split"] == "seen" && x["condition"] == "all") seen[x["learner"]] = x["success"]["mean"];
+  EXPECT_EQ(seen, (std::map<std::string, double>{{"ddt@aaaaaa", 0.9}, {"ddt@bbbbbb", 0.3}, {"match", 1.0}}));
+}
+
 TEST(Leaderboard, InvalidRunFilesAreNamed) {
   try {
     validate_run({{"kind", "osil-bench-run"}, {"schema_version", 9}}, "old.json");
