@@ -94,6 +94,7 @@ endif()
 
 if(OSIL_BUILD_PERF)
   find_package(benchmark REQUIRED)
-  add_executable(osil_perf benchmark/perf/vpam_perf.cc benchmark/perf/ddt_perf.cc ${OSIL_REGISTERED})
-  target_link_libraries(osil_perf PRIVATE osil_runner ${TORCH_LIBRARIES} benchmark::benchmark Threads::Threads)
+  add_executable(osil_perf benchmark/perf/vpam_perf.cc benchmark/perf/ddt_perf.cc benchmark/perf/mujoco_perf.cc
+                        ${OSIL_REGISTERED})
+  target_link_libraries(osil_perf PRIVATE osil_runner osil_mujoco ${TORCH_LIBRARIES} benchmark::benchmark Threads::Threads)
 endif()
