@@ -812,22 +812,10 @@ void DdtLearner::set_options(const std::vector<std::pair<std::string, std::strin
 
 void DdtLearner::apply_options() {
   const auto number = [](const std::string& k, const std::string& v, double lo, double hi) {
-    size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(v, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != v.size() || !std::isfinite(x) || x < lo || x > hi)
-      throw InputError("ddt option " + k + "=" + v + " must be a number in [" + std::to_string(lo) + ", " +
-                       std::to_string(hi) + "]");
-    return x;
+    return parse_number_in("ddt option " + k, v, lo, hi);
   };
-  const auto integer = [&](const std::string& k, const std::string& v, double lo, double hi) {
-    const double x = number(k, v, lo, hi);
-    if (x != std::floor(x)) throw InputError("ddt option " + k + "=" + v + " must be an integer");
-    return static_cast<int64_t>(x);
+  const auto integer = [](const std::string& k, const std::string& v, double lo, double hi) {
+    return parse_integer_in("ddt option " + k, v, lo, hi);
   };
   DdtConfig& c = config_;
   for (const auto& [k, v] : options_) {

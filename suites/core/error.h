@@ -3,6 +3,7 @@
 // on one line and exits with code 2. Anything else is a bug and exits with code 1.
 #pragma once
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -16,5 +17,11 @@ class InputError : public std::runtime_error {
 
 /// "a, b, c" for messages that list the known names.
 std::string join(const std::vector<std::string>& names, const std::string& sep = ", ");
+
+/// `value` as a finite number in [lo, hi]; otherwise InputError "<what>=<value> must be a number in [lo, hi]".
+/// `what` names the option for the message (e.g. "setting 'x': option horizon", "ddt option lr").
+double parse_number_in(const std::string& what, const std::string& value, double lo, double hi);
+/// The same, and a whole number ("... must be an integer").
+int64_t parse_integer_in(const std::string& what, const std::string& value, double lo, double hi);
 
 }  // namespace osil

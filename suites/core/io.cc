@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +14,28 @@
 #include "suites/core/error.h"
 
 namespace osil {
+
+double parse_number_in(const std::string& what, const std::string& value, double lo, double hi) {
+  size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(value, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != value.size() || !std::isfinite(x) || x < lo || x > hi) {
+    std::ostringstream msg;
+    msg << what << "=" << value << " must be a number in [" << lo << ", " << hi << "]";
+    throw InputError(msg.str());
+  }
+  return x;
+}
+
+int64_t parse_integer_in(const std::string& what, const std::string& value, double lo, double hi) {
+  const double x = parse_number_in(what, value, lo, hi);
+  if (x != std::floor(x)) throw InputError(what + "=" + value + " must be an integer");
+  return static_cast<int64_t>(x);
+}
 
 std::string join(const std::vector<std::string>& names, const std::string& sep) {
   std::string out;

@@ -9,29 +9,14 @@
 namespace osil::vpam {
 namespace {
 
+// Setting overrides: the shared bounded parsers, with the setting named in the message.
 double parse_number(const std::string& setting, const std::string& key, const std::string& value, double lo,
                     double hi) {
-  size_t used = 0;
-  double x = 0;
-  try {
-    x = std::stod(value, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != value.size() || !std::isfinite(x) || x < lo || x > hi) {
-    std::ostringstream msg;
-    msg << "setting '" << setting << "': option " << key << "=" << value << " must be a number in [" << lo << ", " << hi
-        << "]";
-    throw InputError(msg.str());
-  }
-  return x;
+  return parse_number_in("setting '" + setting + "': option " + key, value, lo, hi);
 }
 
 int parse_int(const std::string& setting, const std::string& key, const std::string& value, int lo, int hi) {
-  const double x = parse_number(setting, key, value, lo, hi);
-  if (x != std::floor(x))
-    throw InputError("setting '" + setting + "': option " + key + "=" + value + " must be an integer");
-  return static_cast<int>(x);
+  return static_cast<int>(parse_integer_in("setting '" + setting + "': option " + key, value, lo, hi));
 }
 
 const char* kOptionKeys =
