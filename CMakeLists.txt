@@ -42,7 +42,8 @@ target_link_libraries(osil_vpam PUBLIC osil_core box2d::box2d fcl)
 # metrics: episode records -> scores, statistics, leaderboards.
 # MuJoCo suites (Debian libmujoco-dev 2.2.2: headers in /usr/include/mujoco, no CMake package).
 find_library(MUJOCO_LIBRARY mujoco REQUIRED)
-add_library(osil_mujoco STATIC suites/mujoco/mj_model.cc)
+add_library(osil_mujoco OBJECT suites/mujoco/mj_model.cc suites/mujoco/mj_env.cc suites/mujoco/gym_tasks.cc
+                               suites/mujoco/mw_tasks.cc suites/mujoco/mj_tasks.cc suites/mujoco/mj_suite.cc)
 target_link_libraries(osil_mujoco PUBLIC osil_core ${MUJOCO_LIBRARY})
 target_compile_definitions(osil_mujoco PRIVATE OSIL_MUJOCO_ASSETS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/suites/mujoco/assets")
 
@@ -65,10 +66,11 @@ add_library(osil_ddt OBJECT ddt/osil_reward.cc ddt/networks.cc ddt/fast_actor.cc
 target_link_libraries(osil_ddt PUBLIC osil_runner ${TORCH_LIBRARIES})
 target_include_directories(osil_ddt PUBLIC /usr/include/eigen3)
 
-set(OSIL_REGISTERED $<TARGET_OBJECTS:osil_vpam> $<TARGET_OBJECTS:osil_baselines> $<TARGET_OBJECTS:osil_ddt>)
+set(OSIL_REGISTERED $<TARGET_OBJECTS:osil_vpam> $<TARGET_OBJECTS:osil_mujoco> $<TARGET_OBJECTS:osil_baselines>
+                    $<TARGET_OBJECTS:osil_ddt>)
 
 add_executable(osil-bench benchmark/cli/main.cc ${OSIL_REGISTERED})
-target_link_libraries(osil-bench PRIVATE osil_runner ${TORCH_LIBRARIES} Threads::Threads)
+target_link_libraries(osil-bench PRIVATE osil_runner osil_mujoco ${TORCH_LIBRARIES} Threads::Threads)
 # Plugins resolve the registry symbols from the executable.
 set_target_properties(osil-bench PROPERTIES ENABLE_EXPORTS ON)
 

@@ -108,6 +108,8 @@ json dataset_to_json(const Dataset& d) {
   j["obs_dim"] = d.obs_dim;
   j["act_dim"] = d.act_dim;
   j["sim_dim"] = d.sim_dim;
+  // Written only when present, so datasets without full states keep their bytes and checksums.
+  if (d.full_state_dim > 0) j["full_state_dim"] = d.full_state_dim;
   j["generator"] = d.generator;
   j["worlds"] = d.worlds;
   json demos = json::array();
@@ -120,6 +122,7 @@ json dataset_to_json(const Dataset& d) {
     dj["states"] = rows(demo.states, d.obs_dim);
     dj["actions"] = rows(demo.actions, d.act_dim);
     dj["sim_states"] = rows(demo.sim_states, d.sim_dim);
+    if (d.full_state_dim > 0) dj["full_states"] = rows(demo.full_states, d.full_state_dim);
     demos.push_back(std::move(dj));
   }
   j["demos"] = std::move(demos);
@@ -159,6 +162,8 @@ Dataset dataset_from_json(const json& j, const std::string& source) {
   d.act_dim = field(j, "act_dim", vt::number_unsigned, source, "").get<size_t>();
   d.sim_dim = field(j, "sim_dim", vt::number_unsigned, source, "").get<size_t>();
   if (d.obs_dim == 0 || d.act_dim == 0) bad(source, "obs_dim/act_dim", "must be positive");
+  if (j.contains("full_state_dim"))
+    d.full_state_dim = field(j, "full_state_dim", vt::number_unsigned, source, "").get<size_t>();
   d.generator = field(j, "generator", vt::object, source, "");
   d.worlds = field(j, "worlds", vt::array, source, "");
   const json& demos = field(j, "demos", vt::array, source, "");
@@ -183,6 +188,9 @@ Dataset dataset_from_json(const json& j, const std::string& source) {
     read_rows(field(dj, "actions", vt::array, source, where), T, d.act_dim, demo.actions, source, where + "actions");
     read_rows(field(dj, "sim_states", vt::array, source, where), T, d.sim_dim, demo.sim_states, source,
               where + "sim_states");
+    if (d.full_state_dim > 0)
+      read_rows(field(dj, "full_states", vt::array, source, where), T, d.full_state_dim, demo.full_states, source,
+                where + "full_states");
     d.demos.push_back(std::move(demo));
   }
   const json& splits = field(j, "splits", vt::object, source, "");

@@ -25,7 +25,10 @@ struct Demo {
   int length = 0;                  ///< T, number of (state, action) pairs.
   std::vector<float> states;       ///< T x obs_dim, in the setting's observation layout.
   std::vector<float> actions;      ///< T x act_dim.
-  std::vector<double> sim_states;  ///< T x sim_dim: the simulator state per step (VPAM: x, y).
+  std::vector<double> sim_states;  ///< T x sim_dim: the OSIL reward's matching space per step (VPAM: x, y).
+  /// T x full_state_dim: everything needed to restore the simulator at each step, for replay and for starting an
+  /// episode at a demo step (MuJoCo: time, qpos, qvel, act, mocap, warm start); empty where the env needs none.
+  std::vector<double> full_states;
   const float* state(int t, size_t obs_dim) const { return states.data() + static_cast<size_t>(t) * obs_dim; }
   const float* action(int t, size_t act_dim) const { return actions.data() + static_cast<size_t>(t) * act_dim; }
 };
@@ -45,6 +48,7 @@ struct Dataset {
   std::string expert;          ///< Name of the expert that produced the demos.
   int expert_version = 1;
   size_t obs_dim = 0, act_dim = 0, sim_dim = 0;
+  size_t full_state_dim = 0;  ///< 0: the demos carry no full simulator states (VPAM).
   json generator;  ///< Suite-defined generator configuration (recorded for provenance).
   json worlds;     ///< Suite-defined array of worlds (VPAM: maps as wall segments).
   std::vector<Demo> demos;

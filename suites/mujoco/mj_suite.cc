@@ -1,0 +1,239 @@
+// SPDX-License-Identifier: MIT
+#include "suites/mujoco/mj_suite.h"
+
+#include <sstream>
+
+#include "suites/core/error.h"
+#include "suites/core/rng.h"
+
+namespace osil::mujoco {
+namespace {
+
+constexpr int kSmokeDemos = 12;  // smoke datasets: 6 seen + 6 new_demo
+constexpr int kSmokeSeen = 6;
+constexpr int kMaxAttemptsPerDemo = 20;  // an expert that fails this often on one task has a bug
+const char* kOptionKeys = "horizon, start_noise, demos, seen";
+
+}  // namespace
+
+json MjSetting::to_json(const MjTask& t) const {
+  const MjTaskDef& d = t.def();
+  return {{"task", task},
+          {"disturbance", disturb},
+          {"disturbance_definition", t.disturbance_definition()},
+          {"horizon", d.horizon},
+          {"frame_skip", d.frame_skip},
+          {"model", d.model},
+          {"start_noise", d.start_noise},
+          {"start_noise_unit", d.start_noise_unit},
+          {"terminate_on_success", d.terminate_on_success},
+          {"success", t.success_definition()},
+          {"demos", demos},
+          {"seen", seen}};
+}
+
+MjSuite::MjSuite(std::string family) : family_(std::move(family)) {
+  tasks_ = family_ == "gymnasium" ? gym_task_names() : metaworld_task_names();
+}
+
+std::string MjSuite::description() const {
+  if (family_ == "gymnasium")
+    return "Gymnasium MuJoCo Reacher-v5 and Pusher-v5 (own MJCF models): 60 seen / 240 new demos from scripted "
+           "experts; disturbance = a push on the arm";
+  return "Meta-World-like manipulation (a mocap-driven floating gripper, own MJCF models): shelf-place, "
+         "peg-insert-side, pick-place-hole, sweep; disturbance = forced drop or random actions (paper App. E.4)";
+}
+
+std::vector<SettingInfo> MjSuite::settings() const {
+  std::vector<SettingInfo> out;
+  for (const std::string& t : tasks_) {
+    const auto task = make_task(t);
+    const std::string base = task->def().name + ", " + std::to_string(task->def().horizon) + " steps";
+    out.push_back({t + "/no-disturbance", base + ", no disturbance"});
+    out.push_back({t + "/disturbance", base + ", " + task->disturbance_definition().value("name", "") + " disturbance"});
+  }
+  return out;
+}
+
+json MjSuite::success_definition() const {
+  json per_task = json::object();
+  for (const std::string& t : tasks_) per_task[t] = make_task(t)->success_definition();
+  return per_task;
+}
+
+MjSetting MjSuite::parse(const std::string& setting) const {
+  MjSetting s;
+  s.name = setting;
+  const size_t colon = setting.find(':');
+  const std::string base = setting.substr(0, colon);
+  const size_t slash = base.find('/');
+  s.task = base.substr(0, slash);
+  const std::string mode = slash == std::string::npos ? "" : base.substr(slash + 1);
+  bool known = false;
+  for (const std::string& t : tasks_) known |= t == s.task;
+  if (!known || (mode != "no-disturbance" && mode != "disturbance")) {
+    std::vector<std::string> names;
+    for (const SettingInfo& i : settings()) names.push_back(i.name);
+    throw InputError("unknown setting '" + base + "' for suite '" + family_ + "'; expected one of: " + join(names) +
+                     " (optionally followed by :key=value,... overrides)");
+  }
+  s.disturb = mode == "disturbance";
+  if (colon != std::string::npos) {
+    std::stringstream opts(setting.substr(colon + 1));
+    std::string item;
+    while (std::getline(opts, item, ',')) {
+      const size_t eq = item.find('=');
+      if (eq == std::string::npos)
+        throw InputError("setting '" + setting + "': override '" + item + "' must be key=value; keys: " + kOptionKeys);
+      const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
+      const std::string what = "setting '" + setting + "': option " + key;
+      if (key == "horizon")
+        s.options.horizon = static_cast<int>(parse_integer_in(what, value, 1, 100000));
+      else if (key == "start_noise")
+        s.options.start_noise = parse_number_in(what, value, 0, 1);
+      else if (key == "demos")
+        s.demos = static_cast<int>(parse_integer_in(what, value, 2, 100000));
+      else if (key == "seen")
+        s.seen = static_cast<int>(parse_integer_in(what, value, 1, 100000));
+      else
+        throw InputError("setting '" + setting + "': unknown option '" + key + "'; expected one of: " + kOptionKeys);
+    }
+  }
+  if (s.seen >= s.demos)
+    throw InputError("setting '" + setting + "': seen (" + std::to_string(s.seen) + ") must be below demos (" +
+                     std::to_string(s.demos) + ")");
+  return s;
+}
+
+json MjSuite::setting_config(const std::string& setting) const {
+  const MjSetting s = parse(setting);
+  return s.to_json(*make_task(s.task, s.options));
+}
+
+bool record_expert_demo(MjEnv& env, const std::vector<double>& params, uint64_t seed, Demo& out) {
+  const MjTask& task = env.task();
+  const size_t od = task.def().obs_space.dim(), ad = task.def().act_space.dim(), sd = task.def().sim_dim;
+  const size_t fd = env.full_state_dim();
+  std::unique_ptr<MjTask::Expert> expert = task.make_expert();
+  expert->reset(params);
+  const float* obs = env.reset_variant(params, seed, /*disturb=*/false);
+  out.variant.world = 0;
+  out.variant.params = params;
+  out.states.clear(), out.actions.clear(), out.sim_states.clear(), out.full_states.clear();
+  std::vector<float> action(ad);
+  std::vector<double> sim(sd), full(fd);
+  int t = 0;
+  bool success = false;
+  while (true) {
+    out.states.insert(out.states.end(), obs, obs + od);
+    task.sim_state(obs, sim.data());
+    out.sim_states.insert(out.sim_states.end(), sim.begin(), sim.end());
+    env.full_state(full.data());
+    out.full_states.insert(out.full_states.end(), full.begin(), full.end());
+    expert->act(env.model(), env.mutable_data(), action.data());
+    const StepResult& r = env.step(action.data());
+    // Record the action the env applied (clipped), so replaying the demo reproduces it exactly.
+    out.actions.insert(out.actions.end(), env.applied_action().begin(), env.applied_action().end());
+    ++t;
+    obs = r.obs;
+    if (r.terminated || r.truncated) {
+      success = r.info.success;
+      break;
+    }
+  }
+  out.length = t;
+  return success;
+}
+
+Dataset MjSuite::generate_dataset(const std::string& setting, uint64_t seed, const std::string& scale) const {
+  if (scale != "full" && scale != "smoke")
+    throw InputError("unknown dataset scale '" + scale + "'; expected one of: full, smoke");
+  const MjSetting s = parse(setting);
+  const auto task = make_task(s.task, s.options);
+  MjEnv env(task, false);
+  const int n = scale == "smoke" ? kSmokeDemos : s.demos;
+  const int n_seen = scale == "smoke" ? kSmokeSeen : s.seen;
+  Dataset d;
+  d.suite = family_;
+  d.setting = setting;
+  d.seed = seed;
+  d.scale = scale;
+  d.expert = task->expert_name();
+  d.expert_version = task->expert_version();
+  d.obs_dim = task->def().obs_space.dim();
+  d.act_dim = task->def().act_space.dim();
+  d.sim_dim = task->def().sim_dim;
+  d.full_state_dim = env.full_state_dim();
+  d.worlds = json::array({{{"task", s.task}, {"model", task->def().model + ".xml"}}});
+  // Variants are drawn per demo index and retried with a fresh draw when the expert fails, so demo i does not
+  // depend on how many attempts demo i-1 needed. Only successful demos are kept (the authors filter theirs too).
+  int rejected = 0;
+  for (int i = 0; i < n; ++i) {
+    Demo demo;
+    bool ok = false;
+    for (int attempt = 0; attempt < kMaxAttemptsPerDemo && !ok; ++attempt) {
+      Rng rng(derive_seed(seed, "mujoco/" + s.task + "/variant", static_cast<uint64_t>(i), static_cast<uint64_t>(attempt)));
+      const std::vector<double> params = task->sample_variant(rng);
+      ok = record_expert_demo(env, params, derive_seed(seed, "mujoco/" + s.task + "/start", static_cast<uint64_t>(i),
+                                                       static_cast<uint64_t>(attempt)),
+                              demo);
+      if (!ok) ++rejected;
+    }
+    if (!ok)
+      throw std::runtime_error("expert '" + task->expert_name() + "' failed " + std::to_string(kMaxAttemptsPerDemo) +
+                               " variants in a row for demo " + std::to_string(i));
+    demo.id = i;
+    d.demos.push_back(std::move(demo));
+  }
+  d.generator = {{"task", s.task},
+                 {"horizon", task->def().horizon},
+                 {"frame_skip", task->def().frame_skip},
+                 {"demos", n},
+                 {"seen", n_seen},
+                 {"expert_rejected_variants", rejected},
+                 {"expert_success_rate", static_cast<double>(n) / (n + rejected)}};
+  // The variants are i.i.d., so the first n_seen demos are as random a split as any shuffle.
+  for (int i = 0; i < n; ++i) d.splits[i < n_seen ? "seen" : "new_demo"].push_back(i);
+  return d;
+}
+
+void MjSuite::validate_dataset(const Dataset& d, const std::string& setting) const {
+  const MjSetting s = parse(setting);
+  const auto task = make_task(s.task, s.options);
+  if (d.suite != family_) throw InputError("dataset is for suite '" + d.suite + "', expected '" + family_ + "'");
+  const std::string dataset_task = d.generator.value("task", "");
+  if (dataset_task != s.task)
+    throw InputError("dataset holds demos of task '" + dataset_task + "' but setting '" + setting + "' is task '" +
+                     s.task + "'");
+  const MjEnv env(task, false);
+  if (d.obs_dim != task->def().obs_space.dim() || d.act_dim != task->def().act_space.dim() ||
+      d.sim_dim != task->def().sim_dim || d.full_state_dim != env.full_state_dim())
+    throw InputError("dataset has obs_dim " + std::to_string(d.obs_dim) + ", act_dim " + std::to_string(d.act_dim) +
+                     ", sim_dim " + std::to_string(d.sim_dim) + ", full_state_dim " + std::to_string(d.full_state_dim) +
+                     "; task '" + s.task + "' needs " + std::to_string(task->def().obs_space.dim()) + ", " +
+                     std::to_string(task->def().act_space.dim()) + ", " + std::to_string(task->def().sim_dim) + ", " +
+                     std::to_string(env.full_state_dim()));
+  Rng probe(0);
+  const size_t params = task->sample_variant(probe).size();
+  for (const Demo& demo : d.demos)
+    if (demo.variant.params.size() != params)
+      throw InputError("dataset demo " + std::to_string(demo.id) + " has " +
+                       std::to_string(demo.variant.params.size()) + " variant params; task '" + s.task + "' uses " +
+                       std::to_string(params));
+}
+
+std::unique_ptr<Env> MjSuite::make_env(const std::string& setting, const Dataset&) const {
+  const MjSetting s = parse(setting);
+  return std::make_unique<MjEnv>(make_task(s.task, s.options), s.disturb);
+}
+
+struct GymnasiumSuite : MjSuite {
+  GymnasiumSuite() : MjSuite("gymnasium") {}
+};
+struct MetaWorldSuite : MjSuite {
+  MetaWorldSuite() : MjSuite("metaworld") {}
+};
+OSIL_REGISTER_SUITE(GymnasiumSuite, "gymnasium");
+OSIL_REGISTER_SUITE(MetaWorldSuite, "metaworld");
+
+}  // namespace osil::mujoco

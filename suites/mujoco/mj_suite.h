@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: MIT
+// The MuJoCo suites: "gymnasium" (reacher, pusher) and "metaworld" (shelf-place, peg-insert-side, pick-place-hole,
+// sweep). Settings are "<task>/no-disturbance" or "<task>/disturbance", optionally followed by ":key=value,..."
+// overrides (horizon, start_noise, demos, seen).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "suites/core/suite.h"
+#include "suites/mujoco/mj_tasks.h"
+
+namespace osil::mujoco {
+
+struct MjSetting {
+  std::string name;  ///< The full setting string.
+  std::string task;
+  bool disturb = false;
+  TaskOptions options;
+  int demos = 300;  ///< Demos per dataset (the paper: 300, of which 60 seen and 240 new_demo).
+  int seen = 60;
+  json to_json(const MjTask& task) const;
+};
+
+class MjSuite : public Suite {
+ public:
+  /// `family`: "gymnasium" or "metaworld".
+  explicit MjSuite(std::string family);
+  std::string name() const override { return family_; }
+  std::string description() const override;
+  std::vector<SettingInfo> settings() const override;
+  json success_definition() const override;
+  json setting_config(const std::string& setting) const override;
+  Dataset generate_dataset(const std::string& setting, uint64_t seed, const std::string& scale) const override;
+  void validate_dataset(const Dataset& d, const std::string& setting) const override;
+  std::unique_ptr<Env> make_env(const std::string& setting, const Dataset& d) const override;
+
+  /// Parses a setting of this suite; throws InputError naming the bad part.
+  MjSetting parse(const std::string& setting) const;
+  const std::vector<std::string>& tasks() const { return tasks_; }
+
+ private:
+  std::string family_;
+  std::vector<std::string> tasks_;
+};
+
+/// Records one expert demonstration of a variant (no disturbance). Returns false when the expert failed.
+bool record_expert_demo(MjEnv& env, const std::vector<double>& params, uint64_t seed, Demo& out);
+
+}  // namespace osil::mujoco

@@ -1,0 +1,25 @@
+// SPDX-License-Identifier: MIT
+// The MuJoCo tasks: Gymnasium's Reacher and Pusher (v5 semantics) and the Meta-World-like gripper tasks.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "suites/mujoco/mj_env.h"
+
+namespace osil::mujoco {
+
+/// Options a setting may override (":key=value"); < 0 keeps the task's default.
+struct TaskOptions {
+  int horizon = -1;          ///< Env steps before truncation.
+  double start_noise = -1;   ///< Start perturbation at evaluation (task unit).
+};
+
+std::vector<std::string> gym_task_names();        ///< reacher, pusher
+std::vector<std::string> metaworld_task_names();  ///< shelf-place, peg-insert-side, pick-place-hole, sweep
+
+/// Throws InputError listing the known tasks.
+std::shared_ptr<const MjTask> make_task(const std::string& name, const TaskOptions& options = {});
+
+}  // namespace osil::mujoco
