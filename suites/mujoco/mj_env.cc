@@ -33,6 +33,18 @@ void set_full_state(const mjModel& m, const double* in, mjData& d) {
   std::copy(in, in + m.nv, d.qacc_warmstart);
 }
 
+namespace {
+
+// mj_kinematics renormalises the quaternions it reads and writes them back to qpos; run on a restored state that
+// was already normalised it moves them by an ulp and the trajectory drifts. Keep qpos as it was restored.
+void kinematics_keeping_qpos(const mjModel& m, mjData& d, std::vector<double>& scratch) {
+  scratch.assign(d.qpos, d.qpos + m.nq);
+  mj_kinematics(&m, &d);
+  std::copy(scratch.begin(), scratch.end(), d.qpos);
+}
+
+}  // namespace
+
 MjEnv::MjEnv(std::shared_ptr<const MjTask> task, bool disturb)
     : task_(std::move(task)),
       model_(bundled_model(task_->def().model)),
@@ -49,7 +61,7 @@ void MjEnv::begin(uint64_t seed, bool disturb) {
   ep_.disturb = disturb;
   ep_.rng.reseed(derive_seed(seed, "mujoco/disturbance"));
   // Positions for the first observation; mj_kinematics is all observe() and success() read.
-  mj_kinematics(model_.get(), data_.get());
+  kinematics_keeping_qpos(*model_, *data_, scratch_);
   task_->begin_episode(*model_, *data_, ep_);
   task_->observe(*model_, *data_, ep_, obs_.data());
 }
@@ -58,7 +70,7 @@ const float* MjEnv::reset_variant(const std::vector<double>& params, uint64_t se
   mj_resetData(model_.get(), data_.get());
   Rng rng(derive_seed(seed, "mujoco/start"));
   task_->reset_to_variant(params, rng, *model_, *data_);
-  begin(seed, disturb);
+  begin(seed, setting_disturb_ && disturb);
   return obs_.data();
 }
 
@@ -118,7 +130,7 @@ MjEnv::Snapshot MjEnv::save() const {
 void MjEnv::restore(const Snapshot& s) {
   if (s.sim.size() != full_dim_) throw InputError("MjEnv::restore: snapshot of another model");
   set_full_state(*model_, s.sim.data(), *data_);
-  mj_kinematics(model_.get(), data_.get());
+  kinematics_keeping_qpos(*model_, *data_, scratch_);
   ep_ = s.episode;
   obs_ = s.obs;
 }

@@ -108,7 +108,8 @@ class MjEnv : public Env {
   size_t sim_dim() const override { return task_->def().sim_dim; }
   void sim_state(double* out) const override { task_->sim_state(obs_.data(), out); }
 
-  /// Starts an episode of a variant from a fresh random start (the dataset generator's entry point).
+  /// Starts an episode of a variant from a fresh random start (the dataset generator's entry point); `disturb`
+  /// applies only when the setting has a disturbance.
   const float* reset_variant(const std::vector<double>& params, uint64_t seed, bool disturb);
 
   /// Env-level save/restore: the simulator's full state plus the episode state.
@@ -138,6 +139,7 @@ class MjEnv : public Env {
   size_t full_dim_;
   EpisodeState ep_;
   std::vector<float> obs_, action_;
+  std::vector<double> scratch_;
   StepResult result_;
 };
 

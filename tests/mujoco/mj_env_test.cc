@@ -1,0 +1,290 @@
+// SPDX-License-Identifier: MIT
+// The MuJoCo env and tasks: sizes, experts' success rates, disturbances, bit-exact save/restore and demo replay.
+#include "suites/mujoco/mj_env.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "suites/core/error.h"
+#include "suites/mujoco/mj_suite.h"
+#include "suites/mujoco/mj_tasks.h"
+
+namespace osil::mujoco {
+namespace {
+
+std::vector<std::string> all_tasks() {
+  std::vector<std::string> t = gym_task_names();
+  for (const std::string& n : metaworld_task_names()) t.push_back(n);
+  return t;
+}
+
+struct EpisodeOutcome {
+  bool success = false;
+  int steps = 0;
+  int disturbances = 0;
+  std::vector<float> gripper_commands;  // applied action[3] per step (Meta-World-like tasks)
+  std::vector<double> object_z;         // obs[6] after each step (Meta-World-like tasks)
+};
+
+// Runs the task's expert on one random variant.
+EpisodeOutcome run_expert(MjEnv& env, uint64_t seed, bool disturb) {
+  const MjTask& task = env.task();
+  Rng rng(derive_seed(seed, "test/variant"));
+  const std::vector<double> params = task.sample_variant(rng);
+  auto expert = task.make_expert();
+  expert->reset(params);
+  env.reset_variant(params, seed, disturb);
+  std::vector<float> a(task.def().act_space.dim());
+  EpisodeOutcome out;
+  while (true) {
+    expert->act(env.model(), env.mutable_data(), a.data());
+    const StepResult& r = env.step(a.data());
+    ++out.steps;
+    if (a.size() == 4) {
+      out.gripper_commands.push_back(env.applied_action()[3]);
+      out.object_z.push_back(r.obs[6]);
+    }
+    if (r.terminated || r.truncated) {
+      out.success = r.info.success;
+      out.disturbances = r.info.disturbances;
+      return out;
+    }
+  }
+}
+
+TEST(MjEnv, TasksHaveTheDocumentedSizes) {
+  const struct {
+    const char* task;
+    size_t obs, act;
+    int horizon, nu;
+  } want[] = {{"reacher", 10, 2, 50, 2},           {"pusher", 23, 7, 100, 7},
+              {"shelf-place", 39, 4, 150, 2},      {"peg-insert-side", 39, 4, 150, 2},
+              {"pick-place-hole", 39, 4, 150, 2},  {"sweep", 39, 4, 150, 2}};
+  for (const auto& w : want) {
+    const auto task = make_task(w.task);
+    MjEnv env(task, false);
+    EXPECT_EQ(env.observation_space().dim(), w.obs) << w.task;
+    EXPECT_EQ(env.observation_space().names.size(), w.obs) << w.task;
+    EXPECT_EQ(env.action_space().dim(), w.act) << w.task;
+    EXPECT_EQ(env.horizon(), w.horizon) << w.task;
+    EXPECT_EQ(env.model().nu, w.nu) << w.task;
+    EXPECT_EQ(env.full_state_dim(),
+              static_cast<size_t>(1 + env.model().nq + 2 * env.model().nv + env.model().na + 7 * env.model().nmocap));
+  }
+  // Meta-World's horizon is an option; the goal block of the observation is zeroed.
+  EXPECT_EQ(make_task("sweep", {500, -1})->def().horizon, 500);
+  MjEnv env(make_task("shelf-place"), false);
+  Rng rng(3);
+  const float* obs = env.reset_variant(env.task().sample_variant(rng), 3, false);
+  EXPECT_EQ(obs[36], 0.0f);
+  EXPECT_EQ(obs[37], 0.0f);
+  EXPECT_EQ(obs[38], 0.0f);
+  // The previous-frame block starts as a copy of the first frame.
+  for (int i = 0; i < 18; ++i) EXPECT_EQ(obs[18 + i], obs[i]) << i;
+}
+
+TEST(MjEnv, ExpertsSucceedOnRandomVariants) {
+  // Meta-World-like tasks and Reacher: at least 90% of 100 random variants (the bar). The Pusher expert is
+  // weaker (it cannot get behind objects placed close to the arm's base; docs/suites/mujoco.md): at least 60%.
+  for (const std::string& name : all_tasks()) {
+    MjEnv env(make_task(name), false);
+    int ok = 0;
+    for (int i = 0; i < 100; ++i) ok += run_expert(env, static_cast<uint64_t>(i), false).success;
+    EXPECT_GE(ok, name == "pusher" ? 60 : 90) << name;
+  }
+}
+
+TEST(MjEnv, DropDisturbanceFiresOnceAfterTheLiftAndOnlyWhenOn) {
+  const struct {
+    const char* name;
+    double rest_z;  // [m] the object's nominal rest height, from which the 2 cm lift is measured
+  } tasks[] = {{"shelf-place", 0.02}, {"peg-insert-side", 0.015}, {"pick-place-hole", 0.03}};
+  for (const auto& [name, rest] : tasks) {
+    MjEnv env(make_task(name), /*disturb=*/true);
+    for (uint64_t seed = 0; seed < 5; ++seed) {
+      const EpisodeOutcome off = run_expert(env, seed, /*disturb=*/false);
+      EXPECT_EQ(off.disturbances, 0) << name;
+      const EpisodeOutcome on = run_expert(env, seed, /*disturb=*/true);
+      ASSERT_EQ(on.disturbances, 1) << name << " seed " << seed;
+      // Before the object rose 2 cm the expert's gripper command is untouched; then it is forced open (-1).
+      size_t lifted = 0;
+      while (lifted < on.object_z.size() && on.object_z[lifted] <= rest + 0.02) ++lifted;
+      ASSERT_LT(lifted + 1, on.gripper_commands.size());
+      for (size_t t = 0; t <= lifted; ++t) EXPECT_EQ(on.gripper_commands[t], off.gripper_commands[t]) << name << " t " << t;
+      EXPECT_EQ(on.gripper_commands[lifted + 1], -1.0f) << name;
+    }
+  }
+  // A no-disturbance setting never disturbs, whatever the episode asks for.
+  MjEnv quiet(make_task("shelf-place"), /*disturb=*/false);
+  EXPECT_EQ(run_expert(quiet, 1, true).disturbances, 0);
+}
+
+TEST(MjEnv, RandomActionAndArmPushDisturbances) {
+  MjEnv sweep(make_task("sweep"), true);
+  const EpisodeOutcome e = run_expert(sweep, 7, true);
+  // Probability 0.5 per step: the count is Binomial(steps, 0.5).
+  EXPECT_GT(e.disturbances, e.steps / 4);
+  EXPECT_LT(e.disturbances, 3 * e.steps / 4);
+  EXPECT_EQ(run_expert(sweep, 7, false).disturbances, 0);
+  for (const char* name : {"reacher", "pusher"}) {
+    MjEnv env(make_task(name), true);
+    EXPECT_EQ(run_expert(env, 2, true).disturbances, 1) << name;  // one push per episode
+    EXPECT_EQ(run_expert(env, 2, false).disturbances, 0) << name;
+  }
+}
+
+TEST(MjEnv, SaveRestoreReproducesTheTrajectoryBitForBit) {
+  for (const std::string& name : all_tasks()) {
+    MjEnv env(make_task(name), true);
+    Rng rng(11);
+    const std::vector<double> params = env.task().sample_variant(rng);
+    auto expert = env.task().make_expert();
+    env.reset_variant(params, 11, true);
+    std::vector<float> a(env.action_space().dim());
+    for (int t = 0; t < 20; ++t) {
+      expert->act(env.model(), env.mutable_data(), a.data());
+      env.step(a.data());
+    }
+    const MjEnv::Snapshot snap = env.save();
+    std::vector<std::vector<float>> actions, first, second;
+    for (int t = 0; t < 25; ++t) {
+      expert->act(env.model(), env.mutable_data(), a.data());
+      actions.push_back(a);
+      const StepResult& r = env.step(a.data());
+      first.emplace_back(r.obs, r.obs + env.observation_space().dim());
+    }
+    env.restore(snap);
+    for (const auto& act : actions) {
+      const StepResult& r = env.step(act.data());
+      second.emplace_back(r.obs, r.obs + env.observation_space().dim());
+    }
+    for (size_t t = 0; t < first.size(); ++t)
+      ASSERT_EQ(std::memcmp(first[t].data(), second[t].data(), first[t].size() * sizeof(float)), 0)
+          << name << " diverged at step " << t << " after restore";
+  }
+}
+
+TEST(MjEnv, DemoFullStatesReplayTheDemoExactly) {
+  // Starting at any demo step from its stored state and replaying the demo's actions reproduces its observations.
+  for (const std::string& name : all_tasks()) {
+    MjEnv env(make_task(name), false);
+    Demo demo;
+    bool recorded = false;
+    for (uint64_t seed = 5; seed < 15 && !recorded; ++seed) {
+      Rng rng(seed);
+      recorded = record_expert_demo(env, env.task().sample_variant(rng), seed, demo);
+    }
+    ASSERT_TRUE(recorded) << name;
+    const size_t od = env.observation_space().dim(), ad = env.action_space().dim();
+    for (int k : {0, demo.length / 2}) {
+      EpisodeSpec spec;
+      spec.demo = &demo;
+      spec.start_step = k;
+      spec.start_noise = 0;
+      spec.seed = 1;
+      const float* obs = env.reset(spec);
+      // The first frame block is exact; at k > 0 the previous-frame block restarts as a copy (documented).
+      ASSERT_EQ(std::memcmp(obs, demo.state(k, od), (od == 39 ? 18 : od) * sizeof(float)), 0) << name << " k " << k;
+      for (int t = k; t + 1 < demo.length; ++t) {
+        const StepResult& r = env.step(demo.action(t, ad));
+        ASSERT_EQ(std::memcmp(r.obs, demo.state(t + 1, od), od * sizeof(float)), 0) << name << " step " << t;
+      }
+    }
+  }
+}
+
+TEST(MjEnv, StartNoisePerturbsOnlyTheRobot) {
+  MjEnv env(make_task("reacher"), false);
+  Demo demo;
+  Rng rng(9);
+  ASSERT_TRUE(record_expert_demo(env, env.task().sample_variant(rng), 9, demo));
+  EpisodeSpec spec;
+  spec.demo = &demo;
+  spec.seed = 4;  // start_noise < 0: the task's 0.1 rad
+  const float* obs = env.reset(spec);
+  EXPECT_NE(obs[0], demo.states[0]);      // cos joint0 moved
+  EXPECT_EQ(obs[4], demo.states[4]);      // target x stays
+  EXPECT_EQ(obs[5], demo.states[5]);      // target y stays
+  EXPECT_LE(std::abs(env.data().qpos[0] - demo.full_states[1]), 0.1 + 1e-12);
+}
+
+TEST(MjEnv, NonFiniteActionsDoNotPoisonTheSimulator) {
+  MjEnv env(make_task("pusher"), false);
+  Rng rng(1);
+  env.reset_variant(env.task().sample_variant(rng), 1, false);
+  std::vector<float> a(7, std::numeric_limits<float>::quiet_NaN());
+  const StepResult& r = env.step(a.data());
+  for (size_t i = 0; i < 23; ++i) EXPECT_TRUE(std::isfinite(r.obs[i])) << i;
+}
+
+TEST(MjSuite, GoldenDatasetChecksums) {
+  // Smoke datasets (12 expert demos each, seed 0): any change to models, experts, physics settings or the RNG
+  // shows up here. Regenerate deliberately and say why in the commit.
+  const struct {
+    const char* suite;
+    const char* setting;
+    const char* checksum;
+  } golden[] = {{"gymnasium", "reacher/no-disturbance", "e2c4acd87db1fa61"},
+                {"gymnasium", "pusher/no-disturbance", "dacde6b7193656e7"},
+                {"metaworld", "shelf-place/no-disturbance", "566cf4026eac3a96"},
+                {"metaworld", "peg-insert-side/no-disturbance", "e14942ae01e2aa5a"},
+                {"metaworld", "pick-place-hole/no-disturbance", "1c10daa04cab5738"},
+                {"metaworld", "sweep/no-disturbance", "a1b73d0867ccdef5"}};
+  for (const auto& g : golden) {
+    const auto suite = SuiteRegistry::instance().create(g.suite);
+    const Dataset a = suite->generate_dataset(g.setting, 0, "smoke");
+    const json j = dataset_to_json(a);
+    EXPECT_EQ(j["checksum"].get<std::string>(), g.checksum) << g.setting;
+    // Same seed, same bytes; and the JSON form round-trips with its full states.
+    EXPECT_EQ(dataset_to_json(suite->generate_dataset(g.setting, 0, "smoke")).dump(), j.dump()) << g.setting;
+    const Dataset back = dataset_from_json(j, "test");
+    ASSERT_EQ(back.demos.size(), a.demos.size());
+    EXPECT_EQ(back.full_state_dim, a.full_state_dim);
+    EXPECT_EQ(back.demos[3].full_states, a.demos[3].full_states);
+    EXPECT_EQ(a.split("seen").size(), 6u);
+    EXPECT_EQ(a.split("new_demo").size(), 6u);
+    suite->validate_dataset(back, g.setting);
+  }
+}
+
+TEST(MjSuite, PaperSizedSplits) {
+  const auto suite = SuiteRegistry::instance().create("gymnasium");
+  const Dataset d = suite->generate_dataset("reacher/no-disturbance", 0, "full");
+  EXPECT_EQ(d.demos.size(), 300u);
+  EXPECT_EQ(d.split("seen").size(), 60u);
+  EXPECT_EQ(d.split("new_demo").size(), 240u);
+  EXPECT_EQ(d.demos[0].length, 50);
+}
+
+TEST(MjSuite, BadSettingsAndDatasetsGiveClearErrors) {
+  const auto mw = SuiteRegistry::instance().create("metaworld");
+  const auto expect_error = [&](const std::string& setting, const std::string& fragment) {
+    try {
+      mw->setting_config(setting);
+      ADD_FAILURE() << setting << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  expect_error("shelf-place", "expected one of: shelf-place/no-disturbance");
+  expect_error("reacher/no-disturbance", "unknown setting");  // a task of the other suite
+  expect_error("sweep/sometimes", "unknown setting");
+  expect_error("sweep/disturbance:horizon=0", "horizon=0 must be");
+  expect_error("sweep/disturbance:speed=2", "unknown option 'speed'");
+  expect_error("sweep/disturbance:horizon", "must be key=value");
+  expect_error("sweep/disturbance:demos=10,seen=10", "must be below demos");
+  EXPECT_EQ(mw->setting_config("sweep/disturbance:horizon=500")["horizon"], 500);
+  // A dataset of another task is refused, naming both.
+  const Dataset d = mw->generate_dataset("sweep/no-disturbance", 0, "smoke");
+  try {
+    mw->validate_dataset(d, "shelf-place/no-disturbance");
+    ADD_FAILURE() << "a sweep dataset passed for shelf-place";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'sweep'"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(make_task("nosuchtask"), InputError);
+}
+
+}  // namespace
+}  // namespace osil::mujoco
