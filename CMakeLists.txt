@@ -52,8 +52,9 @@ target_link_libraries(osil_metrics PUBLIC osil_core)
 
 # benchmark: the learner API and registry, the protocol runner, rendering.
 add_library(osil_runner STATIC benchmark/learner.cc benchmark/runner.cc benchmark/provenance.cc
-                               benchmark/render.cc benchmark/plugin.cc)
-target_link_libraries(osil_runner PUBLIC osil_core osil_metrics osil_vpam PkgConfig::CAIRO ${CMAKE_DL_LIBS})
+                               benchmark/render.cc benchmark/render_mujoco.cc benchmark/plugin.cc)
+target_link_libraries(osil_runner PUBLIC osil_core osil_metrics osil_vpam osil_mujoco PkgConfig::CAIRO
+                      ${CMAKE_DL_LIBS})
 target_compile_definitions(osil_runner PRIVATE OSIL_VERSION="${PROJECT_VERSION}"
                            OSIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}" OSIL_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 
@@ -70,7 +71,7 @@ set(OSIL_REGISTERED $<TARGET_OBJECTS:osil_vpam> $<TARGET_OBJECTS:osil_mujoco> $<
                     $<TARGET_OBJECTS:osil_ddt>)
 
 add_executable(osil-bench benchmark/cli/main.cc ${OSIL_REGISTERED})
-target_link_libraries(osil-bench PRIVATE osil_runner osil_mujoco ${TORCH_LIBRARIES} Threads::Threads)
+target_link_libraries(osil-bench PRIVATE osil_runner ${TORCH_LIBRARIES} Threads::Threads)
 # Plugins resolve the registry symbols from the executable.
 set_target_properties(osil-bench PROPERTIES ENABLE_EXPORTS ON)
 
@@ -79,7 +80,7 @@ if(OSIL_BUILD_TESTS)
   find_package(GTest REQUIRED)
   file(GLOB_RECURSE OSIL_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cc)
   add_executable(osil_tests ${OSIL_TEST_SOURCES} ${OSIL_REGISTERED})
-  target_link_libraries(osil_tests PRIVATE osil_runner osil_mujoco ${TORCH_LIBRARIES} GTest::gtest GTest::gtest_main
+  target_link_libraries(osil_tests PRIVATE osil_runner ${TORCH_LIBRARIES} GTest::gtest GTest::gtest_main
                         Threads::Threads)
   target_compile_definitions(osil_tests PRIVATE OSIL_TESTDATA_DIR="${CMAKE_SOURCE_DIR}/tests/testdata"
                              OSIL_CLI_PATH="$<TARGET_FILE:osil-bench>"
@@ -98,5 +99,5 @@ if(OSIL_BUILD_PERF)
   find_package(benchmark REQUIRED)
   add_executable(osil_perf benchmark/perf/vpam_perf.cc benchmark/perf/ddt_perf.cc benchmark/perf/mujoco_perf.cc
                         ${OSIL_REGISTERED})
-  target_link_libraries(osil_perf PRIVATE osil_runner osil_mujoco ${TORCH_LIBRARIES} benchmark::benchmark Threads::Threads)
+  target_link_libraries(osil_perf PRIVATE osil_runner ${TORCH_LIBRARIES} benchmark::benchmark Threads::Threads)
 endif()

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "benchmark/render_surface.h"
 #include "benchmark/runner.h"
 #include "suites/core/error.h"
 #include "suites/vpam/vpam_env.h"
@@ -17,7 +18,7 @@ namespace {
 
 constexpr double kPixelsPerUnit = 24.0;
 constexpr double kMargin = 1.0;  // [world units]
-constexpr double kTitle = 40.0;  // [pixels]
+constexpr double kTitle = render_detail::kTitleHeight;
 
 struct Canvas {
   double size = (2 * vpam::Maze::kHalf + 2 * kMargin) * kPixelsPerUnit;
@@ -37,20 +38,85 @@ void polyline(cairo_t* cr, const Canvas& cv, const std::vector<std::pair<double,
 
 }  // namespace
 
-std::string render_vpam(const Suite& suite, const RenderRequest& req) {
-  if (suite.name() != "vpam") throw InputError("render supports suite 'vpam' only (got '" + suite.name() + "')");
+namespace render_detail {
+
+std::string split_of(const Dataset& d, int id) {
+  for (const auto& [name, ids] : d.splits)
+    for (int i : ids)
+      if (i == id) return name;
+  return "seen";
+}
+
+Surface::Surface(const std::string& out, double width, double height)
+    : out_(out), ext_(std::filesystem::path(out).extension().string()) {
+  if (ext_ != ".svg" && ext_ != ".png") throw InputError("--out '" + out + "' must end in .svg or .png");
+  surface_ = ext_ == ".svg"
+                 ? cairo_svg_surface_create((out + ".tmp").c_str(), width, height)
+                 : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(width), static_cast<int>(height));
+  if (cairo_surface_status(surface_) != CAIRO_STATUS_SUCCESS) {
+    const std::string why = cairo_status_to_string(cairo_surface_status(surface_));
+    cairo_surface_destroy(surface_);
+    std::filesystem::remove(out + ".tmp");
+    throw InputError("cannot create '" + out + "': " + why);
+  }
+  cr = cairo_create(surface_);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+}
+
+Surface::~Surface() {
+  if (finished_) return;
+  if (cr) cairo_destroy(cr);
+  cairo_surface_finish(surface_);
+  cairo_surface_destroy(surface_);
+  std::error_code ignored;
+  std::filesystem::remove(out_ + ".tmp", ignored);
+}
+
+void Surface::title(const std::string& line1, const std::string& line2) {
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_font_size(cr, 13);
+  cairo_move_to(cr, 10, 16);
+  cairo_show_text(cr, line1.c_str());
+  cairo_move_to(cr, 10, 32);
+  cairo_show_text(cr, line2.c_str());
+}
+
+void Surface::finish() {
+  cairo_destroy(cr);
+  cr = nullptr;
+  cairo_status_t status = CAIRO_STATUS_SUCCESS;
+  if (ext_ == ".png") status = cairo_surface_write_to_png(surface_, (out_ + ".tmp").c_str());
+  cairo_surface_finish(surface_);
+  if (status == CAIRO_STATUS_SUCCESS) status = cairo_surface_status(surface_);
+  cairo_surface_destroy(surface_);
+  finished_ = true;
+  if (status != CAIRO_STATUS_SUCCESS) {
+    std::filesystem::remove(out_ + ".tmp");
+    throw InputError("cannot write '" + out_ + "': " + cairo_status_to_string(status));
+  }
+  std::filesystem::rename(out_ + ".tmp", out_);  // atomic, like every other write
+}
+
+}  // namespace render_detail
+
+std::string render(const Suite& suite, const RenderRequest& req) {
   const Dataset& d = *req.dataset;
   if (req.demo < 0 || req.demo >= static_cast<int>(d.demos.size()))
     throw InputError("--demo " + std::to_string(req.demo) + " is outside the dataset's 0.." +
                      std::to_string(d.demos.size() - 1));
-  const std::string& out = req.out;
-  const std::string ext = std::filesystem::path(out).extension().string();
-  if (ext != ".svg" && ext != ".png") throw InputError("--out '" + out + "' must end in .svg or .png");
+  if (suite.name() == "vpam") return render_vpam(suite, req);
+  if (suite.name() == "gymnasium" || suite.name() == "metaworld") return render_mujoco(suite, req);
+  throw InputError("render does not know how to draw suite '" + suite.name() + "'");
+}
+
+std::string render_vpam(const Suite& suite, const RenderRequest& req) {
+  const Dataset& d = *req.dataset;
+  const std::string ext = std::filesystem::path(req.out).extension().string();
+  if (ext != ".svg" && ext != ".png") throw InputError("--out '" + req.out + "' must end in .svg or .png");
   const Demo& demo = d.demos[static_cast<size_t>(req.demo)];
-  std::string split = "seen";
-  for (const auto& [name, ids] : d.splits)
-    for (int id : ids)
-      if (id == demo.id) split = name;
+  const std::string split = render_detail::split_of(d, demo.id);
 
   std::unique_ptr<Env> env_base = suite.make_env(req.setting, d);
   auto* env = dynamic_cast<vpam::VpamEnv*>(env_base.get());
@@ -107,14 +173,8 @@ std::string render_vpam(const Suite& suite, const RenderRequest& req) {
   Canvas cv;
   const double panel = req.attention ? cv.size : 0.0;  // the attention map sits right of the maze
   const double w = cv.size + panel, h = cv.size + kTitle;
-  cairo_surface_t* surface =
-      ext == ".svg" ? cairo_svg_surface_create((out + ".tmp").c_str(), w, h)
-                    : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(w), static_cast<int>(h));
-  if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS)
-    throw InputError("cannot create '" + out + "': " + cairo_status_to_string(cairo_surface_status(surface)));
-  cairo_t* cr = cairo_create(surface);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
+  render_detail::Surface surface(req.out, w, h);
+  cairo_t* cr = surface.cr;
   // Obstacles.
   cairo_set_source_rgba(cr, 0.85, 0.35, 0.1, 0.85);
   for (const vpam::Rect& r : env->world().obstacles()) {
@@ -196,26 +256,8 @@ std::string render_vpam(const Suite& suite, const RenderRequest& req) {
   const std::string line2 = std::string(req.learner ? "rollout: " + outcome : outcome) + "   obstacles " +
                             std::to_string(env->disturbances()) + "   rays at step " + std::to_string(req.ray_step);
   const std::string title = line1 + "  " + line2;
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, 13);
-  cairo_move_to(cr, 10, 16);
-  cairo_show_text(cr, line1.c_str());
-  cairo_move_to(cr, 10, 32);
-  cairo_show_text(cr, line2.c_str());
-  cairo_destroy(cr);
-  cairo_status_t status = CAIRO_STATUS_SUCCESS;
-  if (ext == ".png") {
-    status = cairo_surface_write_to_png(surface, (out + ".tmp").c_str());
-  }
-  cairo_surface_finish(surface);
-  if (status == CAIRO_STATUS_SUCCESS) status = cairo_surface_status(surface);
-  cairo_surface_destroy(surface);
-  if (status != CAIRO_STATUS_SUCCESS) {
-    std::filesystem::remove(out + ".tmp");
-    throw InputError("cannot write '" + out + "': " + cairo_status_to_string(status));
-  }
-  std::filesystem::rename(out + ".tmp", out);  // atomic, like every other write
+  surface.title(line1, line2);
+  surface.finish();
   return title;
 }
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Pictures of VPAM episodes with cairo: the maze, the episode's obstacles, the demo path, start and goal, the rays
-// at a chosen step, and a learner's rollout. SVG or PNG by the output's extension.
+// Pictures of episodes with cairo, SVG or PNG by the output's extension: VPAM mazes with obstacles, rays and
+// rollouts; MuJoCo tasks as end-effector and object paths.
 #pragma once
 
 #include <string>
@@ -16,12 +16,18 @@ struct RenderRequest {
   const Learner* learner = nullptr;  ///< Null: draw the demo only.
   int run_seed = 0;                  ///< With the demo's split and `episode`, picks the evaluated episode.
   int episode = 0;
-  int ray_step = 0;  ///< Draw the rays at this rollout step (demo step without a learner).
+  int ray_step = 0;        ///< Draw the rays at this rollout step (demo step without a learner).
   bool attention = false;  ///< Draw the imitator's attention over demo steps beside the rollout.
   std::string out;         ///< .svg or .png
 };
 
-/// Returns a one-line summary of the episode (outcome, steps, obstacles). Throws InputError on bad input.
+/// Draws the request with the suite's renderer; returns a one-line summary of the episode. Throws InputError on bad
+/// input (unknown suite, demo out of range, bad output path).
+std::string render(const Suite& suite, const RenderRequest& request);
+/// VPAM: the maze, the episode's obstacles, the demo path, start and goal, the rays at a step, the rollout.
 std::string render_vpam(const Suite& suite, const RenderRequest& request);
+/// MuJoCo suites: end-effector and object paths of the demo and the rollout, top and side views (benchmark/
+/// render_mujoco.cc; no offscreen GL on these machines).
+std::string render_mujoco(const Suite& suite, const RenderRequest& request);
 
 }  // namespace osil

@@ -32,7 +32,7 @@ struct DdtConfig {
   double updates_per_step = 1.0;
   int64_t warmup_steps = 1000;  ///< Env steps before the first update.
   int num_envs = 8;             ///< Episodes stepped together with one batched actor forward.
-  double start_noise = 0.1;     ///< Uniform start noise at training [world units].
+  double start_noise = -1;      ///< Start noise at training, in the setting's units; < 0: the setting's own (VPAM 0.1).
   OsilRewardDef reward;
   bool curriculum = false;     ///< The authors' failure-rate curriculum over demos.
   int eval_every_rounds = 50;  ///< Learning-curve point every this many rounds (0: never).

@@ -296,7 +296,7 @@ int main(int argc, char** argv) {
       req.ray_step = ray_step;
       req.attention = attention;
       req.out = out;
-      std::cout << render_vpam(*suite, req) << "\n";
+      std::cout << osil::render(*suite, req) << "\n";
       return 0;
     }
   } catch (const InputError& e) {

@@ -92,14 +92,14 @@ void expert_demo(benchmark::State& state, const char* task_name) {
   }
 }
 
-#define OSIL_MJ_BENCH(Name, task)                                                     \
-  void BM_MjRaw##Name(benchmark::State& s) { raw_steps(s, task); }                    \
-  void BM_MjEnv##Name(benchmark::State& s) { env_steps(s, task); }                    \
-  void BM_MjReset##Name(benchmark::State& s) { env_reset(s, task); }                  \
-  void BM_MjExpertDemo##Name(benchmark::State& s) { expert_demo(s, task); }           \
-  BENCHMARK(BM_MjRaw##Name)->Unit(benchmark::kMicrosecond);                           \
-  BENCHMARK(BM_MjEnv##Name)->Unit(benchmark::kMicrosecond);                           \
-  BENCHMARK(BM_MjReset##Name)->Unit(benchmark::kMicrosecond);                         \
+#define OSIL_MJ_BENCH(Name, task)                                           \
+  void BM_MjRaw##Name(benchmark::State& s) { raw_steps(s, task); }          \
+  void BM_MjEnv##Name(benchmark::State& s) { env_steps(s, task); }          \
+  void BM_MjReset##Name(benchmark::State& s) { env_reset(s, task); }        \
+  void BM_MjExpertDemo##Name(benchmark::State& s) { expert_demo(s, task); } \
+  BENCHMARK(BM_MjRaw##Name)->Unit(benchmark::kMicrosecond);                 \
+  BENCHMARK(BM_MjEnv##Name)->Unit(benchmark::kMicrosecond);                 \
+  BENCHMARK(BM_MjReset##Name)->Unit(benchmark::kMicrosecond);               \
   BENCHMARK(BM_MjExpertDemo##Name)->Unit(benchmark::kMillisecond)
 
 OSIL_MJ_BENCH(Reacher, "reacher");

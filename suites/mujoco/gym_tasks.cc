@@ -46,8 +46,9 @@ struct ArmPush {
   }
   json to_json() const {
     return {{"name", "arm_push"},
-            {"description", "once, at a uniformly drawn step, each arm joint's velocity is kicked by a random sign "
-                            "times U(speed/2, speed)"},
+            {"description",
+             "once, at a uniformly drawn step, each arm joint's velocity is kicked by a random sign "
+             "times U(speed/2, speed)"},
             {"first_step", first},
             {"last_step", last},
             {"speed", speed},
@@ -58,8 +59,8 @@ struct ArmPush {
 // ------------------------------------------------------------------------------------------------------------------
 // Reacher: a 2-link planar arm; the target's two slides hold its world x, y.
 
-constexpr double kReacherLink0 = 0.1;   // [m] joint0 to joint1
-constexpr double kReacherLink1 = 0.11;  // [m] joint1 to the fingertip centre
+constexpr double kReacherLink0 = 0.1;           // [m] joint0 to joint1
+constexpr double kReacherLink1 = 0.11;          // [m] joint1 to the fingertip centre
 constexpr double kReacherSuccessRadius = 0.02;  // [m] fingertip-target distance at the final step
 
 class Reacher : public MjTask {
@@ -76,10 +77,10 @@ class Reacher : public MjTask {
     d.model = "reacher";
     d.frame_skip = 2;  // 2 x 0.01 s
     d.horizon = o.horizon > 0 ? o.horizon : 50;
-    d.obs_space = box(10, -INFINITY, INFINITY,
-                      {"cos joint0", "cos joint1", "sin joint0", "sin joint1", "target x [m]", "target y [m]",
-                       "joint0 velocity [rad/s]", "joint1 velocity [rad/s]", "fingertip - target x [m]",
-                       "fingertip - target y [m]"});
+    d.obs_space = box(
+        10, -INFINITY, INFINITY,
+        {"cos joint0", "cos joint1", "sin joint0", "sin joint1", "target x [m]", "target y [m]",
+         "joint0 velocity [rad/s]", "joint1 velocity [rad/s]", "fingertip - target x [m]", "fingertip - target y [m]"});
     d.act_space = box(2, -1, 1, {"joint0 torque [x200 N m]", "joint1 torque [x200 N m]"});
     d.sim_dim = 10;
     d.start_noise = o.start_noise >= 0 ? o.start_noise : 0.1;
@@ -136,6 +137,11 @@ class Reacher : public MjTask {
   bool success(const mjModel&, const mjData& d) const override { return distance(d) < kReacherSuccessRadius; }
   void disturb(float*, const mjModel&, mjData& d, EpisodeState& ep) const override { kPush.apply(d, ep); }
   json disturbance_definition() const override { return kPush.to_json(); }
+  TrackedPoints tracked(const mjModel&, const mjData& d) const override {
+    TrackedPoints p;
+    for (int i = 0; i < 3; ++i) p.effector[i] = d.xpos[3 * tip_ + i], p.object[i] = p.goal[i] = d.xpos[3 * target_ + i];
+    return p;
+  }
   json success_definition() const override {
     return {{"name", "fingertip_near_target"},
             {"threshold", kReacherSuccessRadius},
@@ -150,12 +156,13 @@ class Reacher : public MjTask {
     void act(const mjModel&, mjData& d, float* a) override {
       const double x = d.qpos[2], y = d.qpos[3];
       const double r2 = x * x + y * y;
-      double c1 = (r2 - kReacherLink0 * kReacherLink0 - kReacherLink1 * kReacherLink1) /
-                  (2 * kReacherLink0 * kReacherLink1);
+      double c1 =
+          (r2 - kReacherLink0 * kReacherLink0 - kReacherLink1 * kReacherLink1) / (2 * kReacherLink0 * kReacherLink1);
       c1 = std::clamp(c1, -1.0, 1.0);
       double q1 = std::min(std::acos(c1), 3.0);
       if (d.qpos[1] < 0) q1 = -q1;  // keep the elbow on the side it starts on
-      const double q0 = std::atan2(y, x) - std::atan2(kReacherLink1 * std::sin(q1), kReacherLink0 + kReacherLink1 * std::cos(q1));
+      const double q0 =
+          std::atan2(y, x) - std::atan2(kReacherLink1 * std::sin(q1), kReacherLink0 + kReacherLink1 * std::cos(q1));
       const double e0 = wrap_angle(q0 - d.qpos[0]);
       const double e1 = q1 - d.qpos[1];
       a[0] = static_cast<float>(std::clamp(kKp * e0 - kKd * d.qvel[0], -1.0, 1.0));
@@ -259,6 +266,13 @@ class Pusher : public MjTask {
   bool success(const mjModel&, const mjData& d) const override { return object_goal(d) < kPusherSuccessRadius; }
   void disturb(float*, const mjModel&, mjData& d, EpisodeState& ep) const override { kPush.apply(d, ep); }
   json disturbance_definition() const override { return kPush.to_json(); }
+  TrackedPoints tracked(const mjModel&, const mjData& d) const override {
+    TrackedPoints p;
+    for (int i = 0; i < 3; ++i)
+      p.effector[i] = d.xipos[3 * tips_ + i], p.object[i] = d.xipos[3 * object_ + i],
+      p.goal[i] = d.xipos[3 * goal_ + i];
+    return p;
+  }
   json success_definition() const override {
     return {{"name", "object_near_goal"},
             {"threshold", kPusherSuccessRadius},
@@ -297,7 +311,8 @@ void Pusher::Expert::act(const mjModel& m, mjData& d, float* a) {
   const double* R = d.xmat + 9 * t_.wrist_;  // wrist frame, row-major: column j is the frame's axis j in world
   const double local[3] = {0.05, 0.0, 0.0};  // the middle of the U [m, wrist frame]
   double p[3];
-  for (int r = 0; r < 3; ++r) p[r] = d.xpos[3 * t_.wrist_ + r] + R[3 * r] * local[0] + R[3 * r + 1] * local[1] + R[3 * r + 2] * local[2];
+  for (int r = 0; r < 3; ++r)
+    p[r] = d.xpos[3 * t_.wrist_ + r] + R[3 * r] * local[0] + R[3 * r + 1] * local[1] + R[3 * r + 2] * local[2];
   const double* obj = d.xipos + 3 * t_.object_;
   const double* goal = d.xipos + 3 * t_.goal_;
   double u[2] = {goal[0] - obj[0], goal[1] - obj[1]};

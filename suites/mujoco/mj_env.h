@@ -26,15 +26,22 @@ struct EpisodeState {
   Rng rng;                    ///< The disturbance's random stream, drawn from the episode seed.
 };
 
+/// The points a picture of an episode follows [m, world frame].
+struct TrackedPoints {
+  double effector[3];  ///< Fingertip, scoop tips or tool centre point.
+  double object[3];    ///< The manipulated object (Reacher: the target).
+  double goal[3];
+};
+
 /// What a task is: sizes, model, timing, names. Filled by each task's constructor.
 struct MjTaskDef {
-  std::string name;         ///< e.g. "reacher", "shelf-place".
-  std::string model;        ///< Bundled model name (assets/<model>.xml).
-  int frame_skip = 1;       ///< mj_step calls per env step.
-  int horizon = 50;         ///< Env steps before truncation.
-  size_t sim_dim = 0;       ///< Size of the OSIL reward's matching space (sim_state).
+  std::string name;    ///< e.g. "reacher", "shelf-place".
+  std::string model;   ///< Bundled model name (assets/<model>.xml).
+  int frame_skip = 1;  ///< mj_step calls per env step.
+  int horizon = 50;    ///< Env steps before truncation.
+  size_t sim_dim = 0;  ///< Size of the OSIL reward's matching space (sim_state).
   Box obs_space, act_space;
-  double start_noise = 0;   ///< Default half-width of the start perturbation (task-defined unit, see start_noise_unit).
+  double start_noise = 0;  ///< Default half-width of the start perturbation (task-defined unit, see start_noise_unit).
   std::string start_noise_unit;
   bool terminate_on_success = false;  ///< Gymnasium Reacher/Pusher never terminate; Meta-World-like tasks do.
 };
@@ -68,6 +75,7 @@ class MjTask {
   virtual bool success(const mjModel& m, const mjData& d) const = 0;
   /// Success definition for run files.
   virtual json success_definition() const = 0;
+  virtual TrackedPoints tracked(const mjModel& m, const mjData& d) const = 0;
   /// What the disturbance does, for run files and docs.
   virtual json disturbance_definition() const = 0;
 
@@ -123,11 +131,12 @@ class MjEnv : public Env {
 
   const mjModel& model() const { return *model_; }
   const mjData& data() const { return *data_; }
-  mjData& mutable_data() { return *data_; }  /// For experts (derived quantities only).
+  mjData& mutable_data() { return *data_; }                             /// For experts (derived quantities only).
   const std::vector<float>& applied_action() const { return action_; }  /// After clipping and disturbance.
   const MjTask& task() const { return *task_; }
   size_t full_state_dim() const { return full_dim_; }
   void full_state(double* out) const { get_full_state(*model_, *data_, out); }
+  TrackedPoints tracked() const { return task_->tracked(*model_, *data_); }
 
  private:
   void begin(uint64_t seed, bool disturb);

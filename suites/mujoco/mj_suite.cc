@@ -12,7 +12,7 @@ namespace {
 constexpr int kSmokeDemos = 12;  // smoke datasets: 6 seen + 6 new_demo
 constexpr int kSmokeSeen = 6;
 constexpr int kMaxAttemptsPerDemo = 20;  // an expert that fails this often on one task has a bug
-const char* kOptionKeys = "horizon, start_noise, demos, seen";
+const char* kOptionKeys = "horizon, start_noise, demos, seen, random_action_max";
 
 }  // namespace
 
@@ -50,7 +50,8 @@ std::vector<SettingInfo> MjSuite::settings() const {
     const auto task = make_task(t);
     const std::string base = task->def().name + ", " + std::to_string(task->def().horizon) + " steps";
     out.push_back({t + "/no-disturbance", base + ", no disturbance"});
-    out.push_back({t + "/disturbance", base + ", " + task->disturbance_definition().value("name", "") + " disturbance"});
+    out.push_back(
+        {t + "/disturbance", base + ", " + task->disturbance_definition().value("name", "") + " disturbance"});
   }
   return out;
 }
@@ -91,7 +92,10 @@ MjSetting MjSuite::parse(const std::string& setting) const {
         s.options.horizon = static_cast<int>(parse_integer_in(what, value, 1, 100000));
       else if (key == "start_noise")
         s.options.start_noise = parse_number_in(what, value, 0, 1);
-      else if (key == "demos")
+      else if (key == "random_action_max") {
+        if (s.task != "sweep") throw InputError(what + " applies to sweep only");
+        s.options.random_action_max = static_cast<int>(parse_integer_in(what, value, 0, 100000));
+      } else if (key == "demos")
         s.demos = static_cast<int>(parse_integer_in(what, value, 2, 100000));
       else if (key == "seen")
         s.seen = static_cast<int>(parse_integer_in(what, value, 1, 100000));
@@ -172,11 +176,13 @@ Dataset MjSuite::generate_dataset(const std::string& setting, uint64_t seed, con
     Demo demo;
     bool ok = false;
     for (int attempt = 0; attempt < kMaxAttemptsPerDemo && !ok; ++attempt) {
-      Rng rng(derive_seed(seed, "mujoco/" + s.task + "/variant", static_cast<uint64_t>(i), static_cast<uint64_t>(attempt)));
+      Rng rng(
+          derive_seed(seed, "mujoco/" + s.task + "/variant", static_cast<uint64_t>(i), static_cast<uint64_t>(attempt)));
       const std::vector<double> params = task->sample_variant(rng);
-      ok = record_expert_demo(env, params, derive_seed(seed, "mujoco/" + s.task + "/start", static_cast<uint64_t>(i),
-                                                       static_cast<uint64_t>(attempt)),
-                              demo);
+      ok = record_expert_demo(
+          env, params,
+          derive_seed(seed, "mujoco/" + s.task + "/start", static_cast<uint64_t>(i), static_cast<uint64_t>(attempt)),
+          demo);
       if (!ok) ++rejected;
     }
     if (!ok)

@@ -12,8 +12,9 @@ namespace osil::mujoco {
 
 /// Options a setting may override (":key=value"); < 0 keeps the task's default.
 struct TaskOptions {
-  int horizon = -1;          ///< Env steps before truncation.
-  double start_noise = -1;   ///< Start perturbation at evaluation (task unit).
+  int horizon = -1;            ///< Env steps before truncation.
+  double start_noise = -1;     ///< Start perturbation at evaluation (task unit).
+  int random_action_max = -1;  ///< Sweep: most random-action replacements per episode; < 0: no limit (the paper).
 };
 
 std::vector<std::string> gym_task_names();        ///< reacher, pusher

@@ -13,33 +13,39 @@ namespace {
 
 enum class Kind { kShelfPlace, kPegInsertSide, kPickPlaceHole, kSweep };
 
-constexpr double kActionScale = 0.01;       // [m per unit action per env step], Meta-World's 1/100
+constexpr double kActionScale = 0.01;  // [m per unit action per env step], Meta-World's 1/100
 // Finger servo target [m of closing travel] = kFingerMid + kFingerHalf * effort: fully open (-0.01) at -1, 3 cm
 // past full closure (0.05) at +1, so a closed empty grip presses the pads together with 12 N (a stiff paddle for
 // sweeping) and a grasped 3-4 cm object is held with 14-16 N.
 constexpr double kFingerMid = 0.035, kFingerHalf = 0.045;
-constexpr double kFingerSpan = 0.1;         // [m] open finger gap; the opening observation is gap / 0.1
+constexpr double kFingerSpan = 0.1;  // [m] open finger gap; the opening observation is gap / 0.1
 constexpr double kHandStart[3] = {0, 0.6, 0.2};
 constexpr double kMocapLow[3] = {-0.55, 0.35, 0.0}, kMocapHigh[3] = {0.6, 1.0, 0.5};
 constexpr size_t kFrame = 18;  // one frame block of the observation: hand 3, opening 1, object 1 pos+quat 7, object 2 7
 constexpr double kShelfBoardTop = 0.28;  // [m] above the shelf base
 constexpr double kHoleHeight = 0.13;     // [m] peg hole centre above the block base
 constexpr double kSweepGoalX = 0.5;      // [m]
+constexpr double kDropLift = 0.005;  // [m] rise that triggers the drop (the authors': ~1 mm, obs z >= 0.021 from 0.02)
+constexpr double kDropLanded = 0.001;  // [m] above rest: the drop is over
 
 struct KindInfo {
   const char* name;
   const char* model;
-  double object_rest_z;  // [m] object centre at rest on its support
-  double object_width;   // [m] across the fingers when grasped
-  double success_radius; // [m]
+  double object_rest_z;   // [m] object centre at rest on its support
+  double object_width;    // [m] across the fingers when grasped
+  double success_radius;  // [m]
 };
 
 KindInfo info(Kind k) {
   switch (k) {
-    case Kind::kShelfPlace: return {"shelf-place", "mw_shelf_place", 0.02, 0.04, 0.07};
-    case Kind::kPegInsertSide: return {"peg-insert-side", "mw_peg_insert_side", 0.015, 0.03, 0.07};
-    case Kind::kPickPlaceHole: return {"pick-place-hole", "mw_pick_place_hole", 0.03, 0.036, 0.07};
-    case Kind::kSweep: return {"sweep", "mw_sweep", 0.01, 0.04, 0.05};
+    case Kind::kShelfPlace:
+      return {"shelf-place", "mw_shelf_place", 0.02, 0.04, 0.07};
+    case Kind::kPegInsertSide:
+      return {"peg-insert-side", "mw_peg_insert_side", 0.015, 0.03, 0.07};
+    case Kind::kPickPlaceHole:
+      return {"pick-place-hole", "mw_pick_place_hole", 0.03, 0.036, 0.07};
+    case Kind::kSweep:
+      return {"sweep", "mw_sweep", 0.01, 0.04, 0.05};
   }
   return {};
 }
@@ -58,7 +64,8 @@ double norm3(const double* a, const double* b, const double w[3] = nullptr) {
 
 class MetaWorldTask : public MjTask {
  public:
-  MetaWorldTask(Kind kind, const TaskOptions& o) : MjTask(def(kind, o)), kind_(kind), k_(info(kind)) {
+  MetaWorldTask(Kind kind, const TaskOptions& o)
+      : MjTask(def(kind, o)), kind_(kind), k_(info(kind)), random_action_max_(o.random_action_max) {
     const mjModel& m = *bundled_model(k_.model);
     hand_ = find(m, mjOBJ_BODY, "hand");
     finger_l_ = find(m, mjOBJ_BODY, "finger_l");
@@ -82,7 +89,7 @@ class MetaWorldTask : public MjTask {
     MjTaskDef d;
     d.name = info(kind).name;
     d.model = info(kind).model;
-    d.frame_skip = 5;  // 5 x 2.5 ms = 12.5 ms per env step
+    d.frame_skip = 5;                             // 5 x 2.5 ms = 12.5 ms per env step
     d.horizon = o.horizon > 0 ? o.horizon : 150;  // the authors' TimeLimit; Meta-World's max_path_length is 500
     std::vector<std::string> names;
     for (const char* when : {"", "previous "}) {
@@ -90,17 +97,19 @@ class MetaWorldTask : public MjTask {
       names.push_back(std::string(when) + "gripper opening [gap / 0.1 m]");
       for (int obj = 1; obj <= 2; ++obj) {
         const std::string p = std::string(when) + "object " + std::to_string(obj) + " ";
-        for (const char* c : {"x [m]", "y [m]", "z [m]", "quat w", "quat x", "quat y", "quat z"}) names.push_back(p + c);
+        for (const char* c : {"x [m]", "y [m]", "z [m]", "quat w", "quat x", "quat y", "quat z"})
+          names.push_back(p + c);
       }
     }
-    for (const char* c : {"x", "y", "z"}) names.push_back(std::string("goal ") + c + " [m] (zeroed: partially observable)");
+    for (const char* c : {"x", "y", "z"})
+      names.push_back(std::string("goal ") + c + " [m] (zeroed: partially observable)");
     d.obs_space.low.assign(39, -INFINITY);
     d.obs_space.high.assign(39, INFINITY);
     d.obs_space.names = names;
     d.act_space.low.assign(4, -1);
     d.act_space.high.assign(4, 1);
     d.act_space.names = {"hand dx [cm]", "hand dy [cm]", "hand dz [cm]", "gripper effort (+1 closes)"};
-    d.sim_dim = kFrame;  // the authors' OSIL reward reads dims 0-17
+    d.sim_dim = kFrame;                                        // the authors' OSIL reward reads dims 0-17
     d.start_noise = o.start_noise >= 0 ? o.start_noise : 0.0;  // the authors start exactly at the demo state
     d.start_noise_unit = "m, uniform per hand coordinate";
     d.terminate_on_success = true;
@@ -172,23 +181,25 @@ class MetaWorldTask : public MjTask {
   void disturb(float* a, const mjModel&, mjData& d, EpisodeState& ep) const override {
     if (kind_ == Kind::kSweep) {
       // Sudden random action: with probability 0.5 per step the hand's xyz command is replaced (paper App. E.4).
+      if (random_action_max_ >= 0 && ep.disturbances >= random_action_max_) return;
       if (ep.rng.bernoulli(0.5)) {
         for (int i = 0; i < 3; ++i) a[i] = static_cast<float>(ep.rng.uniform(-1, 1));
         ++ep.disturbances;
       }
       return;
     }
-    // Drop the object once: after it is lifted 2 cm, force the gripper open until it is back near its rest height
-    // (or 25 steps passed).
+    // Drop the object once: after it rose kDropLift, force the gripper open until it is back at its rest height
+    // (or 25 steps passed). A later trigger (2 cm) let the peg fall over inside the hole, where no top grasp can
+    // pick it up again.
     const double z = d.xpos[3 * object_ + 2];
-    if (ep.phase == 0 && z > k_.object_rest_z + 0.02) {
+    if (ep.phase == 0 && z > k_.object_rest_z + kDropLift) {
       ep.phase = 1;
       ep.phase_since = ep.t;
       ++ep.disturbances;
     }
     if (ep.phase == 1) {
       a[3] = -1;
-      if (z < k_.object_rest_z + 0.005 || ep.t - ep.phase_since >= 25) {
+      if (z < k_.object_rest_z + kDropLanded || ep.t - ep.phase_since >= 25) {
         ep.phase = 2;
         ep.phase_since = ep.t;
       }
@@ -217,9 +228,7 @@ class MetaWorldTask : public MjTask {
     o[36] = o[37] = o[38] = 0;  // goal hidden
   }
 
-  void end_step(const mjModel&, const mjData& d, EpisodeState& ep) const override {
-    frame(d, ep.memory.data());
-  }
+  void end_step(const mjModel&, const mjData& d, EpisodeState& ep) const override { frame(d, ep.memory.data()); }
 
   void sim_state(const float* obs, double* out) const override {
     for (size_t i = 0; i < kFrame; ++i) out[i] = obs[i];
@@ -242,13 +251,23 @@ class MetaWorldTask : public MjTask {
     return j;
   }
 
+  TrackedPoints tracked(const mjModel&, const mjData& d) const override {
+    TrackedPoints p;
+    for (int i = 0; i < 3; ++i)
+      p.effector[i] = d.xpos[3 * hand_ + i], p.object[i] = d.xpos[3 * object_ + i],
+      p.goal[i] = d.mocap_pos[3 * goal_mocap_ + i];
+    return p;
+  }
+
   json disturbance_definition() const override {
     if (kind_ == Kind::kSweep)
       return {{"name", "sudden_random_action"},
-              {"description", "each step, with probability 0.5, the hand's xyz command is replaced by U(-1, 1)^3"}};
+              {"description", "each step, with probability 0.5, the hand's xyz command is replaced by U(-1, 1)^3"},
+              {"max_per_episode", random_action_max_ < 0 ? json(nullptr) : json(random_action_max_)}};
     return {{"name", "drop_object"},
-            {"description", "once, after the object is lifted 2 cm above its rest height, the gripper is forced open "
-                            "until the object is back within 5 mm of that height or 25 steps passed"}};
+            {"description",
+             "once, after the object rose 5 mm above its rest height, the gripper is forced open "
+             "until the object is back within 1 mm of that height or 25 steps passed"}};
   }
 
   std::unique_ptr<MjTask::Expert> make_expert() const override;
@@ -256,6 +275,7 @@ class MetaWorldTask : public MjTask {
 
   Kind kind_;
   KindInfo k_;
+  int random_action_max_;
   int hand_ = -1, finger_l_ = -1, finger_r_ = -1, object_ = -1, peg_head_ = -1;
   int hand_mocap_ = -1, goal_mocap_ = -1, fixture_mocap_ = -1;
   int hand_qpos_ = -1, object_qpos_ = -1, fingers_qpos_[2] = {-1, -1};
@@ -324,8 +344,8 @@ class MetaWorldExpert : public MjTask::Expert {
       return;
     }
     grip = 1;
-    if (!held) {  // closed, not yet lifted: hold still until the grip is firm, then rise
-      target[0] = grasp[0], target[1] = grasp[1], target[2] = grasp[2] + (gap < t_.k_.object_width + 0.003 ? 0.03 : 0);
+    if (!held) {  // closed on it, not yet lifted: rise straight up
+      target[0] = grasp[0], target[1] = grasp[1], target[2] = grasp[2] + 0.03;
       return;
     }
     // Carry. The hand target is the goal shifted by where the hand holds the object (object - hand offset).
@@ -344,7 +364,8 @@ class MetaWorldExpert : public MjTask::Expert {
       // Rise above the board first, then go in over it.
       const double carry_z = goal[2] + 0.015;
       if (obj[2] < carry_z - 0.02) {
-        target[0] = goal[0] + off[0], target[1] = std::min(hand[1], goal[1] - 0.12 + off[1]), target[2] = carry_z + off[2];
+        target[0] = goal[0] + off[0], target[1] = std::min(hand[1], goal[1] - 0.12 + off[1]),
+        target[2] = carry_z + off[2];
       } else {
         target[0] = goal[0] + off[0], target[1] = goal[1] + off[1], target[2] = carry_z + off[2];
       }
@@ -372,7 +393,8 @@ class MetaWorldExpert : public MjTask::Expert {
     if (!lined_up) {
       // Get behind the puck: over it when the hand must cross it, otherwise along the table.
       const double far = std::hypot(hand[0] - bx, hand[1] - by);
-      target[0] = bx, target[1] = by, target[2] = push_z + (far > 0.02 && (along < 0.0 || hand[2] > push_z + 0.03) ? 0.04 : 0.0);
+      target[0] = bx, target[1] = by,
+      target[2] = push_z + (far > 0.02 && (along < 0.0 || hand[2] > push_z + 0.03) ? 0.04 : 0.0);
       return;
     }
     // Push, steering the contact point back onto the line to the goal.
@@ -387,7 +409,9 @@ std::unique_ptr<MjTask::Expert> MetaWorldTask::make_expert() const { return std:
 
 }  // namespace
 
-std::vector<std::string> metaworld_task_names() { return {"shelf-place", "peg-insert-side", "pick-place-hole", "sweep"}; }
+std::vector<std::string> metaworld_task_names() {
+  return {"shelf-place", "peg-insert-side", "pick-place-hole", "sweep"};
+}
 
 std::shared_ptr<const MjTask> make_metaworld_task(const std::string& name, const TaskOptions& o) {
   for (Kind k : {Kind::kShelfPlace, Kind::kPegInsertSide, Kind::kPickPlaceHole, Kind::kSweep})

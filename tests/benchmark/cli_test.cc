@@ -45,16 +45,16 @@ TEST(Cli, ListShowsSuitesSettingsAndLearners) {
 }
 
 TEST(Cli, UnknownNamesGiveOneLineAndExitTwo) {
-  for (const char* args : {"run --suite nosuch --learner match", "run --learner nosuch --budget smoke",
-                           "run --learner match --setting single-map/foo/coords", "run --learner match --seeds 0",
-                           "run --learner match --budget enormous", "demos --setting x --out /tmp/x.json",
-                           "render --setting single-map/obstacles/coords --demo 100000 --budget smoke --out /tmp/x.svg",
-                           "leaderboard /nonexistent", "frobnicate",
-                           "run --learner match --budget smoke --learner-option lr=1",
-                           "run --learner ddt --budget smoke --learner-option nosuch=1",
-                           "run --learner ddt --budget smoke --learner-option lr=abc",
-                           "run --learner ddt --budget smoke --learner-option lr",
-                           "run --learner match --jobs 0", "run --learner match --shard 3/2"}) {
+  for (const char* args :
+       {"run --suite nosuch --learner match", "run --learner nosuch --budget smoke",
+        "run --learner match --setting single-map/foo/coords", "run --learner match --seeds 0",
+        "run --learner match --budget enormous", "demos --setting x --out /tmp/x.json",
+        "render --setting single-map/obstacles/coords --demo 100000 --budget smoke --out /tmp/x.svg",
+        "leaderboard /nonexistent", "frobnicate", "run --learner match --budget smoke --learner-option lr=1",
+        "run --learner ddt --budget smoke --learner-option nosuch=1",
+        "run --learner ddt --budget smoke --learner-option lr=abc",
+        "run --learner ddt --budget smoke --learner-option lr", "run --learner match --jobs 0",
+        "run --learner match --shard 3/2"}) {
     const Result r = cli(args);
     EXPECT_EQ(r.code, 2) << args << ": " << r.output;
     EXPECT_EQ(lines(r.output), 1) << args << ": " << r.output;
@@ -140,16 +140,45 @@ TEST(Cli, PlanListsCellsInAStableOrder) {
 TEST(Cli, DdtTrainsAndScoresAtSmokeSize) {
   const std::string out = tmp("ddt");
   fs::remove_all(out);
-  const Result r = cli("run --learner ddt --setting single-map/obstacles/coords --budget smoke --seeds 1 --quiet --out " + out);
+  const Result r =
+      cli("run --learner ddt --setting single-map/obstacles/coords --budget smoke --seeds 1 --quiet --out " + out);
   EXPECT_EQ(r.code, 0) << r.output;
   const std::string cell = out + "/vpam/single-map/obstacles/coords/ddt/seed_0";
   EXPECT_TRUE(fs::exists(cell + ".json"));
   EXPECT_TRUE(fs::exists(cell + ".model/actor.pt"));
   EXPECT_TRUE(fs::exists(cell + ".ckpt/state.json"));
   EXPECT_TRUE(fs::exists(cell + ".ckpt.curve.jsonl"));
-  const Result img = cli("render --setting single-map/obstacles/coords --budget smoke --demo 1 --learner ddt --attention --model " +
-                         cell + ".model --out " + tmp("att.svg"));
+  const Result img =
+      cli("render --setting single-map/obstacles/coords --budget smoke --demo 1 --learner ddt --attention --model " +
+          cell + ".model --out " + tmp("att.svg"));
   EXPECT_EQ(img.code, 0) << img.output;
+}
+
+TEST(Cli, MujocoSuitesRunThroughTheSameRunner) {
+  const Result list = cli("list");
+  for (const char* s : {"gymnasium", "reacher/disturbance", "metaworld", "pick-place-hole/no-disturbance"})
+    EXPECT_NE(list.output.find(s), std::string::npos) << s;
+  const std::string out = tmp("mujoco");
+  fs::remove_all(out);
+  Result r =
+      cli("run --suite metaworld --setting sweep/disturbance --learner replay --budget smoke --seeds 1 --quiet --out " +
+          out);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out + "/metaworld/sweep/disturbance/replay/seed_0.json"));
+  // DDT on other observation and action sizes than VPAM's (10 and 2 -> Pusher's 23 and 7), with the same code.
+  r = cli(
+      "run --suite gymnasium --setting pusher/no-disturbance --learner ddt --budget smoke --seeds 1 --quiet --out " +
+      out);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out + "/gymnasium/pusher/no-disturbance/ddt/seed_0.model/actor.pt"));
+  const std::string png = tmp("mw.png");
+  r = cli("render --suite metaworld --setting shelf-place/disturbance --budget smoke --demo 2 --learner match --out " +
+          png);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_GT(fs::file_size(png), 1000u);
+  EXPECT_EQ(cli("run --suite metaworld --setting sweep/often --learner replay --budget smoke").code, 2);
+  EXPECT_EQ(cli("render --suite metaworld --setting sweep/no-disturbance --budget smoke --demo 99 --out " + png).code,
+            2);
 }
 
 TEST(Cli, PluginLearnerRunsThroughTheCli) {

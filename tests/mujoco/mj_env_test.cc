@@ -58,9 +58,8 @@ TEST(MjEnv, TasksHaveTheDocumentedSizes) {
     const char* task;
     size_t obs, act;
     int horizon, nu;
-  } want[] = {{"reacher", 10, 2, 50, 2},           {"pusher", 23, 7, 100, 7},
-              {"shelf-place", 39, 4, 150, 2},      {"peg-insert-side", 39, 4, 150, 2},
-              {"pick-place-hole", 39, 4, 150, 2},  {"sweep", 39, 4, 150, 2}};
+  } want[] = {{"reacher", 10, 2, 50, 2},          {"pusher", 23, 7, 100, 7},          {"shelf-place", 39, 4, 150, 2},
+              {"peg-insert-side", 39, 4, 150, 2}, {"pick-place-hole", 39, 4, 150, 2}, {"sweep", 39, 4, 150, 2}};
   for (const auto& w : want) {
     const auto task = make_task(w.task);
     MjEnv env(task, false);
@@ -98,7 +97,7 @@ TEST(MjEnv, ExpertsSucceedOnRandomVariants) {
 TEST(MjEnv, DropDisturbanceFiresOnceAfterTheLiftAndOnlyWhenOn) {
   const struct {
     const char* name;
-    double rest_z;  // [m] the object's nominal rest height, from which the 2 cm lift is measured
+    double rest_z;  // [m] the object's nominal rest height, from which the 5 mm lift is measured
   } tasks[] = {{"shelf-place", 0.02}, {"peg-insert-side", 0.015}, {"pick-place-hole", 0.03}};
   for (const auto& [name, rest] : tasks) {
     MjEnv env(make_task(name), /*disturb=*/true);
@@ -107,11 +106,12 @@ TEST(MjEnv, DropDisturbanceFiresOnceAfterTheLiftAndOnlyWhenOn) {
       EXPECT_EQ(off.disturbances, 0) << name;
       const EpisodeOutcome on = run_expert(env, seed, /*disturb=*/true);
       ASSERT_EQ(on.disturbances, 1) << name << " seed " << seed;
-      // Before the object rose 2 cm the expert's gripper command is untouched; then it is forced open (-1).
+      // Before the object rose 5 mm the expert's gripper command is untouched; then it is forced open (-1).
       size_t lifted = 0;
-      while (lifted < on.object_z.size() && on.object_z[lifted] <= rest + 0.02) ++lifted;
+      while (lifted < on.object_z.size() && on.object_z[lifted] <= rest + 0.005) ++lifted;
       ASSERT_LT(lifted + 1, on.gripper_commands.size());
-      for (size_t t = 0; t <= lifted; ++t) EXPECT_EQ(on.gripper_commands[t], off.gripper_commands[t]) << name << " t " << t;
+      for (size_t t = 0; t <= lifted; ++t)
+        EXPECT_EQ(on.gripper_commands[t], off.gripper_commands[t]) << name << " t " << t;
       EXPECT_EQ(on.gripper_commands[lifted + 1], -1.0f) << name;
     }
   }
@@ -127,6 +127,8 @@ TEST(MjEnv, RandomActionAndArmPushDisturbances) {
   EXPECT_GT(e.disturbances, e.steps / 4);
   EXPECT_LT(e.disturbances, 3 * e.steps / 4);
   EXPECT_EQ(run_expert(sweep, 7, false).disturbances, 0);
+  MjEnv capped(make_task("sweep", {-1, -1, 5}), true);  // the authors' "up to 5 times"
+  EXPECT_EQ(run_expert(capped, 7, true).disturbances, 5);
   for (const char* name : {"reacher", "pusher"}) {
     MjEnv env(make_task(name), true);
     EXPECT_EQ(run_expert(env, 2, true).disturbances, 1) << name;  // one push per episode
@@ -203,9 +205,9 @@ TEST(MjEnv, StartNoisePerturbsOnlyTheRobot) {
   spec.demo = &demo;
   spec.seed = 4;  // start_noise < 0: the task's 0.1 rad
   const float* obs = env.reset(spec);
-  EXPECT_NE(obs[0], demo.states[0]);      // cos joint0 moved
-  EXPECT_EQ(obs[4], demo.states[4]);      // target x stays
-  EXPECT_EQ(obs[5], demo.states[5]);      // target y stays
+  EXPECT_NE(obs[0], demo.states[0]);  // cos joint0 moved
+  EXPECT_EQ(obs[4], demo.states[4]);  // target x stays
+  EXPECT_EQ(obs[5], demo.states[5]);  // target y stays
   EXPECT_LE(std::abs(env.data().qpos[0] - demo.full_states[1]), 0.1 + 1e-12);
 }
 

@@ -1,0 +1,192 @@
+// SPDX-License-Identifier: MIT
+// Pictures of MuJoCo episodes with cairo: no offscreen GL works on these machines (no GPU, and Debian's MuJoCo 2.2
+// offers no OSMesa backend), so the picture is the paths that matter, drawn from the simulator: the end effector
+// and the object, demo (solid) and rollout (dashed), in a top view (x, y) and a side view (x, z).
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <vector>
+
+#include "benchmark/render.h"
+#include "benchmark/render_surface.h"
+#include "benchmark/runner.h"
+#include "suites/core/error.h"
+#include "suites/mujoco/mj_env.h"
+
+namespace osil {
+namespace {
+
+using Track = std::vector<mujoco::TrackedPoints>;
+using render_detail::Surface;
+
+Track rollout(mujoco::MjEnv& env, const EpisodeSpec& spec, const Learner* learner, const Demo& demo,
+              std::string& outcome, std::vector<int>& disturbed_steps) {
+  Track track;
+  const float* obs = env.reset(spec);
+  track.push_back(env.tracked());
+  std::unique_ptr<Imitator> im;
+  if (learner) {
+    im = learner->imitator(demo);
+    im->reset();
+  }
+  std::vector<float> action(env.action_space().dim(), 0.0f);
+  int steps = 0, disturbances = 0;
+  while (true) {
+    if (im)
+      im->act(obs, action.data());
+    else  // the demo itself, replayed from its first state
+      std::copy_n(demo.action(std::min(steps, demo.length - 1), action.size()), action.size(), action.begin());
+    const StepResult& r = env.step(action.data());
+    ++steps;
+    obs = r.obs;
+    track.push_back(env.tracked());
+    if (r.info.disturbances > disturbances) disturbed_steps.push_back(steps);
+    disturbances = r.info.disturbances;
+    if (r.terminated || r.truncated || (!im && steps >= demo.length)) {
+      outcome = std::string(r.info.success ? "success" : "failure") + " after " + std::to_string(steps) + " steps";
+      return track;
+    }
+  }
+}
+
+struct View {
+  double x0, y0, w, h;  // panel in pixels
+  double lo[2], hi[2];  // world bounds shown
+  int ax, ay;           // world axes drawn (0 x, 1 y, 2 z)
+  double px(double v) const { return x0 + (v - lo[0]) / (hi[0] - lo[0]) * w; }
+  double py(double v) const { return y0 + h - (v - lo[1]) / (hi[1] - lo[1]) * h; }
+};
+
+View fit(double x0, double y0, double w, double h, int ax, int ay, const std::vector<const Track*>& tracks) {
+  View v{x0, y0, w, h, {1e9, 1e9}, {-1e9, -1e9}, ax, ay};
+  for (const Track* t : tracks)
+    for (const auto& p : *t)
+      for (const double* q : {p.effector, p.object, p.goal}) {
+        v.lo[0] = std::min(v.lo[0], q[ax]), v.hi[0] = std::max(v.hi[0], q[ax]);
+        v.lo[1] = std::min(v.lo[1], q[ay]), v.hi[1] = std::max(v.hi[1], q[ay]);
+      }
+  // Equal scale on both axes, with a 10% margin.
+  const double span = std::max({v.hi[0] - v.lo[0], v.hi[1] - v.lo[1], 0.05}) * 1.2;
+  const double scale = std::min(w, h) / span;
+  for (int i = 0; i < 2; ++i) {
+    const double c = 0.5 * (v.lo[i] + v.hi[i]), half = 0.5 * (i == 0 ? w : h) / scale;
+    v.lo[i] = c - half, v.hi[i] = c + half;
+  }
+  return v;
+}
+
+void path(cairo_t* cr, const View& v, const Track& t, int which, bool dashed) {
+  const double dash[] = {6, 4};
+  cairo_set_dash(cr, dash, dashed ? 2 : 0, 0);
+  for (size_t i = 0; i < t.size(); ++i) {
+    const double* p = which == 0 ? t[i].effector : t[i].object;
+    if (i == 0)
+      cairo_move_to(cr, v.px(p[v.ax]), v.py(p[v.ay]));
+    else
+      cairo_line_to(cr, v.px(p[v.ax]), v.py(p[v.ay]));
+  }
+  cairo_stroke(cr);
+  cairo_set_dash(cr, dash, 0, 0);
+}
+
+void panel(cairo_t* cr, const View& v, const Track& demo, const Track* roll, const std::vector<int>& disturbed,
+           const char* label) {
+  cairo_set_source_rgb(cr, 0.97, 0.97, 0.97);
+  cairo_rectangle(cr, v.x0, v.y0, v.w, v.h);
+  cairo_fill(cr);
+  cairo_set_line_width(cr, 2.5);
+  for (int which : {0, 1}) {
+    if (which == 0) cairo_set_source_rgba(cr, 0.15, 0.35, 0.9, 0.85);  // effector: blue
+    if (which == 1) cairo_set_source_rgba(cr, 0.1, 0.6, 0.2, 0.85);    // object: green
+    path(cr, v, demo, which, false);
+    if (roll) path(cr, v, *roll, which, true);
+  }
+  // Goal (gold), start (black ring), disturbance events on the rollout (red crosses).
+  const double* g = demo.front().goal;
+  cairo_set_source_rgba(cr, 0.95, 0.7, 0.0, 0.9);
+  cairo_arc(cr, v.px(g[v.ax]), v.py(g[v.ay]), 6, 0, 2 * M_PI);
+  cairo_fill(cr);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_line_width(cr, 1.5);
+  cairo_arc(cr, v.px(demo.front().effector[v.ax]), v.py(demo.front().effector[v.ay]), 5, 0, 2 * M_PI);
+  cairo_stroke(cr);
+  if (roll) {
+    cairo_set_source_rgb(cr, 0.85, 0.1, 0.1);
+    for (int s : disturbed) {
+      const double* p = (*roll)[static_cast<size_t>(s)].effector;
+      const double x = v.px(p[v.ax]), y = v.py(p[v.ay]);
+      cairo_move_to(cr, x - 5, y - 5), cairo_line_to(cr, x + 5, y + 5);
+      cairo_move_to(cr, x - 5, y + 5), cairo_line_to(cr, x + 5, y - 5);
+      cairo_stroke(cr);
+    }
+  }
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_font_size(cr, 12);
+  cairo_move_to(cr, v.x0 + 6, v.y0 + 16);
+  cairo_show_text(cr, label);
+  // A 10 cm scale bar.
+  const double bar = v.px(v.lo[0] + 0.1) - v.px(v.lo[0]);
+  cairo_move_to(cr, v.x0 + 10, v.y0 + v.h - 10);
+  cairo_line_to(cr, v.x0 + 10 + bar, v.y0 + v.h - 10);
+  cairo_stroke(cr);
+  cairo_move_to(cr, v.x0 + 12 + bar, v.y0 + v.h - 6);
+  cairo_show_text(cr, "10 cm");
+}
+
+}  // namespace
+
+std::string render_mujoco(const Suite& suite, const RenderRequest& req) {
+  const Dataset& d = *req.dataset;
+  const Demo& demo = d.demos[static_cast<size_t>(req.demo)];
+  const std::string split = render_detail::split_of(d, demo.id);
+  if (req.attention) throw InputError("--attention is drawn for VPAM only");
+  std::unique_ptr<Env> env_base = suite.make_env(req.setting, d);
+  auto* env = dynamic_cast<mujoco::MjEnv*>(env_base.get());
+  if (!env) throw InputError("suite '" + suite.name() + "' has no MuJoCo env to draw");
+  // The demo: its own first state, no start noise, no disturbance.
+  EpisodeSpec demo_spec;
+  demo_spec.demo = &demo;
+  demo_spec.start_noise = 0;
+  demo_spec.disturb = false;
+  std::string demo_outcome, roll_outcome = "demo only";
+  std::vector<int> none, disturbed;
+  const Track demo_track = rollout(*env, demo_spec, nullptr, demo, demo_outcome, none);
+  Track roll_track;
+  if (req.learner) {
+    EpisodeSpec spec;
+    spec.demo = &demo;
+    spec.seed = episode_seed(req.run_seed, req.setting, split, demo.id, req.episode);
+    roll_track = rollout(*env, spec, req.learner, demo, roll_outcome, disturbed);
+    roll_outcome = "rollout: " + roll_outcome + ", " + std::to_string(disturbed.size()) + " disturbance events";
+  }
+  const Track* roll = req.learner ? &roll_track : nullptr;
+  std::vector<const Track*> all = {&demo_track};
+  if (roll) all.push_back(roll);
+
+  const double side = 460, gap = 20, top = render_detail::kTitleHeight;
+  Surface s(req.out, 2 * side + 3 * gap, side + top + gap);
+  cairo_t* cr = s.cr;
+  panel(cr, fit(gap, top, side, side, 0, 1, all), demo_track, roll, disturbed, "top view (x right, y up)");
+  // The side view looks along the axis the paths move least in.
+  double span[2] = {0, 0};
+  for (int a = 0; a < 2; ++a) {
+    double lo = 1e9, hi = -1e9;
+    for (const Track* t : all)
+      for (const auto& p : *t)
+        for (const double* q : {p.effector, p.object}) lo = std::min(lo, q[a]), hi = std::max(hi, q[a]);
+    span[a] = hi - lo;
+  }
+  const int horizontal = span[1] > span[0] ? 1 : 0;
+  panel(cr, fit(2 * gap + side, top, side, side, horizontal, 2, all), demo_track, roll, disturbed,
+        horizontal ? "side view (y right, z up)" : "side view (x right, z up)");
+  const std::string line1 = req.setting + "   demo " + std::to_string(demo.id) + " (" + split + ", " +
+                            std::to_string(demo.length) + " steps)   effector blue, object green, goal gold";
+  const std::string line2 = roll_outcome + "   (demo solid, rollout dashed, disturbances red x)";
+  s.title(line1, line2);
+  s.finish();
+  return line1 + "  " + line2;
+}
+
+}  // namespace osil
