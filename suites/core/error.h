@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace osil {
@@ -23,5 +24,13 @@ std::string join(const std::vector<std::string>& names, const std::string& sep =
 double parse_number_in(const std::string& what, const std::string& value, double lo, double hi);
 /// The same, and a whole number ("... must be an integer").
 int64_t parse_integer_in(const std::string& what, const std::string& value, double lo, double hi);
+
+/// A setting string split into its base and its ":key=value,key=value" overrides, in order. An override without
+/// '=' is an InputError naming the setting and listing `known_keys` (for the message only; callers check keys).
+struct SettingOverrides {
+  std::string base;
+  std::vector<std::pair<std::string, std::string>> items;
+};
+SettingOverrides split_setting(const std::string& setting, const std::string& known_keys);
 
 }  // namespace osil

@@ -37,6 +37,22 @@ int64_t parse_integer_in(const std::string& what, const std::string& value, doub
   return static_cast<int64_t>(x);
 }
 
+SettingOverrides split_setting(const std::string& setting, const std::string& known_keys) {
+  SettingOverrides out;
+  const size_t colon = setting.find(':');
+  out.base = setting.substr(0, colon);
+  if (colon == std::string::npos) return out;
+  std::stringstream opts(setting.substr(colon + 1));
+  std::string item;
+  while (std::getline(opts, item, ',')) {
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos)
+      throw InputError("setting '" + setting + "': override '" + item + "' must be key=value; keys: " + known_keys);
+    out.items.emplace_back(item.substr(0, eq), item.substr(eq + 1));
+  }
+  return out;
+}
+
 std::string join(const std::vector<std::string>& names, const std::string& sep) {
   std::string out;
   for (size_t i = 0; i < names.size(); ++i) out += (i ? sep : "") + names[i];

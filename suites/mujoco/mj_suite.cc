@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "suites/mujoco/mj_suite.h"
 
-#include <sstream>
 
 #include "suites/core/error.h"
 #include "suites/core/rng.h"
@@ -65,8 +64,8 @@ json MjSuite::success_definition() const {
 MjSetting MjSuite::parse(const std::string& setting) const {
   MjSetting s;
   s.name = setting;
-  const size_t colon = setting.find(':');
-  const std::string base = setting.substr(0, colon);
+  const SettingOverrides parts = split_setting(setting, kOptionKeys);
+  const std::string& base = parts.base;
   const size_t slash = base.find('/');
   s.task = base.substr(0, slash);
   const std::string mode = slash == std::string::npos ? "" : base.substr(slash + 1);
@@ -79,14 +78,8 @@ MjSetting MjSuite::parse(const std::string& setting) const {
                      " (optionally followed by :key=value,... overrides)");
   }
   s.disturb = mode == "disturbance";
-  if (colon != std::string::npos) {
-    std::stringstream opts(setting.substr(colon + 1));
-    std::string item;
-    while (std::getline(opts, item, ',')) {
-      const size_t eq = item.find('=');
-      if (eq == std::string::npos)
-        throw InputError("setting '" + setting + "': override '" + item + "' must be key=value; keys: " + kOptionKeys);
-      const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
+  {
+    for (const auto& [key, value] : parts.items) {
       const std::string what = "setting '" + setting + "': option " + key;
       if (key == "horizon")
         s.options.horizon = static_cast<int>(parse_integer_in(what, value, 1, 100000));

@@ -2,7 +2,6 @@
 #include "suites/vpam/vpam_env.h"
 
 #include <cmath>
-#include <sstream>
 
 #include "suites/core/error.h"
 
@@ -36,8 +35,8 @@ const std::vector<std::string>& base_settings() {
 VpamConfig parse_setting(const std::string& setting) {
   VpamConfig c;
   c.name = setting;
-  const size_t colon = setting.find(':');
-  c.base = setting.substr(0, colon);
+  const SettingOverrides parts = split_setting(setting, kOptionKeys);
+  c.base = parts.base;
   bool known = false;
   for (const std::string& b : base_settings()) known |= b == c.base;
   if (!known)
@@ -51,14 +50,8 @@ VpamConfig parse_setting(const std::string& setting) {
   c.ray_length = (!c.multi_map && !c.obstacles && c.coords) ? 1.5 : 5.0;
   if (!c.obstacles) c.obstacle.probability = 0.0;
 
-  if (colon != std::string::npos) {
-    std::stringstream opts(setting.substr(colon + 1));
-    std::string item;
-    while (std::getline(opts, item, ',')) {
-      const size_t eq = item.find('=');
-      if (eq == std::string::npos)
-        throw InputError("setting '" + setting + "': override '" + item + "' must be key=value; keys: " + kOptionKeys);
-      const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
+  {
+    for (const auto& [key, value] : parts.items) {
       if (key == "horizon")
         c.horizon = parse_int(setting, key, value, 1, 10000);
       else if (key == "ray_length")
