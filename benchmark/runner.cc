@@ -347,11 +347,15 @@ int run(const RunRequest& req, std::string* table_out) {
       bar.advance(cell_units[c.cell_id]);
       std::fprintf(stderr, "\nosil-bench: cell %s seed %d failed: %s\n", c.setting.c_str(), c.seed, e.what());
     }
+    // env_steps and updates are training's (what the learner spent); evaluation's steps are counted apart.
+    const json training = learner->training_summary();
     run_json["timing"] = {{"train_s", train_s},
                           {"eval_s", eval_s},
                           {"wall_s", seconds_since(t0)},
-                          {"env_steps", env_steps},
-                          {"updates", 0}};
+                          {"env_steps", training.value("env_steps", 0L)},
+                          {"updates", training.value("updates", 0L)},
+                          {"eval_env_steps", env_steps},
+                          {"training", training}};
     run_json["provenance"] = provenance();
     // Indented for reading, except the episode table, which is one compact line (a third of the size).
     json episodes = run_json.contains("episodes") ? run_json["episodes"] : json();

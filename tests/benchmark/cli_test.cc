@@ -148,6 +148,12 @@ TEST(Cli, DdtTrainsAndScoresAtSmokeSize) {
   EXPECT_TRUE(fs::exists(cell + ".model/actor.pt"));
   EXPECT_TRUE(fs::exists(cell + ".ckpt/state.json"));
   EXPECT_TRUE(fs::exists(cell + ".ckpt.curve.jsonl"));
+  // The run file records what training cost (the learner's own counts), apart from the evaluation's steps.
+  const osil::json run = osil::read_json_file(cell + ".json");
+  EXPECT_GT(run["timing"]["updates"].get<long>(), 0);
+  EXPECT_GT(run["timing"]["env_steps"].get<long>(), 0);
+  EXPECT_GT(run["timing"]["eval_env_steps"].get<long>(), 0);
+  EXPECT_EQ(run["timing"]["training"]["updates"], run["timing"]["updates"]);
   const Result img =
       cli("render --setting single-map/obstacles/coords --budget smoke --demo 1 --learner ddt --attention --model " +
           cell + ".model --out " + tmp("att.svg"));
