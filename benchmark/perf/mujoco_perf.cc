@@ -12,28 +12,40 @@ namespace {
 using osil::Rng;
 using namespace osil::mujoco;
 
-// The raw loop: the same trajectories as env_steps below (the env's own ctrl and mocap targets, recorded from one
-// episode of random actions), replayed with nothing but mj_step x frame skip: what any MuJoCo env must pay.
-void raw_steps(benchmark::State& state, const char* task_name) {
+// One episode of random actions in the action space, from a fixed variant's start: both loops below run it.
+struct RandomEpisode {
+  std::unique_ptr<MjEnv> env;
+  MjEnv::Snapshot start;
+  std::vector<std::vector<float>> actions;
+};
+
+RandomEpisode random_episode(const char* task_name) {
   const auto task = make_task(task_name);
-  MjEnv env(task, false);
+  RandomEpisode e{std::make_unique<MjEnv>(task, false), {}, {}};
   Rng rng(1);
-  const std::vector<double> params = task->sample_variant(rng);
-  env.reset_variant(params, 1, false);
-  const MjEnv::Snapshot start = env.save();
-  const mjModel& m = env.model();
-  std::vector<std::vector<double>> ctrl, mocap;
+  e.env->reset_variant(task->sample_variant(rng), 1, false);
+  e.start = e.env->save();
   const osil::Box& space = task->def().act_space;
-  std::vector<float> a(space.dim());
-  for (int t = 0; t < task->def().horizon; ++t) {
+  e.actions.assign(static_cast<size_t>(task->def().horizon), std::vector<float>(space.dim()));
+  for (auto& a : e.actions)
     for (size_t i = 0; i < a.size(); ++i) a[i] = static_cast<float>(rng.uniform(space.low[i], space.high[i]));
-    env.step(a.data());
-    ctrl.emplace_back(env.data().ctrl, env.data().ctrl + m.nu);
-    mocap.emplace_back(env.data().mocap_pos, env.data().mocap_pos + 3 * m.nmocap);
+  return e;
+}
+
+// The raw loop: the env's own ctrl and mocap targets for that episode, recorded once, replayed with nothing but
+// mj_step x frame skip: what any MuJoCo env must pay.
+void raw_steps(benchmark::State& state, const char* task_name) {
+  RandomEpisode e = random_episode(task_name);
+  const mjModel& m = e.env->model();
+  std::vector<std::vector<double>> ctrl, mocap;
+  for (const auto& a : e.actions) {
+    e.env->step(a.data());
+    ctrl.emplace_back(e.env->data().ctrl, e.env->data().ctrl + m.nu);
+    mocap.emplace_back(e.env->data().mocap_pos, e.env->data().mocap_pos + 3 * m.nmocap);
   }
   auto d = make_data(m);
-  set_full_state(m, start.sim.data(), *d);
-  const int frame_skip = task->def().frame_skip;
+  set_full_state(m, e.start.sim.data(), *d);
+  const int frame_skip = e.env->task().def().frame_skip;
   size_t t = 0;
   for (auto _ : state) {
     std::copy(ctrl[t].begin(), ctrl[t].end(), d->ctrl);
@@ -41,31 +53,22 @@ void raw_steps(benchmark::State& state, const char* task_name) {
     for (int k = 0; k < frame_skip; ++k) mj_step(&m, d.get());
     if (++t == ctrl.size()) {
       t = 0;
-      set_full_state(m, start.sim.data(), *d);
+      set_full_state(m, e.start.sim.data(), *d);
     }
   }
   state.SetItemsProcessed(state.iterations());  // env steps
 }
 
-// The env on the same episode of random actions, restored to the same start at the horizon.
+// The env on the same episode, restored to the same start at the horizon.
 void env_steps(benchmark::State& state, const char* task_name) {
-  const auto task = make_task(task_name);
-  MjEnv env(task, false);
-  Rng rng(1);
-  const std::vector<double> params = task->sample_variant(rng);
-  env.reset_variant(params, 1, false);
-  const MjEnv::Snapshot start = env.save();
-  const osil::Box& space = task->def().act_space;
-  std::vector<std::vector<float>> actions(static_cast<size_t>(task->def().horizon), std::vector<float>(space.dim()));
-  for (auto& a : actions)
-    for (size_t i = 0; i < a.size(); ++i) a[i] = static_cast<float>(rng.uniform(space.low[i], space.high[i]));
+  RandomEpisode e = random_episode(task_name);
   size_t t = 0;
   for (auto _ : state) {
-    const osil::StepResult& r = env.step(actions[t].data());
+    const osil::StepResult& r = e.env->step(e.actions[t].data());
     benchmark::DoNotOptimize(r.obs);
-    if (++t == actions.size()) {
+    if (++t == e.actions.size()) {
       t = 0;
-      env.restore(start);
+      e.env->restore(e.start);
     }
   }
   state.SetItemsProcessed(state.iterations());
