@@ -39,38 +39,54 @@ std::string cpu_model() {
 
 }  // namespace
 
-std::string git_commit() {
-  static const std::string commit = [] {
-    const std::string c = shell("git -C '" OSIL_SOURCE_DIR "' rev-parse HEAD 2>/dev/null");
-    return c.empty() ? std::string("unknown") : c;
+namespace {
+
+// The source tree as it was when this process first asked (plan time, at launch): a long run must not record the
+// commit or dirty state of edits made while it trained.
+struct TreeState {
+  std::string commit;
+  bool dirty = false;
+};
+
+const TreeState& tree_state() {
+  static const TreeState state = [] {
+    TreeState t;
+    t.commit = shell("git -C '" OSIL_SOURCE_DIR "' rev-parse HEAD 2>/dev/null");
+    if (t.commit.empty()) t.commit = "unknown";
+    // Dirty means the code differs from the commit: changes under results/ (run outputs) do not count.
+    t.dirty = !shell("git -C '" OSIL_SOURCE_DIR
+                     "' status --porcelain --untracked-files=no -- . ':(exclude)results' 2>/dev/null")
+                   .empty();
+    return t;
   }();
-  return commit;
+  return state;
 }
+
+}  // namespace
+
+std::string git_commit() { return tree_state().commit; }
 
 json provenance() {
   char host[256] = {0};
   ::gethostname(host, sizeof host - 1);
-  // Dirty means the code differs from the commit: changes under results/ (this very output) do not count.
-  const std::string status = shell("git -C '" OSIL_SOURCE_DIR
-                                   "' status --porcelain --untracked-files=no -- . ':(exclude)results' 2>/dev/null");
-  return {
-      {"producer",
-       {{"name", "osil-bench"}, {"version", OSIL_VERSION}, {"git_commit", git_commit()}, {"dirty", !status.empty()}}},
-      {"context",
-       {{"host", host},
-        {"cpu_model", cpu_model()},
-        {"num_cpus", std::thread::hardware_concurrency()},
-        {"threads", 1},
-        {"build_type", OSIL_BUILD_TYPE},
-        {"compiler", std::string("g++ ") + __VERSION__},
-        {"libs",
-         {{"box2d", std::to_string(b2_version.major) + "." + std::to_string(b2_version.minor) + "." +
-                        std::to_string(b2_version.revision)},
-          {"fcl", FCL_VERSION},
-          {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
-                                std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
-                                std::to_string(NLOHMANN_JSON_VERSION_PATCH)},
-          {"cairo", cairo_version_string()}}}}}};
+  const TreeState& tree = tree_state();
+  return {{"producer",
+           {{"name", "osil-bench"}, {"version", OSIL_VERSION}, {"git_commit", tree.commit}, {"dirty", tree.dirty}}},
+          {"context",
+           {{"host", host},
+            {"cpu_model", cpu_model()},
+            {"num_cpus", std::thread::hardware_concurrency()},
+            {"threads", 1},
+            {"build_type", OSIL_BUILD_TYPE},
+            {"compiler", std::string("g++ ") + __VERSION__},
+            {"libs",
+             {{"box2d", std::to_string(b2_version.major) + "." + std::to_string(b2_version.minor) + "." +
+                            std::to_string(b2_version.revision)},
+              {"fcl", FCL_VERSION},
+              {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
+                                    std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
+                                    std::to_string(NLOHMANN_JSON_VERSION_PATCH)},
+              {"cairo", cairo_version_string()}}}}}};
 }
 
 }  // namespace osil
