@@ -9,12 +9,6 @@
 namespace osil::mujoco {
 namespace {
 
-int body_id(const mjModel& m, const char* name) {
-  const int id = mj_name2id(&m, mjOBJ_BODY, name);
-  if (id < 0) throw InputError(std::string("MuJoCo model has no body '") + name + "'");
-  return id;
-}
-
 Box box(size_t n, float lo, float hi, const std::vector<std::string>& names) {
   Box b;
   b.low.assign(n, lo);
@@ -67,8 +61,8 @@ class Reacher : public MjTask {
  public:
   explicit Reacher(const TaskOptions& o) : MjTask(def(o)) {
     const mjModel& m = *bundled_model("reacher");
-    tip_ = body_id(m, "fingertip");
-    target_ = body_id(m, "target");
+    tip_ = object_id(m, mjOBJ_BODY, "fingertip");
+    target_ = object_id(m, mjOBJ_BODY, "target");
   }
 
   static MjTaskDef def(const TaskOptions& o) {
@@ -190,11 +184,11 @@ class Pusher : public MjTask {
  public:
   explicit Pusher(const TaskOptions& o) : MjTask(def(o)) {
     const mjModel& m = *bundled_model("pusher");
-    tips_ = body_id(m, "tips_arm");
-    object_ = body_id(m, "object");
-    goal_ = body_id(m, "goal");
-    wrist_ = body_id(m, "r_wrist_roll_link");
-    shoulder_ = body_id(m, "r_shoulder_lift_link");
+    tips_ = object_id(m, mjOBJ_BODY, "tips_arm");
+    object_ = object_id(m, mjOBJ_BODY, "object");
+    goal_ = object_id(m, mjOBJ_BODY, "goal");
+    wrist_ = object_id(m, mjOBJ_BODY, "r_wrist_roll_link");
+    shoulder_ = object_id(m, mjOBJ_BODY, "r_shoulder_lift_link");
   }
 
   static MjTaskDef def(const TaskOptions& o) {

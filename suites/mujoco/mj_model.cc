@@ -32,6 +32,14 @@ ModelPtr bundled_model(const std::string& name) {
   return m;
 }
 
+int object_id(const mjModel& m, mjtObj type, const char* name) {
+  const int id = mj_name2id(&m, type, name);
+  if (id < 0)  // names[0] is the model's own name, <mujoco model="...">
+    throw InputError(std::string("MuJoCo model '") + m.names + "' has no " + mju_type2Str(type) + " named '" + name +
+                     "'");
+  return id;
+}
+
 std::unique_ptr<mjData, void (*)(mjData*)> make_data(const mjModel& model) {
   return {mj_makeData(&model), mj_deleteData};
 }

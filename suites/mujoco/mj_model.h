@@ -22,6 +22,10 @@ ModelPtr load_model_file(const std::string& path);
 /// A bundled model by name ("reacher" -> assets_dir()/reacher.xml), cached: every call returns the same model.
 ModelPtr bundled_model(const std::string& name);
 
+/// The id of a named object; throws InputError naming the model and the missing object (a model file edited out of
+/// step with its task).
+int object_id(const mjModel& model, mjtObj type, const char* name);
+
 /// mjData for a model, freed with it.
 std::unique_ptr<mjData, void (*)(mjData*)> make_data(const mjModel& model);
 

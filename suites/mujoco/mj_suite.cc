@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "suites/mujoco/mj_suite.h"
 
-
 #include "suites/core/error.h"
 #include "suites/core/rng.h"
 

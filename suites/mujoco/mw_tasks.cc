@@ -50,12 +50,6 @@ KindInfo info(Kind k) {
   return {};
 }
 
-int find(const mjModel& m, mjtObj type, const char* name) {
-  const int id = mj_name2id(&m, type, name);
-  if (id < 0) throw InputError(std::string("MuJoCo model '") + " has no object named '" + name + "'");
-  return id;
-}
-
 double norm3(const double* a, const double* b, const double w[3] = nullptr) {
   double s = 0;
   for (int i = 0; i < 3; ++i) s += std::pow((a[i] - b[i]) * (w ? w[i] : 1.0), 2);
@@ -67,21 +61,21 @@ class MetaWorldTask : public MjTask {
   MetaWorldTask(Kind kind, const TaskOptions& o)
       : MjTask(def(kind, o)), kind_(kind), k_(info(kind)), random_action_max_(o.random_action_max) {
     const mjModel& m = *bundled_model(k_.model);
-    hand_ = find(m, mjOBJ_BODY, "hand");
-    finger_l_ = find(m, mjOBJ_BODY, "finger_l");
-    finger_r_ = find(m, mjOBJ_BODY, "finger_r");
-    object_ = find(m, mjOBJ_BODY, "object");
-    hand_mocap_ = m.body_mocapid[find(m, mjOBJ_BODY, "mocap")];
-    goal_mocap_ = m.body_mocapid[find(m, mjOBJ_BODY, "goal")];
-    hand_qpos_ = m.jnt_qposadr[find(m, mjOBJ_JOINT, "hand")];
-    object_qpos_ = m.jnt_qposadr[find(m, mjOBJ_JOINT, "object")];
-    object_free_ = m.jnt_type[find(m, mjOBJ_JOINT, "object")] == mjJNT_FREE;
-    fingers_qpos_[0] = m.jnt_qposadr[find(m, mjOBJ_JOINT, "finger_l")];
-    fingers_qpos_[1] = m.jnt_qposadr[find(m, mjOBJ_JOINT, "finger_r")];
-    if (kind == Kind::kShelfPlace) fixture_mocap_ = m.body_mocapid[find(m, mjOBJ_BODY, "shelf")];
+    hand_ = object_id(m, mjOBJ_BODY, "hand");
+    finger_l_ = object_id(m, mjOBJ_BODY, "finger_l");
+    finger_r_ = object_id(m, mjOBJ_BODY, "finger_r");
+    object_ = object_id(m, mjOBJ_BODY, "object");
+    hand_mocap_ = m.body_mocapid[object_id(m, mjOBJ_BODY, "mocap")];
+    goal_mocap_ = m.body_mocapid[object_id(m, mjOBJ_BODY, "goal")];
+    hand_qpos_ = m.jnt_qposadr[object_id(m, mjOBJ_JOINT, "hand")];
+    object_qpos_ = m.jnt_qposadr[object_id(m, mjOBJ_JOINT, "object")];
+    object_free_ = m.jnt_type[object_id(m, mjOBJ_JOINT, "object")] == mjJNT_FREE;
+    fingers_qpos_[0] = m.jnt_qposadr[object_id(m, mjOBJ_JOINT, "finger_l")];
+    fingers_qpos_[1] = m.jnt_qposadr[object_id(m, mjOBJ_JOINT, "finger_r")];
+    if (kind == Kind::kShelfPlace) fixture_mocap_ = m.body_mocapid[object_id(m, mjOBJ_BODY, "shelf")];
     if (kind == Kind::kPegInsertSide) {
-      fixture_mocap_ = m.body_mocapid[find(m, mjOBJ_BODY, "box")];
-      peg_head_ = find(m, mjOBJ_SITE, "peg_head");
+      fixture_mocap_ = m.body_mocapid[object_id(m, mjOBJ_BODY, "box")];
+      peg_head_ = object_id(m, mjOBJ_SITE, "peg_head");
     }
   }
 

@@ -63,6 +63,12 @@ TEST(MjModel, BadModelFilesGiveClearErrors) {
     EXPECT_NE(std::string(e.what()).find("cannot be loaded"), std::string::npos) << e.what();
   }
   EXPECT_THROW(bundled_model("nosuchtask"), InputError);
+  try {
+    object_id(*bundled_model("reacher"), mjOBJ_BODY, "elbow");
+    FAIL() << "a missing body was found";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'osil-reacher' has no body named 'elbow'"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
