@@ -122,7 +122,7 @@ bool record_expert_demo(MjEnv& env, const std::vector<double>& params, uint64_t 
   bool success = false;
   while (true) {
     out.states.insert(out.states.end(), obs, obs + od);
-    task.sim_state(obs, sim.data());
+    env.sim_state(sim.data());
     out.sim_states.insert(out.sim_states.end(), sim.begin(), sim.end());
     env.full_state(full.data());
     out.full_states.insert(out.full_states.end(), full.begin(), full.end());
@@ -203,14 +203,14 @@ void MjSuite::validate_dataset(const Dataset& d, const std::string& setting) con
   if (dataset_task != s.task)
     throw InputError("dataset holds demos of task '" + dataset_task + "' but setting '" + setting + "' is task '" +
                      s.task + "'");
-  const MjEnv env(task, false);
+  const size_t full_dim = full_state_size(*bundled_model(task->def().model));  // no mjData needed to check sizes
   if (d.obs_dim != task->def().obs_space.dim() || d.act_dim != task->def().act_space.dim() ||
-      d.sim_dim != task->def().sim_dim || d.full_state_dim != env.full_state_dim())
+      d.sim_dim != task->def().sim_dim || d.full_state_dim != full_dim)
     throw InputError("dataset has obs_dim " + std::to_string(d.obs_dim) + ", act_dim " + std::to_string(d.act_dim) +
                      ", sim_dim " + std::to_string(d.sim_dim) + ", full_state_dim " + std::to_string(d.full_state_dim) +
                      "; task '" + s.task + "' needs " + std::to_string(task->def().obs_space.dim()) + ", " +
                      std::to_string(task->def().act_space.dim()) + ", " + std::to_string(task->def().sim_dim) + ", " +
-                     std::to_string(env.full_state_dim()));
+                     std::to_string(full_dim));
   Rng probe(0);
   const size_t params = task->sample_variant(probe).size();
   for (const Demo& demo : d.demos)
