@@ -102,10 +102,12 @@ json DdtConfig::to_json() const {
                 {"architecture", d.demo_keys ? "demonstration-transformer" : "standard-transformer"},
                 {"attention_scores", d.tied_distance ? "tied-distance" : "dot-product"}};
   };
+  json critic_json = n(critic);
+  if (critic.shared_trunk) critic_json["trunk"] = "shared";  // absent = separate: older configs keep their hashes
   return {{"preset", preset},
           {"network_format", kNetworkFormat},
           {"actor", n(actor)},
-          {"critic", n(critic)},
+          {"critic", critic_json},
           {"batch", batch},
           {"demos_per_batch", demos_per_batch},
           {"demo_share", demo_share},
@@ -174,17 +176,17 @@ struct DemoTransitions {
   torch::Tensor states, actions;  // [T, obs], [T, act]
 };
 
-void write_binary(std::ofstream& out, const std::vector<float>& v) {
-  const uint64_t n = v.size();
+// The first `n` values of v (a buffer's filled rows: checkpoints do not carry the empty tail).
+void write_binary(std::ofstream& out, const std::vector<float>& v, size_t n) {
   out.write(reinterpret_cast<const char*>(&n), sizeof n);
   out.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(n * sizeof(float)));
 }
 
+// Reads up to v.size() values into v's front (older checkpoints hold the whole capacity, newer the filled rows).
 void read_binary(std::ifstream& in, std::vector<float>& v, const std::string& path) {
   uint64_t n = 0;
   in.read(reinterpret_cast<char*>(&n), sizeof n);
-  if (!in || n > (1ull << 34)) throw InputError("checkpoint '" + path + "' is truncated or corrupt");
-  v.resize(n);
+  if (!in || n > v.size()) throw InputError("checkpoint '" + path + "' is truncated or corrupt");
   in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(float)));
   if (!in) throw InputError("checkpoint '" + path + "' is truncated or corrupt");
 }
@@ -492,6 +494,8 @@ void DdtLearner::train(const TrainContext& ctx) {
       int64_t meta[3];
       in.read(reinterpret_cast<char*>(meta), sizeof meta);
       if (!in || meta[0] != b.capacity) throw InputError("checkpoint '" + bpath + "' does not match the dataset");
+      if (meta[1] < 0 || meta[1] > b.capacity || meta[2] < 0 || meta[2] >= b.capacity)
+        throw InputError("checkpoint '" + bpath + "' is corrupt (a buffer's size or head is out of range)");
       b.size = meta[1];
       b.head = meta[2];
       read_binary(in, b.obs, bpath);
@@ -523,11 +527,12 @@ void DdtLearner::train(const TrainContext& ctx) {
       for (const DemoBuffer& b : S.buffers) {
         const int64_t meta[3] = {b.capacity, b.size, b.head};
         out.write(reinterpret_cast<const char*>(meta), sizeof meta);
-        write_binary(out, b.obs);
-        write_binary(out, b.act);
-        write_binary(out, b.rew);
-        write_binary(out, b.next);
-        write_binary(out, b.term);
+        const size_t rows = static_cast<size_t>(b.size);  // rows [0, size) are filled; the ring wraps only when full
+        write_binary(out, b.obs, rows * od);
+        write_binary(out, b.act, rows * ad);
+        write_binary(out, b.rew, rows);
+        write_binary(out, b.next, rows * od);
+        write_binary(out, b.term, rows);
       }
       if (!out) throw InputError("cannot write checkpoint buffers in '" + tmp.string() + "'");
     }
@@ -872,12 +877,16 @@ void DdtLearner::apply_options() {
       if (v != "dot-product" && v != "tied-distance")
         throw InputError("ddt option attention_scores=" + v + " must be dot-product or tied-distance");
       c.actor.tied_distance = c.critic.tied_distance = v == "tied-distance";
+    } else if (k == "critic_trunk") {
+      if (v != "separate" && v != "shared")
+        throw InputError("ddt option critic_trunk=" + v + " must be separate or shared");
+      c.critic.shared_trunk = v == "shared";
     } else
       throw InputError("unknown ddt option '" + k +
                        "'; expected one of: env_steps, updates_per_step, lr, batch, demos_per_batch, demo_share, "
                        "num_envs, warmup_steps, buffer_per_demo, gamma, alpha, eta, reward, optimizer, curriculum, "
                        "eval_every_rounds, d_model, heads, ff, attention_layers, encoder_layers, checkpoint_every_s, "
-                       "architecture, attention_scores");
+                       "architecture, attention_scores, critic_trunk");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
 }

@@ -205,7 +205,9 @@ torch::Tensor ActorImpl::deterministic(const torch::Tensor& obs, const DemoMemor
 
 CriticImpl::CriticImpl(const NetDef& d) : def(d) {
   const int64_t E = def.members;
-  trunk = register_module("trunk", DemoTransformer(def));
+  NetDef trunk_def = def;
+  if (def.shared_trunk) trunk_def.members = 1;
+  trunk = register_module("trunk", DemoTransformer(trunk_def));
   join = register_module("join", LinearE(E, def.d_model + def.act_dim, def.d_model));
   ff1 = register_module("ff1", LinearE(E, def.d_model, def.ff));
   ff2 = register_module("ff2", LinearE(E, def.ff, def.d_model));
@@ -218,7 +220,9 @@ torch::Tensor CriticImpl::forward(const torch::Tensor& obs, const torch::Tensor&
 }
 
 torch::Tensor CriticImpl::head(const torch::Tensor& features, const torch::Tensor& action) {
-  torch::Tensor h = leaky(join(torch::cat({features, for_members(action, def.members)}, -1)));
+  std::vector<int64_t> shape = features.sizes().vec();
+  shape[0] = def.members;  // a shared trunk's one member feeds every head
+  torch::Tensor h = leaky(join(torch::cat({features.expand(shape), for_members(action, def.members)}, -1)));
   h = norm(h + ff2(leaky(ff1(h))));
   return value(h).squeeze(-1);
 }

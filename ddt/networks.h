@@ -37,6 +37,11 @@ struct NetDef {
   /// soft nearest neighbour in the shared encoder's feature space from initialisation (a deviation, for the
   /// diagnosis in docs/ddt.md).
   bool tied_distance = false;
+  /// Critic only. false: each of the E critics has its own trunk (the paper's two critics). true: the twin critics
+  /// share one trunk (state and value encoders, demo attention) and keep their own heads after the action joins,
+  /// as image-based SAC shares its encoder between the twins; the trunk is the update's largest cost, so this
+  /// halves the critic's cost (a deviation, `critic_trunk=shared`).
+  bool shared_trunk = false;
 };
 
 /// E independent linear maps y_e = x_e W_e^T + b_e as one batched matmul. x: [E, ..., in] -> [E, ..., out].
@@ -136,7 +141,8 @@ struct ActorImpl : torch::nn::Module {
 TORCH_MODULE(Actor);
 
 /// Q(s, a; demo) of each of def.members critics: the same trunk, the action joined after the attention (as the
-/// authors do). obs [G, M, obs], action [G, M, act] -> Q [E, G, M].
+/// authors do). obs [G, M, obs], action [G, M, act] -> Q [E, G, M]. With def.shared_trunk the trunk has one member
+/// and its features [1, G, M, d] feed all E heads.
 struct CriticImpl : torch::nn::Module {
   explicit CriticImpl(const NetDef& def);
   torch::Tensor forward(const torch::Tensor& obs, const torch::Tensor& action, const DemoMemory& memory);

@@ -92,6 +92,44 @@ TEST(Networks, EnsembleMembersAreIndependentNetworks) {
     EXPECT_EQ(p.value().grad()[1].abs().sum().item<float>(), 0.0f) << p.key();
 }
 
+TEST(Networks, SharedTrunkCriticFeedsEveryHeadFromOneTrunk) {
+  // critic_trunk=shared: one trunk (members 1), two heads. Each head equals a separate critic holding the shared
+  // trunk and that head's weights; both heads' losses reach the trunk, and the heads stay independent.
+  torch::manual_seed(8);
+  NetDef twin = small();
+  twin.members = 2;
+  twin.shared_trunk = true;
+  Critic pair(twin);
+  for (const auto& p : pair->trunk->named_parameters()) ASSERT_EQ(p.value().size(0), 1) << p.key();
+  Critic single[2] = {Critic(small()), Critic(small())};
+  {
+    torch::NoGradGuard g;
+    auto from = pair->named_parameters();
+    for (int e = 0; e < 2; ++e)
+      for (auto& p : single[e]->named_parameters()) {
+        const auto& src = from[p.key()];
+        p.value().copy_(p.key().rfind("trunk.", 0) == 0 ? src : src[e].unsqueeze(0));
+      }
+  }
+  const auto obs = torch::randn({2, 4, 10}), act = torch::randn({2, 4, 2}), ds = torch::randn({2, 6, 10}),
+             da = torch::randn({2, 6, 2});
+  const auto q = pair->forward(obs, act, pair->trunk->encode_demo(ds, da, {}));
+  ASSERT_EQ(q.sizes(), (std::vector<int64_t>{2, 2, 4}));
+  for (int e = 0; e < 2; ++e) {
+    const auto qe = single[e]->forward(obs, act, single[e]->trunk->encode_demo(ds, da, {}));
+    EXPECT_LT((q[e] - qe[0]).abs().max().item<float>(), 1e-5) << "head " << e;
+  }
+  EXPECT_GT((q[0] - q[1]).abs().max().item<float>(), 1e-3);
+  q[1].sum().backward();
+  for (const auto& p : pair->named_parameters()) {
+    ASSERT_TRUE(p.value().grad().defined()) << p.key();
+    if (p.key().rfind("trunk.", 0) == 0)
+      EXPECT_GT(p.value().grad().abs().sum().item<float>(), 0.0f) << p.key();  // head 1 trains the trunk
+    else
+      EXPECT_EQ(p.value().grad()[0].abs().sum().item<float>(), 0.0f) << p.key();  // and not head 0
+  }
+}
+
 TEST_P(Scores, GradientsReachEveryParameter) {
   torch::manual_seed(2);
   NetDef def = small();
