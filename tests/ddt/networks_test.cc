@@ -64,27 +64,38 @@ TEST(Networks, TiedDistanceScoresPickTheNearestKey) {
   }
 }
 
+// Copies each member of a two-member critic into a one-member critic (a shared trunk into both), checks the pair's
+// outputs equal theirs on random inputs, and returns the pair's Q [2, G, M].
+torch::Tensor expect_members_equal_single_critics(Critic& pair) {
+  Critic single[2] = {Critic(small()), Critic(small())};
+  {
+    torch::NoGradGuard g;
+    auto from = pair->named_parameters();
+    for (int e = 0; e < 2; ++e)
+      for (auto& p : single[e]->named_parameters()) {
+        const auto& src = from[p.key()];
+        const bool shared = pair->def.shared_trunk && p.key().rfind("trunk.", 0) == 0;
+        p.value().copy_(shared ? src : src[e].unsqueeze(0));
+      }
+  }
+  const auto obs = torch::randn({2, 4, 10}), act = torch::randn({2, 4, 2}), ds = torch::randn({2, 6, 10}),
+             da = torch::randn({2, 6, 2});
+  const auto q = pair->forward(obs, act, pair->trunk->encode_demo(ds, da, {}));
+  EXPECT_EQ(q.sizes(), (std::vector<int64_t>{2, 2, 4}));
+  for (int e = 0; e < 2; ++e) {
+    const auto qe = single[e]->forward(obs, act, single[e]->trunk->encode_demo(ds, da, {}));
+    EXPECT_LT((q[e] - qe[0]).abs().max().item<float>(), 1e-5) << "member " << e;
+  }
+  return q;
+}
+
 TEST(Networks, EnsembleMembersAreIndependentNetworks) {
   // A two-member critic equals two one-member critics holding the members' weights, on every output.
   torch::manual_seed(6);
   NetDef twin = small();
   twin.members = 2;
   Critic pair(twin);
-  Critic single[2] = {Critic(small()), Critic(small())};
-  {
-    torch::NoGradGuard g;
-    auto from = pair->named_parameters();
-    for (int e = 0; e < 2; ++e)
-      for (auto& p : single[e]->named_parameters()) p.value().copy_(from[p.key()][e].unsqueeze(0));
-  }
-  const auto obs = torch::randn({2, 4, 10}), act = torch::randn({2, 4, 2}), ds = torch::randn({2, 6, 10}),
-             da = torch::randn({2, 6, 2});
-  const auto q = pair->forward(obs, act, pair->trunk->encode_demo(ds, da, {}));
-  ASSERT_EQ(q.sizes(), (std::vector<int64_t>{2, 2, 4}));
-  for (int e = 0; e < 2; ++e) {
-    const auto qe = single[e]->forward(obs, act, single[e]->trunk->encode_demo(ds, da, {}));
-    EXPECT_LT((q[e] - qe[0]).abs().max().item<float>(), 1e-5) << "member " << e;
-  }
+  const auto q = expect_members_equal_single_critics(pair);
   // Members differ (independent initialisation), and a loss on member 0 leaves member 1's gradients at zero.
   EXPECT_GT((q[0] - q[1]).abs().max().item<float>(), 1e-3);
   q[0].sum().backward();
@@ -101,24 +112,7 @@ TEST(Networks, SharedTrunkCriticFeedsEveryHeadFromOneTrunk) {
   twin.shared_trunk = true;
   Critic pair(twin);
   for (const auto& p : pair->trunk->named_parameters()) ASSERT_EQ(p.value().size(0), 1) << p.key();
-  Critic single[2] = {Critic(small()), Critic(small())};
-  {
-    torch::NoGradGuard g;
-    auto from = pair->named_parameters();
-    for (int e = 0; e < 2; ++e)
-      for (auto& p : single[e]->named_parameters()) {
-        const auto& src = from[p.key()];
-        p.value().copy_(p.key().rfind("trunk.", 0) == 0 ? src : src[e].unsqueeze(0));
-      }
-  }
-  const auto obs = torch::randn({2, 4, 10}), act = torch::randn({2, 4, 2}), ds = torch::randn({2, 6, 10}),
-             da = torch::randn({2, 6, 2});
-  const auto q = pair->forward(obs, act, pair->trunk->encode_demo(ds, da, {}));
-  ASSERT_EQ(q.sizes(), (std::vector<int64_t>{2, 2, 4}));
-  for (int e = 0; e < 2; ++e) {
-    const auto qe = single[e]->forward(obs, act, single[e]->trunk->encode_demo(ds, da, {}));
-    EXPECT_LT((q[e] - qe[0]).abs().max().item<float>(), 1e-5) << "head " << e;
-  }
+  const auto q = expect_members_equal_single_critics(pair);
   EXPECT_GT((q[0] - q[1]).abs().max().item<float>(), 1e-3);
   q[1].sum().backward();
   for (const auto& p : pair->named_parameters()) {
