@@ -73,11 +73,11 @@ namespace {
 
 // One full SAC update (both critics, targets, actor, temperature), batch 256, demos of 40 steps, at each preset.
 void BM_DdtSacUpdate(benchmark::State& state, const std::string& preset, int demos_per_batch,
-                     bool shared_critic_trunk = false) {
+                     bool separate_critic_trunks = false) {
   use_one_thread();
   osil::ddt::DdtLearner learner;
   osil::ddt::DdtConfig c = osil::ddt::ddt_preset(preset, 10, 2);
-  c.critic.shared_trunk = shared_critic_trunk;
+  if (separate_critic_trunks) c.critic.shared_trunk = false;
   c.batch = state.range(0);
   c.demos_per_batch = demos_per_batch;
   learner.set_config(c);
@@ -109,8 +109,8 @@ BENCHMARK_CAPTURE(BM_DdtSacUpdate, quick, std::string("quick"), 4)
     ->Arg(512)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(20);
-// critic_trunk=shared: the twin critics on one trunk.
-BENCHMARK_CAPTURE(BM_DdtSacUpdate, quick_shared_critic_trunk, std::string("quick"), 4, true)
+// The quick preset with critic_trunk=separate (its default before session 4 shared the twin critics' trunk).
+BENCHMARK_CAPTURE(BM_DdtSacUpdate, quick_separate_critic_trunks, std::string("quick"), 4, true)
     ->Arg(256)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(20);
