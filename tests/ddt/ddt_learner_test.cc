@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "suites/core/error.h"
 #include "suites/core/rng.h"
@@ -88,10 +89,13 @@ TEST(DdtLearner, SameSeedSameWeightsGoldenHash) {
 TEST(DdtLearner, ResumedEqualsUninterrupted) {
   Fixture f;
   const std::string ckpt = tmp("resume");
-  // With the curriculum on, so that its per-demo record is part of what must survive the checkpoint.
+  // With the curriculum on, so that its per-demo record is part of what must survive the checkpoint; and with the
+  // quick preset's deviations (tied-distance scores, one critic trunk), so that their path is covered too.
   const auto cfg = [](int64_t steps) {
     DdtConfig c = tiny(steps);
     c.curriculum = true;
+    c.actor.tied_distance = c.critic.tied_distance = true;
+    c.critic.shared_trunk = true;
     return c;
   };
   auto first = f.learner(cfg(300));
@@ -113,6 +117,29 @@ TEST(DdtLearner, CheckpointOfAnotherConfigurationIsRefused) {
   DdtConfig other = tiny(200);
   other.lr = 0.5;
   EXPECT_THROW(f.learner(other)->train(f.ctx(3, ckpt)), InputError);
+}
+
+TEST(DdtLearner, CheckpointHoldsFilledRowsOnlyAndACorruptOneIsRefused) {
+  Fixture f;
+  const std::string ckpt = tmp("rows");
+  f.learner(tiny(200))->train(f.ctx(3, ckpt));
+  const fs::path buffers = fs::path(ckpt) / "buffers.bin";
+  // 4 demos x 2000 rows of 24 floats would be 768 kB; ~200 transitions are a few kB.
+  EXPECT_LT(fs::file_size(buffers), 64u * 1024u);
+  const auto set_first_size = [&](int64_t value) {  // the first buffer's size field, after its capacity
+    std::fstream io(buffers, std::ios::in | std::ios::out | std::ios::binary);
+    int64_t old = 0;
+    io.seekg(sizeof(int64_t));
+    io.read(reinterpret_cast<char*>(&old), sizeof old);
+    io.seekp(sizeof(int64_t));
+    io.write(reinterpret_cast<const char*>(&value), sizeof value);
+    return old;
+  };
+  const int64_t size = set_first_size(int64_t{1} << 30);  // beyond the capacity
+  EXPECT_THROW(f.learner(tiny(400))->train(f.ctx(3, ckpt)), InputError);
+  set_first_size(size);
+  fs::resize_file(buffers, fs::file_size(buffers) / 2);  // truncated
+  EXPECT_THROW(f.learner(tiny(400))->train(f.ctx(3, ckpt)), InputError);
 }
 
 TEST(DdtLearner, SaveLoadRoundTripGivesTheSameActions) {
