@@ -36,9 +36,9 @@ NetDef net(int64_t obs, int64_t act, int64_t d, int64_t heads, int64_t ff, int64
 
 // What the quick and standard presets change from the paper to learn within their budgets on one core, each chosen
 // by 3-seed runs at the quick budget (docs/results-vpam.md, docs/fidelity.md): tied-distance attention scores (a
-// nearest-neighbour prior: 0.83 / 0.79 against 0.70 / 0.61), Adam at 1e-3, and the twin critics on one trunk (1.5x
+// nearest-neighbour prior: 0.83 / 0.79 against 0.70 / 0.61), Adam at 1e-3, and the twin critics on one trunk (1.4-1.65x
 // the updates in the same time).
-void quick_deviations(DdtConfig& c) {
+void one_core_deviations(DdtConfig& c) {
   c.actor.tied_distance = c.critic.tied_distance = true;
   c.critic.shared_trunk = true;
   c.lr = 1e-3;
@@ -74,20 +74,20 @@ DdtConfig ddt_preset(const std::string& budget, int64_t obs, int64_t act) {
   } else if (budget == "quick") {
     c.actor = net(obs, act, 64, 4, 128, 2, 2);
     c.critic = net(obs, act, 64, 4, 128, 2, 2);
-    quick_deviations(c);
+    one_core_deviations(c);
     c.batch = 256;
     c.demos_per_batch = 4;
-    c.env_steps = 200000;  // ~50k updates of ~20 ms: under 20 minutes on one core
+    c.env_steps = 200000;  // ~50k updates of 22-24 ms: about 20 minutes on one core
     c.updates_per_step = 0.25;
     c.num_envs = 16;
     c.buffer_per_demo = 20000;
     c.eval_every_rounds = 25;
   } else if (budget == "standard") {
     // The quick networks and deviations trained 4x longer, with more demos per batch for the multi-map settings:
-    // ~200k updates of ~25 ms fit the 2-hour target on one core; the d = 128 trunk (113 ms) would allow only ~60k.
+    // ~200k updates of 30-34 ms fit the 2-hour target on one core; the d = 128 trunk (113 ms) would allow only ~60k.
     c.actor = net(obs, act, 64, 4, 128, 2, 2);
     c.critic = net(obs, act, 64, 4, 128, 2, 2);
-    quick_deviations(c);
+    one_core_deviations(c);
     c.batch = 256;
     c.demos_per_batch = 8;
     c.env_steps = 800000;

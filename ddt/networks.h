@@ -34,13 +34,13 @@ struct NetDef {
   int64_t members = 1;  ///< Ensemble size E: 1 for the actor, 2 for the twin critics.
   /// false: scaled dot-product scores q.k / sqrt(d_head) (the paper). true: the "tied-distance" option, scores
   /// -|W c - W k|^2 / sqrt(d_head) with one projection W shared by query and keys, which makes the first layer a
-  /// soft nearest neighbour in the shared encoder's feature space from initialisation (a deviation, for the
-  /// diagnosis in docs/ddt.md).
+  /// soft nearest neighbour in the shared encoder's feature space from initialisation (a deviation; the quick and
+  /// standard presets' default, docs/fidelity.md).
   bool tied_distance = false;
   /// Critic only. false: each of the E critics has its own trunk (the paper's two critics). true: the twin critics
   /// share one trunk (state and value encoders, demo attention) and keep their own heads after the action joins,
   /// as image-based SAC shares its encoder between the twins; the trunk is the update's largest cost, so this
-  /// halves the critic's cost (a deviation, `critic_trunk=shared`).
+  /// halves the critic's cost (a deviation, `critic_trunk=shared`; the quick and standard presets' default).
   bool shared_trunk = false;
 };
 

@@ -77,23 +77,21 @@ MjSetting MjSuite::parse(const std::string& setting) const {
                      " (optionally followed by :key=value,... overrides)");
   }
   s.disturb = mode == "disturbance";
-  {
-    for (const auto& [key, value] : parts.items) {
-      const std::string what = "setting '" + setting + "': option " + key;
-      if (key == "horizon")
-        s.options.horizon = static_cast<int>(parse_integer_in(what, value, 1, 100000));
-      else if (key == "start_noise")
-        s.options.start_noise = parse_number_in(what, value, 0, 1);
-      else if (key == "random_action_max") {
-        if (s.task != "sweep") throw InputError(what + " applies to sweep only");
-        s.options.random_action_max = static_cast<int>(parse_integer_in(what, value, 0, 100000));
-      } else if (key == "demos")
-        s.demos = static_cast<int>(parse_integer_in(what, value, 2, 100000));
-      else if (key == "seen")
-        s.seen = static_cast<int>(parse_integer_in(what, value, 1, 100000));
-      else
-        throw InputError("setting '" + setting + "': unknown option '" + key + "'; expected one of: " + kOptionKeys);
-    }
+  for (const auto& [key, value] : parts.items) {
+    const std::string what = "setting '" + setting + "': option " + key;
+    if (key == "horizon")
+      s.options.horizon = static_cast<int>(parse_integer_in(what, value, 1, 100000));
+    else if (key == "start_noise")
+      s.options.start_noise = parse_number_in(what, value, 0, 1);
+    else if (key == "random_action_max") {
+      if (s.task != "sweep") throw InputError(what + " applies to sweep only");
+      s.options.random_action_max = static_cast<int>(parse_integer_in(what, value, 0, 100000));
+    } else if (key == "demos")
+      s.demos = static_cast<int>(parse_integer_in(what, value, 2, 100000));
+    else if (key == "seen")
+      s.seen = static_cast<int>(parse_integer_in(what, value, 1, 100000));
+    else
+      throw InputError("setting '" + setting + "': unknown option '" + key + "'; expected one of: " + kOptionKeys);
   }
   if (s.seen >= s.demos)
     throw InputError("setting '" + setting + "': seen (" + std::to_string(s.seen) + ") must be below demos (" +

@@ -50,48 +50,45 @@ VpamConfig parse_setting(const std::string& setting) {
   c.ray_length = (!c.multi_map && !c.obstacles && c.coords) ? 1.5 : 5.0;
   if (!c.obstacles) c.obstacle.probability = 0.0;
 
-  {
-    for (const auto& [key, value] : parts.items) {
-      if (key == "horizon")
-        c.horizon = parse_int(setting, key, value, 1, 10000);
-      else if (key == "ray_length")
-        c.ray_length = parse_number(setting, key, value, 0.01, 48);
-      else if (key == "diagonal") {
-        if (value == "scaled")
-          c.diagonal = DiagonalRays::kScaled;
-        else if (value == "equal")
-          c.diagonal = DiagonalRays::kEqual;
-        else
-          throw InputError("setting '" + setting + "': diagonal=" + value + " must be one of: scaled, equal");
-      } else if (key == "maze")
-        c.maze = parse_maze_algorithm(value);
-      else if (key == "goal_radius")
-        c.goal_radius = parse_number(setting, key, value, 0.01, 5);
-      else if (key == "start_noise")
-        c.start_noise = parse_number(setting, key, value, 0, 0.5);
-      else if (key == "reward_goal")
-        c.reward_goal = parse_number(setting, key, value, -1e6, 1e6);
-      else if (key == "reward_death")
-        c.reward_death = parse_number(setting, key, value, -1e6, 1e6);
-      else if (key == "min_demo_length")
-        c.min_demo_length = parse_int(setting, key, value, 1, 500);
-      else if (key == "max_demo_length")
-        c.max_demo_length = parse_int(setting, key, value, 1, 500);
-      else if (key == "train_maps")
-        c.train_maps = parse_int(setting, key, value, 1, 100000);
-      else if (key == "new_maps")
-        c.new_maps = parse_int(setting, key, value, 0, 100000);
-      else if (key == "demos_per_map")
-        c.demos_per_map = parse_int(setting, key, value, 1, 1000);
-      else if (key == "obstacle_probability") {
-        if (!c.obstacles)
-          throw InputError("setting '" + setting + "': obstacle_probability needs an obstacles setting");
-        c.obstacle.probability = parse_number(setting, key, value, 0, 1);
-      } else if (key == "obstacle_max")
-        c.obstacle.max_count = parse_int(setting, key, value, 0, 100);
+  for (const auto& [key, value] : parts.items) {
+    if (key == "horizon")
+      c.horizon = parse_int(setting, key, value, 1, 10000);
+    else if (key == "ray_length")
+      c.ray_length = parse_number(setting, key, value, 0.01, 48);
+    else if (key == "diagonal") {
+      if (value == "scaled")
+        c.diagonal = DiagonalRays::kScaled;
+      else if (value == "equal")
+        c.diagonal = DiagonalRays::kEqual;
       else
-        throw InputError("setting '" + setting + "': unknown option '" + key + "'; expected one of: " + kOptionKeys);
-    }
+        throw InputError("setting '" + setting + "': diagonal=" + value + " must be one of: scaled, equal");
+    } else if (key == "maze")
+      c.maze = parse_maze_algorithm(value);
+    else if (key == "goal_radius")
+      c.goal_radius = parse_number(setting, key, value, 0.01, 5);
+    else if (key == "start_noise")
+      c.start_noise = parse_number(setting, key, value, 0, 0.5);
+    else if (key == "reward_goal")
+      c.reward_goal = parse_number(setting, key, value, -1e6, 1e6);
+    else if (key == "reward_death")
+      c.reward_death = parse_number(setting, key, value, -1e6, 1e6);
+    else if (key == "min_demo_length")
+      c.min_demo_length = parse_int(setting, key, value, 1, 500);
+    else if (key == "max_demo_length")
+      c.max_demo_length = parse_int(setting, key, value, 1, 500);
+    else if (key == "train_maps")
+      c.train_maps = parse_int(setting, key, value, 1, 100000);
+    else if (key == "new_maps")
+      c.new_maps = parse_int(setting, key, value, 0, 100000);
+    else if (key == "demos_per_map")
+      c.demos_per_map = parse_int(setting, key, value, 1, 1000);
+    else if (key == "obstacle_probability") {
+      if (!c.obstacles) throw InputError("setting '" + setting + "': obstacle_probability needs an obstacles setting");
+      c.obstacle.probability = parse_number(setting, key, value, 0, 1);
+    } else if (key == "obstacle_max")
+      c.obstacle.max_count = parse_int(setting, key, value, 0, 100);
+    else
+      throw InputError("setting '" + setting + "': unknown option '" + key + "'; expected one of: " + kOptionKeys);
   }
   if (c.min_demo_length > c.max_demo_length)
     throw InputError("setting '" + setting + "': min_demo_length must not exceed max_demo_length");
