@@ -126,7 +126,7 @@ json DdtConfig::to_json() const {
           {"optimizer", optimizer},
           {"lr", lr},
           {"init_alpha", init_alpha},
-          {"target_entropy", "-|A|"},
+          {"target_entropy", std::isnan(target_entropy) ? json("-|A|") : json(target_entropy)},
           {"buffer_per_demo", buffer_per_demo},
           {"total_buffer", total_buffer},
           {"env_steps", env_steps},
@@ -319,7 +319,8 @@ DemoBatch stack_demos(const std::vector<const DemoTransitions*>& demos) {
 
 // One SAC update on a batch grouped by demo (paper App. D.2; reference notes §7.2).
 void sac_update(DdtLearner::State& S, const DdtConfig& c, size_t od, size_t ad, const std::string& ckpt) {
-  const float target_entropy = -static_cast<float>(ad);
+  const float target_entropy =
+      std::isnan(c.target_entropy) ? -static_cast<float>(ad) : static_cast<float>(c.target_entropy);
   const int n_demos = static_cast<int>(S.buffers.size());
   {
     std::vector<int> with_data;
@@ -852,6 +853,8 @@ void DdtLearner::apply_options() {
       c.warmup_steps = integer(k, v, 0, 1e9);
     else if (k == "buffer_per_demo")
       c.buffer_per_demo = integer(k, v, 16, 1e8);
+    else if (k == "target_entropy")
+      c.target_entropy = number(k, v, -100, 100);
     else if (k == "gamma")
       c.gamma = number(k, v, 0, 1);
     else if (k == "alpha")

@@ -4,6 +4,7 @@
 // checkpoints, the imitator.
 #pragma once
 
+#include <limits>
 #include <memory>
 
 #include "benchmark/learner.h"
@@ -26,6 +27,8 @@ struct DdtConfig {
   std::string optimizer = "rmsprop";  ///< rmsprop (paper) or adam.
   double lr = 5e-5;
   double init_alpha = 0.2;  ///< Initial entropy temperature (the authors' log 0.2).
+  /// SAC's target entropy [nats]; NaN means the paper's -|A|. Higher keeps the policy wider (more exploration).
+  double target_entropy = std::numeric_limits<double>::quiet_NaN();
   int64_t buffer_per_demo = 100000;
   int64_t total_buffer = 2000000;  ///< Per-demo capacity is min(buffer_per_demo, total_buffer / demos).
   int64_t env_steps = 20000000;

@@ -183,6 +183,33 @@ TEST(DdtLearner, SaveLoadRoundTripGivesTheSameActions) {
   }
 }
 
+// The temperature chases the target entropy: an unreachable target (above the entropy of the uniform policy on the
+// 1.2-scaled square, log 5.76 = 1.75 nats) drives it up, the paper's -|A| drives it down from its initial 0.2.
+TEST(DdtLearner, TargetEntropyOptionMovesTheTemperature) {
+  Fixture f;
+  const auto final_alpha = [&](const std::vector<std::pair<std::string, std::string>>& options) {
+    auto l = std::make_unique<DdtLearner>();
+    l->set_budget(Budget{"smoke"});
+    l->set_options(options);
+    DdtConfig c = tiny(600);
+    c.target_entropy = l->ddt_config().target_entropy;
+    l->set_config(c);
+    auto env = f.suite.make_env(f.setting, f.data);
+    l->setup({env->observation_space(), env->action_space(), env->horizon()});
+    l->train(f.ctx(5, ""));
+    return std::pair(l->stats().alpha, l->config());
+  };
+  const auto [wide, wide_config] = final_alpha({{"target_entropy", "5"}});
+  const auto [paper, paper_config] = final_alpha({});
+  EXPECT_GT(wide, 0.2);
+  EXPECT_LT(paper, 0.2);
+  EXPECT_EQ(wide_config.dump().find("\"target_entropy\":5") != std::string::npos, true) << wide_config.dump();
+  EXPECT_NE(paper_config.dump().find("\"target_entropy\":\"-|A|\""), std::string::npos) << paper_config.dump();
+  DdtLearner bad;
+  EXPECT_THROW(bad.set_options({{"target_entropy", "wide"}}), InputError);
+  EXPECT_THROW(bad.set_options({{"target_entropy", "1e9"}}), InputError);
+}
+
 TEST(DdtLearner, NonFiniteTrainingStopsWithAClearMessage) {
   Fixture f;
   DdtConfig c = tiny(2000);
