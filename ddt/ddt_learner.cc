@@ -575,7 +575,7 @@ void DdtLearner::train(const TrainContext& ctx) {
     std::unique_ptr<Env> env = ctx.make_env();
     const auto run_one = [&](const Demo& d, uint64_t seed) {
       auto im = imitator(d);
-      const float* obs = env->reset({&d, 0, c.start_noise, seed, true});
+      const float* obs = env->reset({&d, 0, -1, seed, true});  // the setting's own start noise, as in evaluation
       std::vector<float> a(ad);
       while (true) {
         im->act(obs, a.data());
@@ -853,6 +853,8 @@ void DdtLearner::apply_options() {
       c.warmup_steps = integer(k, v, 0, 1e9);
     else if (k == "buffer_per_demo")
       c.buffer_per_demo = integer(k, v, 16, 1e8);
+    else if (k == "start_noise")
+      c.start_noise = number(k, v, -1, 0.5);
     else if (k == "target_entropy")
       c.target_entropy = number(k, v, -100, 100);
     else if (k == "gamma")

@@ -185,7 +185,7 @@ TEST(DdtLearner, SaveLoadRoundTripGivesTheSameActions) {
 
 // The temperature chases the target entropy: an unreachable target (above the entropy of the uniform policy on the
 // 1.2-scaled square, log 5.76 = 1.75 nats) drives it up, the paper's -|A| drives it down from its initial 0.2.
-TEST(DdtLearner, TargetEntropyOptionMovesTheTemperature) {
+TEST(DdtLearner, TargetEntropyOptionMovesTheTemperatureAndBadExplorationOptionsAreRefused) {
   Fixture f;
   const auto final_alpha = [&](const std::vector<std::pair<std::string, std::string>>& options) {
     auto l = std::make_unique<DdtLearner>();
@@ -208,6 +208,7 @@ TEST(DdtLearner, TargetEntropyOptionMovesTheTemperature) {
   DdtLearner bad;
   EXPECT_THROW(bad.set_options({{"target_entropy", "wide"}}), InputError);
   EXPECT_THROW(bad.set_options({{"target_entropy", "1e9"}}), InputError);
+  EXPECT_THROW(bad.set_options({{"start_noise", "0.9"}}), InputError);  // would start inside walls
 }
 
 TEST(DdtLearner, NonFiniteTrainingStopsWithAClearMessage) {
