@@ -103,14 +103,16 @@ DdtConfig ddt_preset(const std::string& budget, int64_t obs, int64_t act) {
 
 json DdtConfig::to_json() const {
   const auto n = [](const NetDef& d) {
-    return json{{"d_model", d.d_model},
-                {"heads", d.heads},
-                {"ff", d.ff},
-                {"encoder_layers", d.encoder_layers},
-                {"attention_layers", d.attention_layers},
-                {"action_scale", d.action_scale},
-                {"architecture", d.demo_keys ? "demonstration-transformer" : "standard-transformer"},
-                {"attention_scores", d.tied_distance ? "tied-distance" : "dot-product"}};
+    json j{{"d_model", d.d_model},
+           {"heads", d.heads},
+           {"ff", d.ff},
+           {"encoder_layers", d.encoder_layers},
+           {"attention_layers", d.attention_layers},
+           {"action_scale", d.action_scale},
+           {"architecture", d.demo_keys ? "demonstration-transformer" : "standard-transformer"},
+           {"attention_scores", d.tied_distance ? "tied-distance" : "dot-product"}};
+    if (d.normalize_obs) j["observations"] = "box-normalised";  // absent = raw: older configs keep their hashes
+    return j;
   };
   json critic_json = n(critic);
   if (critic.shared_trunk) critic_json["trunk"] = "shared";  // absent = separate: older configs keep their hashes
@@ -290,6 +292,10 @@ void DdtLearner::setup(const TaskSpaces& spaces) {
   // The preset and the options were applied by set_budget / set_options; only the sizes come from the task.
   config_.actor.obs_dim = config_.critic.obs_dim = od;
   config_.actor.act_dim = config_.critic.act_dim = ad;
+  for (NetDef* n : {&config_.actor, &config_.critic}) {
+    n->obs_low = spaces.observation.low;
+    n->obs_high = spaces.observation.high;
+  }
 }
 
 namespace {
@@ -803,6 +809,7 @@ void DdtLearner::load(const std::string& dir) {
     n.action_scale = a.at("action_scale").get<double>();
     n.demo_keys = a.value("architecture", std::string("demonstration-transformer")) == "demonstration-transformer";
     n.tied_distance = a.value("attention_scores", std::string("dot-product")) == "tied-distance";
+    n.normalize_obs = a.value("observations", std::string("raw")) == "box-normalised";  // bounds: in the weights
     if (n.d_model < 1 || n.heads < 1 || n.d_model % n.heads != 0 || n.encoder_layers < 1 || n.attention_layers < 1)
       throw InputError("its actor sizes are inconsistent");
   } catch (const std::exception& e) {
@@ -892,6 +899,9 @@ void DdtLearner::apply_options() {
       if (v != "dot-product" && v != "tied-distance")
         throw InputError("ddt option attention_scores=" + v + " must be dot-product or tied-distance");
       c.actor.tied_distance = c.critic.tied_distance = v == "tied-distance";
+    } else if (k == "obs_norm") {
+      if (v != "raw" && v != "box") throw InputError("ddt option obs_norm=" + v + " must be raw or box");
+      c.actor.normalize_obs = c.critic.normalize_obs = v == "box";
     } else if (k == "critic_trunk") {
       if (v != "separate" && v != "shared")
         throw InputError("ddt option critic_trunk=" + v + " must be separate or shared");

@@ -57,10 +57,15 @@ FastActor::FastActor(ActorImpl& actor, const float* demo_states, const float* de
   state_encoder_ = def_.demo_keys ? key_encoder : copy(*trunk.query_encoder);  // encodes the query
   const Encoder value_encoder = copy(*trunk.value_encoder);
   const int64_t od = def_.obs_dim, ad = def_.act_dim, d = def_.d_model;
+  if (def_.normalize_obs) {
+    const torch::Tensor center = trunk.obs_center.contiguous(), inv = trunk.obs_inv_half_range.contiguous();
+    obs_center_ = Eigen::Map<const Vec>(center.data_ptr<float>(), od);
+    obs_inv_half_range_ = Eigen::Map<const Vec>(inv.data_ptr<float>(), od);
+  }
   Mat keys(length, d), values(length, d);
   Vec sa(od + ad);
   for (int64_t t = 0; t < length; ++t) {
-    const Eigen::Map<const Vec> s(demo_states + t * od, od);
+    const Vec s = prepare(demo_states + t * od);
     sa.head(od) = s;
     sa.tail(ad) = Eigen::Map<const Vec>(demo_actions + t * ad, ad);
     values.row(t) = value_encoder(sa).transpose();
@@ -91,10 +96,16 @@ FastActor::FastActor(ActorImpl& actor, const float* demo_states, const float* de
   mu_ = copy(actor.mu);
 }
 
+FastActor::Vec FastActor::prepare(const float* obs) const {
+  const Eigen::Map<const Vec> x(obs, def_.obs_dim);
+  if (obs_center_.size() == 0) return x;
+  return (x - obs_center_).cwiseProduct(obs_inv_half_range_);
+}
+
 void FastActor::act(const float* obs, float* action, std::vector<float>* attention) const {
   const int64_t heads = def_.heads, dh = def_.d_model / def_.heads;
   const float scale = 1.0f / std::sqrt(static_cast<float>(dh));
-  Vec c = state_encoder_(Eigen::Map<const Vec>(obs, def_.obs_dim));
+  Vec c = state_encoder_(prepare(obs));
   Vec att(def_.d_model);
   for (size_t li = 0; li < layers_.size(); ++li) {
     const Layer& l = layers_[li];

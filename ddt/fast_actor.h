@@ -49,6 +49,8 @@ class FastActor {
   static Encoder copy(TokenEncoderImpl& e);
 
   NetDef def_;
+  Vec obs_center_, obs_inv_half_range_;  ///< The trunk's observation normalisation (empty: raw observations).
+  Vec prepare(const float* obs) const;
   Encoder state_encoder_;
   std::vector<Layer> layers_;
   Norm final_norm_;

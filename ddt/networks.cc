@@ -130,6 +130,20 @@ torch::Tensor DemoAttentionImpl::forward_naive(const torch::Tensor& c, const tor
 }
 
 DemoTransformerImpl::DemoTransformerImpl(const NetDef& d) : def(d) {
+  if (def.normalize_obs) {
+    // Filled from the box here; a loaded model overwrites them with its own saved bounds.
+    torch::Tensor center = torch::zeros({def.obs_dim}), inv = torch::ones({def.obs_dim});
+    if (static_cast<int64_t>(def.obs_low.size()) == def.obs_dim &&
+        static_cast<int64_t>(def.obs_high.size()) == def.obs_dim)
+      for (int64_t i = 0; i < def.obs_dim; ++i) {
+        const float lo = def.obs_low[static_cast<size_t>(i)], hi = def.obs_high[static_cast<size_t>(i)];
+        if (!(hi > lo) || !std::isfinite(hi - lo)) continue;  // unbounded or flat: raw
+        center[i] = 0.5f * (lo + hi);
+        inv[i] = 2.0f / (hi - lo);
+      }
+    obs_center = register_buffer("obs_center", center);
+    obs_inv_half_range = register_buffer("obs_inv_half_range", inv);
+  }
   state_encoder = register_module("state_encoder", TokenEncoder(def.obs_dim, def));
   value_encoder = register_module("value_encoder", TokenEncoder(def.obs_dim + def.act_dim, def));
   if (!def.demo_keys) query_encoder = register_module("query_encoder", TokenEncoder(def.obs_dim, def));
@@ -138,8 +152,12 @@ DemoTransformerImpl::DemoTransformerImpl(const NetDef& d) : def(d) {
   final_norm = register_module("final_norm", LayerNormE(def.members, def.d_model));
 }
 
+torch::Tensor DemoTransformerImpl::prepare(const torch::Tensor& obs) const {
+  return def.normalize_obs ? (obs - obs_center) * obs_inv_half_range : obs;
+}
+
 torch::Tensor DemoTransformerImpl::encode_query(const torch::Tensor& obs) {
-  const torch::Tensor x = for_members(obs, def.members);
+  const torch::Tensor x = for_members(prepare(obs), def.members);
   return def.demo_keys ? state_encoder(x) : query_encoder(x);
 }
 
@@ -147,9 +165,10 @@ DemoMemory DemoTransformerImpl::encode_demo(const torch::Tensor& demo_states, co
                                             const torch::Tensor& pad) {
   DemoMemory m;
   m.pad = pad;
-  const torch::Tensor values = value_encoder(for_members(torch::cat({demo_states, demo_actions}, -1), def.members));
+  const torch::Tensor states = prepare(demo_states);
+  const torch::Tensor values = value_encoder(for_members(torch::cat({states, demo_actions}, -1), def.members));
   const torch::Tensor keys =
-      def.demo_keys ? state_encoder(for_members(demo_states, def.members)) : values;  // shared with the query
+      def.demo_keys ? state_encoder(for_members(states, def.members)) : values;  // shared with the query
   for (DemoAttention& layer : layers) {
     auto [kp, vp] = layer->project(keys, values);
     m.keys.push_back(kp);
@@ -166,8 +185,9 @@ torch::Tensor DemoTransformerImpl::forward(const torch::Tensor& obs, const DemoM
 
 torch::Tensor DemoTransformerImpl::forward_naive(const torch::Tensor& obs, const torch::Tensor& demo_states,
                                                  const torch::Tensor& demo_actions, const torch::Tensor& pad) {
-  const torch::Tensor values = value_encoder(for_members(torch::cat({demo_states, demo_actions}, -1), def.members));
-  const torch::Tensor keys = def.demo_keys ? state_encoder(for_members(demo_states, def.members)) : values;
+  const torch::Tensor states = prepare(demo_states);
+  const torch::Tensor values = value_encoder(for_members(torch::cat({states, demo_actions}, -1), def.members));
+  const torch::Tensor keys = def.demo_keys ? state_encoder(for_members(states, def.members)) : values;
   torch::Tensor c = encode_query(obs);
   for (DemoAttention& layer : layers) c = layer->forward_naive(c, keys, values, pad);
   return final_norm(c);

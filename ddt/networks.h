@@ -42,6 +42,11 @@ struct NetDef {
   /// as image-based SAC shares its encoder between the twins; the trunk is the update's largest cost, so this
   /// halves the critic's cost (a deviation, `critic_trunk=shared`; the quick and standard presets' default).
   bool shared_trunk = false;
+  /// true: observations are mapped to [-1, 1] per dimension by the observation box [obs_low, obs_high] before
+  /// every encoder (query, keys, values), so a 5-unit ray and a 12-unit coordinate enter on one scale; the bounds
+  /// are stored with the weights. false: raw values, as the paper and the authors' code (`obs_norm=box`).
+  bool normalize_obs = false;
+  std::vector<float> obs_low, obs_high;  ///< The observation box (obs_dim each) when normalize_obs.
 };
 
 /// E independent linear maps y_e = x_e W_e^T + b_e as one batched matmul. x: [E, ..., in] -> [E, ..., out].
@@ -112,6 +117,9 @@ struct DemoTransformerImpl : torch::nn::Module {
   torch::Tensor forward_naive(const torch::Tensor& obs, const torch::Tensor& demo_states,
                               const torch::Tensor& demo_actions, const torch::Tensor& pad);
   NetDef def;
+  /// obs [..., obs] -> the encoders' input: (obs - center) * inv_half_range when def.normalize_obs, else obs.
+  torch::Tensor prepare(const torch::Tensor& obs) const;
+  torch::Tensor obs_center, obs_inv_half_range;  ///< Buffers [obs] (registered only when def.normalize_obs).
   TokenEncoder state_encoder{nullptr}, value_encoder{nullptr};
   TokenEncoder query_encoder{nullptr};  ///< Only in the standard-transformer ablation.
   /// obs [G, M, obs] -> [E, G, M, d].

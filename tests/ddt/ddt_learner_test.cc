@@ -171,6 +171,23 @@ TEST(DdtLearner, SaveLoadRoundTripGivesTheSameActions) {
   ic->act(demo.state(0, 10), y);
   EXPECT_EQ(x[0], y[0]);
   EXPECT_THROW(f.learner(tiny(300))->load(tmp("missing")), InputError);
+  // A model trained on normalised observations brings its box along: a raw-configured learner acts the same.
+  DdtConfig boxed = tiny(300);
+  boxed.actor.normalize_obs = boxed.critic.normalize_obs = true;
+  auto n = f.learner(boxed);
+  n->train(f.ctx(5, ""));
+  const std::string boxed_dir = tmp("boxed");
+  n->save(boxed_dir);
+  auto m = f.learner(tiny(300));
+  m->load(boxed_dir);
+  auto in = n->imitator(demo), im = m->imitator(demo);
+  for (int t = 0; t < demo.length; ++t) {
+    in->act(demo.state(t, 10), x);
+    im->act(demo.state(t, 10), y);
+    EXPECT_EQ(x[0], y[0]);
+    EXPECT_EQ(x[1], y[1]);
+  }
+  EXPECT_NE(n->config().dump().find("box-normalised"), std::string::npos);
   // A model of the older network layout (no "network_format" field) is refused by name, not by a torch error.
   json old = read_json_file(dir + "/config.json");
   old.erase("network_format");

@@ -3,16 +3,25 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace osil::ddt {
 namespace {
 
-// (demonstration transformer?, tied-distance attention scores?)
-class FastActorArch : public ::testing::TestWithParam<std::pair<bool, bool>> {};
+struct Arch {
+  bool demo_keys, tied_distance, normalize_obs;
+};
+class FastActorArch : public ::testing::TestWithParam<Arch> {};
 
 TEST_P(FastActorArch, EqualsTheTorchActor) {
   NetDef d;
-  d.demo_keys = GetParam().first;
-  d.tied_distance = GetParam().second;
+  d.demo_keys = GetParam().demo_keys;
+  d.tied_distance = GetParam().tied_distance;
+  d.normalize_obs = GetParam().normalize_obs;
+  for (int i = 0; i < 10; ++i) {  // a box of mixed scales, one dimension unbounded (left raw)
+    d.obs_low.push_back(i == 3 ? -INFINITY : -1.0f - 2.0f * i);
+    d.obs_high.push_back(i == 3 ? INFINITY : 3.0f * i + 0.5f);
+  }
   d.d_model = 64;
   d.heads = 4;
   d.ff = 96;
@@ -36,7 +45,22 @@ TEST_P(FastActorArch, EqualsTheTorchActor) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Ddt, FastActorArch,
-                         ::testing::Values(std::pair{true, false}, std::pair{false, false}, std::pair{true, true}));
+                         ::testing::Values(Arch{true, false, false}, Arch{false, false, false}, Arch{true, true, false},
+                                           Arch{true, true, true}, Arch{false, false, true}));
+
+// The box maps to [-1, 1] per dimension before every encoder; an unbounded dimension passes raw.
+TEST(DemoTransformer, NormalisedObservationsSpanMinusOneToOne) {
+  NetDef d;
+  d.obs_dim = 3;
+  d.normalize_obs = true;
+  d.obs_low = {0.0f, -12.0f, -INFINITY};
+  d.obs_high = {5.0f, 12.0f, INFINITY};
+  DemoTransformer t(d);
+  const auto x = t->prepare(torch::tensor({{0.0f, -12.0f, 7.0f}, {5.0f, 12.0f, -7.0f}, {2.5f, 3.0f, 0.0f}}));
+  EXPECT_TRUE(torch::allclose(x, torch::tensor({{-1.0f, -1.0f, 7.0f}, {1.0f, 1.0f, -7.0f}, {0.0f, 0.25f, 0.0f}}))) << x;
+  d.normalize_obs = false;
+  EXPECT_EQ(DemoTransformer(d)->named_buffers().size(), 0u);  // raw models keep their saved layout
+}
 
 }  // namespace
 }  // namespace osil::ddt
