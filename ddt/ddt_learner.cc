@@ -116,6 +116,8 @@ json DdtConfig::to_json() const {
   };
   json critic_json = n(critic);
   if (critic.shared_trunk) critic_json["trunk"] = "shared";  // absent = separate: older configs keep their hashes
+  json reward_json{{"variant", to_string(reward.variant)}, {"eta", reward.eta}, {"alpha", reward.alpha}};
+  if (!reward.bonus_on_timeout) reward_json["progress_bonus_at"] = "termination";  // absent = every end
   return {{"preset", preset},
           {"network_format", kNetworkFormat},
           {"actor", n(actor)},
@@ -137,7 +139,7 @@ json DdtConfig::to_json() const {
           {"num_envs", num_envs},
           {"start", "uniform demo step + uniform noise"},
           {"start_noise", start_noise},
-          {"reward", {{"variant", to_string(reward.variant)}, {"eta", reward.eta}, {"alpha", reward.alpha}}},
+          {"reward", reward_json},
           {"curriculum", curriculum ? "failure-rate" : "uniform"}};
 }
 
@@ -457,8 +459,8 @@ void DdtLearner::train(const TrainContext& ctx) {
     for (int t = 0; t < d.length; ++t) {
       probe->sim_state(sim.data());
       const StepResult& r = probe->step(d.action(t, ad));
-      const OsilRewardTerms rw =
-          osil_reward(c.reward, d, sim_dim, ad, sim.data(), d.action(t, ad), r.reward, r.terminated || r.truncated);
+      const OsilRewardTerms rw = osil_reward(c.reward, d, sim_dim, ad, sim.data(), d.action(t, ad), r.reward,
+                                             c.reward.pays_bonus(r.terminated, r.truncated));
       dt.rows.push(obs.data(), d.action(t, ad), static_cast<float>(rw.reward), r.obs, r.terminated, od, ad);
       obs.assign(r.obs, r.obs + od);
       if (r.terminated || r.truncated) break;
@@ -670,8 +672,8 @@ void DdtLearner::train(const TrainContext& ctx) {
         env.sim_state(sim.data());
         const StepResult& r = env.step(act + j * static_cast<int64_t>(ad));
         const bool end = r.terminated || r.truncated;
-        const OsilRewardTerms rw =
-            osil_reward(c.reward, d, sim_dim, ad, sim.data(), act + j * static_cast<int64_t>(ad), r.reward, end);
+        const OsilRewardTerms rw = osil_reward(c.reward, d, sim_dim, ad, sim.data(), act + j * static_cast<int64_t>(ad),
+                                               r.reward, c.reward.pays_bonus(r.terminated, r.truncated));
         S.buffers[static_cast<size_t>(demo_of[static_cast<size_t>(e)])].push(
             obs[static_cast<size_t>(e)].data(), act + j * static_cast<int64_t>(ad), static_cast<float>(rw.reward),
             r.obs, r.terminated, od, ad);
@@ -872,7 +874,11 @@ void DdtLearner::apply_options() {
       c.reward.eta = number(k, v, 0, 1e6);
     else if (k == "reward")
       c.reward.variant = parse_reward_variant(v);
-    else if (k == "optimizer") {
+    else if (k == "progress_bonus_at") {
+      if (v != "end" && v != "termination")
+        throw InputError("ddt option progress_bonus_at=" + v + " must be end (every episode end) or termination");
+      c.reward.bonus_on_timeout = v == "end";
+    } else if (k == "optimizer") {
       if (v != "adam" && v != "rmsprop") throw InputError("ddt option optimizer=" + v + " must be adam or rmsprop");
       c.optimizer = v;
     } else if (k == "curriculum")

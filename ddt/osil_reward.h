@@ -26,6 +26,12 @@ struct OsilRewardDef {
   double alpha = 100.0;  ///< Task-reward scale: 1 / (c (1 - gamma)) with c = 1, gamma = 0.99 (paper Table 5).
   // kAuthors only:
   double progress_bonus = 20.0;
+  /// Whether a time-out pays the progress bonus. The authors' code pays it at every episode end and treats the
+  /// time-out as terminal; with truncation bootstrapped (as here), a bonus on time-outs is a reward that recurs in
+  /// whatever states the agent waits in, so it pays to wait (docs/results-vpam.md, session 5).
+  /// false (`progress_bonus_at=termination`): only success and death pay it.
+  bool bonus_on_timeout = true;
+  bool pays_bonus(bool terminated, bool truncated) const { return terminated || (truncated && bonus_on_timeout); }
   double goal_reward = 100.0, death_reward = -20.0, scale = 10.0;
 };
 

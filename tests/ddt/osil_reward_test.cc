@@ -64,6 +64,22 @@ TEST(OsilReward, AuthorsVariantByHand) {
   EXPECT_NEAR(r(2, 0, 1, 0, 1, true), 12.1, 1e-12);
 }
 
+// Waiting on the demo path (zero action, |a_bar| = 1) earns 1 - 0 - 1 = 0 per step; a time-out there pays the
+// progress bonus only under progress_bonus_at=end (the authors'); success and death pay it either way.
+TEST(OsilReward, ProgressBonusOnTimeOutsIsAnOption) {
+  const Demo d = line();
+  OsilRewardDef def;
+  def.variant = RewardVariant::kAuthors;
+  const double s[2] = {1, 0};
+  const float wait[2] = {0, 0};
+  const auto timeout = [&] { return osil_reward(def, d, 2, 2, s, wait, 0, def.pays_bonus(false, true)).reward; };
+  EXPECT_NEAR(osil_reward(def, d, 2, 2, s, wait, 0, def.pays_bonus(false, false)).reward, 0.0, 1e-12);
+  EXPECT_NEAR(timeout(), 20.0 * 2 / 3 / 10, 1e-12);
+  def.bonus_on_timeout = false;
+  EXPECT_NEAR(timeout(), 0.0, 1e-12);
+  EXPECT_NEAR(osil_reward(def, d, 2, 2, s, wait, -1, def.pays_bonus(true, false)).reward, (40.0 / 3 - 20) / 10, 1e-12);
+}
+
 TEST(OsilReward, TaskOnlyAblation) {
   const Demo d = line();
   OsilRewardDef def;
