@@ -112,6 +112,7 @@ json DdtConfig::to_json() const {
            {"architecture", d.demo_keys ? "demonstration-transformer" : "standard-transformer"},
            {"attention_scores", d.tied_distance ? "tied-distance" : "dot-product"}};
     if (d.normalize_obs) j["observations"] = "box-normalised";  // absent = raw: older configs keep their hashes
+    if (d.position_prior > 0) j["position_prior"] = {{"weight", d.position_prior}, {"dims", d.position_dims}};
     return j;
   };
   json critic_json = n(critic);
@@ -294,9 +295,20 @@ void DdtLearner::setup(const TaskSpaces& spaces) {
   // The preset and the options were applied by set_budget / set_options; only the sizes come from the task.
   config_.actor.obs_dim = config_.critic.obs_dim = od;
   config_.actor.act_dim = config_.critic.act_dim = ad;
+  // The position prior reads the agent's position: the observation dimensions named "x ..." and "y ...".
+  std::vector<int64_t> position_dims;
+  for (size_t i = 0; i < spaces.observation.names.size(); ++i) {
+    const std::string& name = spaces.observation.names[i];
+    if (name.rfind("x ", 0) == 0 || name.rfind("y ", 0) == 0) position_dims.push_back(static_cast<int64_t>(i));
+  }
+  if (config_.actor.position_prior > 0 && position_dims.empty())
+    throw InputError(
+        "ddt option position_prior needs the agent's position in the observation (dimensions named "
+        "'x ...' and 'y ...'); this task has none (a no-coords setting?)");
   for (NetDef* n : {&config_.actor, &config_.critic}) {
     n->obs_low = spaces.observation.low;
     n->obs_high = spaces.observation.high;
+    n->position_dims = n->position_prior > 0 ? position_dims : std::vector<int64_t>{};
   }
 }
 
@@ -812,6 +824,14 @@ void DdtLearner::load(const std::string& dir) {
     n.demo_keys = a.value("architecture", std::string("demonstration-transformer")) == "demonstration-transformer";
     n.tied_distance = a.value("attention_scores", std::string("dot-product")) == "tied-distance";
     n.normalize_obs = a.value("observations", std::string("raw")) == "box-normalised";  // bounds: in the weights
+    n.position_prior = 0;
+    n.position_dims.clear();
+    if (a.contains("position_prior")) {
+      n.position_prior = a.at("position_prior").at("weight").get<double>();
+      n.position_dims = a.at("position_prior").at("dims").get<std::vector<int64_t>>();
+      for (const int64_t i : n.position_dims)
+        if (i < 0 || i >= n.obs_dim) throw InputError("its position_prior dims are outside the observation");
+    }
     if (n.d_model < 1 || n.heads < 1 || n.d_model % n.heads != 0 || n.encoder_layers < 1 || n.attention_layers < 1)
       throw InputError("its actor sizes are inconsistent");
   } catch (const std::exception& e) {
@@ -905,6 +925,8 @@ void DdtLearner::apply_options() {
       if (v != "dot-product" && v != "tied-distance")
         throw InputError("ddt option attention_scores=" + v + " must be dot-product or tied-distance");
       c.actor.tied_distance = c.critic.tied_distance = v == "tied-distance";
+    } else if (k == "position_prior") {
+      c.actor.position_prior = c.critic.position_prior = number(k, v, 0, 1e4);
     } else if (k == "obs_norm") {
       if (v != "raw" && v != "box") throw InputError("ddt option obs_norm=" + v + " must be raw or box");
       c.actor.normalize_obs = c.critic.normalize_obs = v == "box";

@@ -62,6 +62,12 @@ FastActor::FastActor(ActorImpl& actor, const float* demo_states, const float* de
     obs_center_ = Eigen::Map<const Vec>(center.data_ptr<float>(), od);
     obs_inv_half_range_ = Eigen::Map<const Vec>(inv.data_ptr<float>(), od);
   }
+  if (def_.position_prior > 0) {
+    demo_positions_.resize(length, static_cast<Eigen::Index>(def_.position_dims.size()));
+    for (int64_t t = 0; t < length; ++t)
+      for (size_t j = 0; j < def_.position_dims.size(); ++j)
+        demo_positions_(t, static_cast<Eigen::Index>(j)) = demo_states[t * od + def_.position_dims[j]];
+  }
   Mat keys(length, d), values(length, d);
   Vec sa(od + ad);
   for (int64_t t = 0; t < length; ++t) {
@@ -107,6 +113,12 @@ void FastActor::act(const float* obs, float* action, std::vector<float>* attenti
   const float scale = 1.0f / std::sqrt(static_cast<float>(dh));
   Vec c = state_encoder_(prepare(obs));
   Vec att(def_.d_model);
+  Vec bias;  // the position prior's logits, the same for every layer and head
+  if (demo_positions_.size() > 0) {
+    Eigen::RowVectorXf p(demo_positions_.cols());
+    for (Eigen::Index j = 0; j < p.size(); ++j) p[j] = obs[def_.position_dims[static_cast<size_t>(j)]];
+    bias = -static_cast<float>(def_.position_prior) * (demo_positions_.rowwise() - p).rowwise().squaredNorm();
+  }
   for (size_t li = 0; li < layers_.size(); ++li) {
     const Layer& l = layers_[li];
     const Vec q = l.q(c);
@@ -117,6 +129,7 @@ void FastActor::act(const float* obs, float* action, std::vector<float>* attenti
       Vec s = l.keys.middleCols(h * dh, dh) * q.segment(h * dh, dh);
       if (def_.tied_distance) s = 2.0f * s - l.key_sq.col(h);  // -|q - k|^2 up to a per-query constant
       s *= scale;
+      if (bias.size() > 0) s += bias;
       s = (s.array() - s.maxCoeff()).exp();
       s /= s.sum();
       att.segment(h * dh, dh) = l.values.middleCols(h * dh, dh).transpose() * s;

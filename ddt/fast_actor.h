@@ -50,6 +50,7 @@ class FastActor {
 
   NetDef def_;
   Vec obs_center_, obs_inv_half_range_;  ///< The trunk's observation normalisation (empty: raw observations).
+  Mat demo_positions_;                   ///< [L, P] raw demo positions when the position prior is on.
   Vec prepare(const float* obs) const;
   Encoder state_encoder_;
   std::vector<Layer> layers_;

@@ -105,17 +105,20 @@ torch::Tensor DemoAttentionImpl::scores(const torch::Tensor& qp, const torch::Te
 }
 
 torch::Tensor DemoAttentionImpl::forward(const torch::Tensor& c, const torch::Tensor& kp, const torch::Tensor& vp,
-                                         const torch::Tensor& pad) {
+                                         const torch::Tensor& pad, const torch::Tensor& bias) {
   const int64_t E = c.size(0), G = c.size(1), M = c.size(2);
   const torch::Tensor qp = (tied_distance ? k(c) : q(c)).view({E, G, M, heads, d_head}).transpose(2, 3);
-  const torch::Tensor w = masked_softmax(scores(qp, kp), pad);  // [E, G, h, M, L]
+  torch::Tensor s = scores(qp, kp);  // [E, G, h, M, L]
+  if (bias.defined()) s = s + bias.unsqueeze(0).unsqueeze(2);
+  const torch::Tensor w = masked_softmax(s, pad);
   const torch::Tensor att = torch::matmul(w, vp).transpose(2, 3).reshape({E, G, M, heads * d_head});
   torch::Tensor h = norm1(c + out(att));
   return norm2(h + ff2(leaky(ff1(h))));
 }
 
 torch::Tensor DemoAttentionImpl::forward_naive(const torch::Tensor& c, const torch::Tensor& keys,
-                                               const torch::Tensor& values, const torch::Tensor& pad) {
+                                               const torch::Tensor& values, const torch::Tensor& pad,
+                                               const torch::Tensor& bias) {
   const int64_t E = c.size(0), G = c.size(1), M = c.size(2), L = keys.size(2), D = keys.size(3);
   // Tile the demo for every query, then project: [E, G, M, L, d] (the authors' cost).
   const torch::Tensor kt = keys.unsqueeze(2).expand({E, G, M, L, D}).contiguous();
@@ -123,7 +126,9 @@ torch::Tensor DemoAttentionImpl::forward_naive(const torch::Tensor& c, const tor
   const torch::Tensor kp = k(kt).view({E, G, M, L, heads, d_head}).permute({0, 1, 2, 4, 3, 5});  // [E,G,M,h,L,dh]
   const torch::Tensor vp = v(vt).view({E, G, M, L, heads, d_head}).permute({0, 1, 2, 4, 3, 5});
   const torch::Tensor qp = (tied_distance ? k(c) : q(c)).view({E, G, M, heads, 1, d_head});  // [E,G,M,h,1,dh]
-  const torch::Tensor w = masked_softmax(scores(qp, kp), pad);                               // [E,G,M,h,1,L]
+  torch::Tensor s = scores(qp, kp);                                                          // [E,G,M,h,1,L]
+  if (bias.defined()) s = s + bias.view({1, G, M, 1, 1, L});
+  const torch::Tensor w = masked_softmax(s, pad);
   const torch::Tensor att = torch::matmul(w, vp).reshape({E, G, M, heads * d_head});
   torch::Tensor h = norm1(c + out(att));
   return norm2(h + ff2(leaky(ff1(h))));
@@ -156,6 +161,14 @@ torch::Tensor DemoTransformerImpl::prepare(const torch::Tensor& obs) const {
   return def.normalize_obs ? (obs - obs_center) * obs_inv_half_range : obs;
 }
 
+torch::Tensor DemoTransformerImpl::position_bias(const torch::Tensor& obs, const torch::Tensor& demo_positions) const {
+  if (def.position_prior <= 0) return {};
+  const torch::Tensor dims = torch::tensor(def.position_dims, torch::kLong);
+  const torch::Tensor p = obs.index_select(-1, dims);                                      // [G, M, P]
+  const torch::Tensor d2 = (p.unsqueeze(2) - demo_positions.unsqueeze(1)).pow(2).sum(-1);  // [G, M, L]
+  return -def.position_prior * d2;
+}
+
 torch::Tensor DemoTransformerImpl::encode_query(const torch::Tensor& obs) {
   const torch::Tensor x = for_members(prepare(obs), def.members);
   return def.demo_keys ? state_encoder(x) : query_encoder(x);
@@ -165,6 +178,8 @@ DemoMemory DemoTransformerImpl::encode_demo(const torch::Tensor& demo_states, co
                                             const torch::Tensor& pad) {
   DemoMemory m;
   m.pad = pad;
+  if (def.position_prior > 0)
+    m.positions = demo_states.index_select(-1, torch::tensor(def.position_dims, torch::kLong));
   const torch::Tensor states = prepare(demo_states);
   const torch::Tensor values = value_encoder(for_members(torch::cat({states, demo_actions}, -1), def.members));
   const torch::Tensor keys =
@@ -179,7 +194,9 @@ DemoMemory DemoTransformerImpl::encode_demo(const torch::Tensor& demo_states, co
 
 torch::Tensor DemoTransformerImpl::forward(const torch::Tensor& obs, const DemoMemory& memory) {
   torch::Tensor c = encode_query(obs);
-  for (size_t n = 0; n < layers.size(); ++n) c = layers[n]->forward(c, memory.keys[n], memory.values[n], memory.pad);
+  const torch::Tensor bias = memory.positions.defined() ? position_bias(obs, memory.positions) : torch::Tensor();
+  for (size_t n = 0; n < layers.size(); ++n)
+    c = layers[n]->forward(c, memory.keys[n], memory.values[n], memory.pad, bias);
   return final_norm(c);
 }
 
@@ -189,7 +206,11 @@ torch::Tensor DemoTransformerImpl::forward_naive(const torch::Tensor& obs, const
   const torch::Tensor values = value_encoder(for_members(torch::cat({states, demo_actions}, -1), def.members));
   const torch::Tensor keys = def.demo_keys ? state_encoder(for_members(states, def.members)) : values;
   torch::Tensor c = encode_query(obs);
-  for (DemoAttention& layer : layers) c = layer->forward_naive(c, keys, values, pad);
+  const torch::Tensor bias =
+      def.position_prior > 0
+          ? position_bias(obs, demo_states.index_select(-1, torch::tensor(def.position_dims, torch::kLong)))
+          : torch::Tensor();
+  for (DemoAttention& layer : layers) c = layer->forward_naive(c, keys, values, pad, bias);
   return final_norm(c);
 }
 

@@ -47,6 +47,12 @@ struct NetDef {
   /// are stored with the weights. false: raw values, as the paper and the authors' code (`obs_norm=box`).
   bool normalize_obs = false;
   std::vector<float> obs_low, obs_high;  ///< The observation box (obs_dim each) when normalize_obs.
+  /// > 0: every attention logit gets -position_prior * |p - p_i|^2, with p the visited state's position and p_i the
+  /// demo step's, both read raw from the observation dimensions `position_dims` [world units]: a nearest-demo-state
+  /// prior on position alone, so that rays changed by an obstacle do not move the attention off the agent's place
+  /// on the demo (a deviation, `position_prior=<1/units^2>`; 0 is the paper's attention).
+  double position_prior = 0;
+  std::vector<int64_t> position_dims;
 };
 
 /// E independent linear maps y_e = x_e W_e^T + b_e as one batched matmul. x: [E, ..., in] -> [E, ..., out].
@@ -82,6 +88,7 @@ TORCH_MODULE(TokenEncoder);
 struct DemoMemory {
   std::vector<torch::Tensor> keys, values;  ///< Per layer: [E, G, heads, L, d_head].
   torch::Tensor pad;                        ///< [G, L] bool, true on padding tokens (or undefined: none).
+  torch::Tensor positions;                  ///< [G, L, P] raw demo positions when the position prior is on.
 };
 
 /// One demo-attention layer: c = LN(c + MHA(c, K, V)); c = LN(c + FFN(c)). The fusion "c_k = c_{k-1} (+) v''".
@@ -90,11 +97,12 @@ struct DemoAttentionImpl : torch::nn::Module {
   /// Projects this layer's keys and values: [E, G, L, d] -> [E, G, h, L, d_head].
   std::pair<torch::Tensor, torch::Tensor> project(const torch::Tensor& keys, const torch::Tensor& values);
   /// c: [E, G, M, d]; k, v: this layer's projections.
+  /// bias: [G, M, L] added to every head's logits (or undefined: none).
   torch::Tensor forward(const torch::Tensor& c, const torch::Tensor& k, const torch::Tensor& v,
-                        const torch::Tensor& pad);
+                        const torch::Tensor& pad, const torch::Tensor& bias = {});
   /// The authors' way: keys and values tiled per query before projection ([E, G, M, L, d]). Same math.
   torch::Tensor forward_naive(const torch::Tensor& c, const torch::Tensor& keys, const torch::Tensor& values,
-                              const torch::Tensor& pad);
+                              const torch::Tensor& pad, const torch::Tensor& bias = {});
   /// Attention logits from projected queries [..., M, dh] and keys [..., L, dh] -> [..., M, L].
   torch::Tensor scores(const torch::Tensor& qp, const torch::Tensor& kp) const;
   int64_t heads, d_head;
@@ -119,6 +127,8 @@ struct DemoTransformerImpl : torch::nn::Module {
   NetDef def;
   /// obs [..., obs] -> the encoders' input: (obs - center) * inv_half_range when def.normalize_obs, else obs.
   torch::Tensor prepare(const torch::Tensor& obs) const;
+  /// The position prior's logit bias [G, M, L] for obs [G, M, obs] and demo positions [G, L, P]; undefined when off.
+  torch::Tensor position_bias(const torch::Tensor& obs, const torch::Tensor& demo_positions) const;
   torch::Tensor obs_center, obs_inv_half_range;  ///< Buffers [obs] (registered only when def.normalize_obs).
   TokenEncoder state_encoder{nullptr}, value_encoder{nullptr};
   TokenEncoder query_encoder{nullptr};  ///< Only in the standard-transformer ablation.

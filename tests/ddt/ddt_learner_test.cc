@@ -228,6 +228,37 @@ TEST(DdtLearner, TargetEntropyOptionMovesTheTemperatureAndBadExplorationOptionsA
   EXPECT_THROW(bad.set_options({{"start_noise", "0.9"}}), InputError);  // would start inside walls
 }
 
+// The position prior finds the agent's position by the observation's names, travels with a saved model, and is
+// refused where the observation has no position.
+TEST(DdtLearner, PositionPriorReadsTheCoordinatesAndRoundTrips) {
+  Fixture f;
+  DdtConfig c = tiny(300);
+  c.actor.position_prior = c.critic.position_prior = 1.0;
+  auto l = f.learner(c);
+  EXPECT_EQ(l->ddt_config().actor.position_dims, (std::vector<int64_t>{8, 9}));  // after the 8 rays
+  l->train(f.ctx(5, ""));
+  const std::string dir = tmp("prior");
+  l->save(dir);
+  auto m = f.learner(tiny(300));
+  m->load(dir);
+  EXPECT_EQ(m->ddt_config().actor.position_prior, 1.0);
+  const Demo& demo = *f.data.split("new_demo")[0];
+  auto il = l->imitator(demo), im = m->imitator(demo);
+  float x[2], y[2];
+  for (int t = 0; t < demo.length; ++t) {
+    il->act(demo.state(t, 10), x);
+    im->act(demo.state(t, 10), y);
+    EXPECT_EQ(x[0], y[0]);
+    EXPECT_EQ(x[1], y[1]);
+  }
+  const std::string no_coords = "single-map/no-obstacles/no-coords";
+  const Dataset data = f.suite.generate_dataset(no_coords, 0, "smoke");
+  auto env = f.suite.make_env(no_coords, data);
+  DdtLearner blind;
+  blind.set_config(c);
+  EXPECT_THROW(blind.setup({env->observation_space(), env->action_space(), env->horizon()}), InputError);
+}
+
 TEST(DdtLearner, NonFiniteTrainingStopsWithAClearMessage) {
   Fixture f;
   DdtConfig c = tiny(2000);

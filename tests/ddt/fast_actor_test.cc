@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace osil::ddt {
@@ -10,6 +11,7 @@ namespace {
 
 struct Arch {
   bool demo_keys, tied_distance, normalize_obs;
+  double position_prior = 0;
 };
 class FastActorArch : public ::testing::TestWithParam<Arch> {};
 
@@ -18,6 +20,8 @@ TEST_P(FastActorArch, EqualsTheTorchActor) {
   d.demo_keys = GetParam().demo_keys;
   d.tied_distance = GetParam().tied_distance;
   d.normalize_obs = GetParam().normalize_obs;
+  d.position_prior = GetParam().position_prior;
+  if (d.position_prior > 0) d.position_dims = {8, 9};
   for (int i = 0; i < 10; ++i) {  // a box of mixed scales, one dimension unbounded (left raw)
     d.obs_low.push_back(i == 3 ? -INFINITY : -1.0f - 2.0f * i);
     d.obs_high.push_back(i == 3 ? INFINITY : 3.0f * i + 0.5f);
@@ -46,7 +50,39 @@ TEST_P(FastActorArch, EqualsTheTorchActor) {
 
 INSTANTIATE_TEST_SUITE_P(Ddt, FastActorArch,
                          ::testing::Values(Arch{true, false, false}, Arch{false, false, false}, Arch{true, true, false},
-                                           Arch{true, true, true}, Arch{false, false, true}));
+                                           Arch{true, true, true}, Arch{false, false, true},
+                                           Arch{true, true, false, 0.5}, Arch{true, false, true, 2.0}));
+
+// A strong position prior puts the attention on the demo step nearest to the agent's position, whatever the weights.
+TEST(FastActor, StrongPositionPriorAttendsToTheNearestDemoPosition) {
+  NetDef d;
+  d.d_model = 32;
+  d.heads = 4;
+  d.ff = 48;
+  d.encoder_layers = 2;
+  d.attention_layers = 2;
+  d.tied_distance = true;
+  d.position_prior = 50;
+  d.position_dims = {8, 9};
+  torch::manual_seed(4);
+  Actor actor(d);
+  const int64_t L = 9;
+  auto ds = torch::randn({L, 10});
+  for (int64_t t = 0; t < L; ++t) ds[t][8] = static_cast<float>(t), ds[t][9] = 0.0f;  // a straight demo, 1 unit a step
+  const auto da = torch::randn({L, 2});
+  FastActor fast(*actor, ds.data_ptr<float>(), da.data_ptr<float>(), L);
+  for (const int64_t target : {0, 3, 8}) {
+    auto obs = torch::randn({10}) * 4;  // rays unlike any demo state's
+    obs[8] = static_cast<float>(target) + 0.2f;
+    obs[9] = -0.3f;
+    float a[2];
+    std::vector<float> attention;
+    fast.act(obs.data_ptr<float>(), a, &attention);
+    const auto peak = std::max_element(attention.begin(), attention.end()) - attention.begin();
+    EXPECT_EQ(peak, target);
+    EXPECT_GT(attention[static_cast<size_t>(target)], 0.9f);
+  }
+}
 
 // The box maps to [-1, 1] per dimension before every encoder; an unbounded dimension passes raw.
 TEST(DemoTransformer, NormalisedObservationsSpanMinusOneToOne) {

@@ -46,6 +46,32 @@ TEST_P(Scores, GroupedAttentionEqualsNaiveAttention) {
 
 INSTANTIATE_TEST_SUITE_P(Networks, Scores, ::testing::Values(false, true));
 
+// The position prior adds -beta |p - p_i|^2 to every logit: grouped and naive attention still agree, padding is
+// still ignored, and the prior changes the output (it is wired in).
+TEST_P(Scores, PositionPriorKeepsGroupedEqualToNaive) {
+  torch::manual_seed(2);
+  NetDef def = small();
+  def.tied_distance = GetParam();
+  def.position_prior = 0.7;
+  def.position_dims = {8, 9};
+  DemoTransformer trunk(def);
+  const int64_t G = 2, M = 4, L = 6;
+  const auto obs = torch::randn({G, M, 10}) * 3, ds = torch::randn({G, L, 10}) * 3, da = torch::randn({G, L, 2});
+  auto pad = torch::zeros({G, L}, torch::kBool);
+  pad.index_put_({1, torch::indexing::Slice(3, L)}, true);
+  const auto grouped = trunk->forward(obs, trunk->encode_demo(ds, da, pad));
+  EXPECT_LT((grouped - trunk->forward_naive(obs, ds, da, pad)).abs().max().item<float>(), 1e-5);
+  auto ds2 = ds.clone();
+  ds2.index_put_({1, torch::indexing::Slice(3, L)}, 1000.0);
+  EXPECT_LT((trunk->forward(obs, trunk->encode_demo(ds2, da, pad)) - grouped).abs().max().item<float>(), 1e-5);
+  NetDef off = def;
+  off.position_prior = 0;
+  DemoTransformer plain(off);
+  torch::NoGradGuard guard;
+  for (size_t i = 0; i < plain->parameters().size(); ++i) plain->parameters()[i].copy_(trunk->parameters()[i]);
+  EXPECT_GT((plain->forward(obs, plain->encode_demo(ds, da, pad)) - grouped).abs().max().item<float>(), 1e-3);
+}
+
 TEST(Networks, TiedDistanceScoresPickTheNearestKey) {
   // With one projection for query and keys, the first layer's scores are -|W (e(s) - e(s_i))|^2 / sqrt(dh) up to a
   // per-query constant: a query equal to a demo state scores that state highest, at initialisation.
