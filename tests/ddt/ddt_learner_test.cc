@@ -66,6 +66,18 @@ uint64_t params_hash(const Actor& a) {
   return h;
 }
 
+// Two learners' imitators give bit-identical actions along every state of a demo.
+void expect_same_actions(const Learner& a, const Learner& b, const Demo& demo) {
+  auto ia = a.imitator(demo), ib = b.imitator(demo);
+  float x[2], y[2];
+  for (int t = 0; t < demo.length; ++t) {
+    ia->act(demo.state(t, 10), x);
+    ib->act(demo.state(t, 10), y);
+    EXPECT_EQ(x[0], y[0]) << "step " << t;
+    EXPECT_EQ(x[1], y[1]) << "step " << t;
+  }
+}
+
 std::string tmp(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("osil-ddt-" + std::to_string(::getpid())) / name;
   fs::remove_all(d);
@@ -151,25 +163,14 @@ TEST(DdtLearner, SaveLoadRoundTripGivesTheSameActions) {
   auto b = f.learner(tiny(300));
   b->load(dir);
   const Demo& demo = *f.data.split("new_demo")[0];
-  auto ia = a->imitator(demo), ib = b->imitator(demo);
-  float x[2], y[2];
-  for (int t = 0; t < demo.length; ++t) {
-    ia->act(demo.state(t, 10), x);
-    ib->act(demo.state(t, 10), y);
-    EXPECT_EQ(x[0], y[0]);
-    EXPECT_EQ(x[1], y[1]);
-  }
+  expect_same_actions(*a, *b, demo);
   // The model's own configuration decides the actor: a learner set up with another size loads it all the same.
   DdtConfig other = tiny(300);
   other.actor.d_model = 32;
   other.lr = 0.5;
   auto c = f.learner(other);
   c->load(dir);
-  auto ic = c->imitator(demo);
-  ia->reset(), ic->reset();
-  ia->act(demo.state(0, 10), x);
-  ic->act(demo.state(0, 10), y);
-  EXPECT_EQ(x[0], y[0]);
+  expect_same_actions(*a, *c, demo);
   EXPECT_THROW(f.learner(tiny(300))->load(tmp("missing")), InputError);
   // A model trained on normalised observations brings its box along: a raw-configured learner acts the same.
   DdtConfig boxed = tiny(300);
@@ -180,13 +181,7 @@ TEST(DdtLearner, SaveLoadRoundTripGivesTheSameActions) {
   n->save(boxed_dir);
   auto m = f.learner(tiny(300));
   m->load(boxed_dir);
-  auto in = n->imitator(demo), im = m->imitator(demo);
-  for (int t = 0; t < demo.length; ++t) {
-    in->act(demo.state(t, 10), x);
-    im->act(demo.state(t, 10), y);
-    EXPECT_EQ(x[0], y[0]);
-    EXPECT_EQ(x[1], y[1]);
-  }
+  expect_same_actions(*n, *m, demo);
   EXPECT_NE(n->config().dump().find("box-normalised"), std::string::npos);
   // A model of the older network layout (no "network_format" field) is refused by name, not by a torch error.
   json old = read_json_file(dir + "/config.json");
@@ -242,15 +237,7 @@ TEST(DdtLearner, PositionPriorReadsTheCoordinatesAndRoundTrips) {
   auto m = f.learner(tiny(300));
   m->load(dir);
   EXPECT_EQ(m->ddt_config().actor.position_prior, 1.0);
-  const Demo& demo = *f.data.split("new_demo")[0];
-  auto il = l->imitator(demo), im = m->imitator(demo);
-  float x[2], y[2];
-  for (int t = 0; t < demo.length; ++t) {
-    il->act(demo.state(t, 10), x);
-    im->act(demo.state(t, 10), y);
-    EXPECT_EQ(x[0], y[0]);
-    EXPECT_EQ(x[1], y[1]);
-  }
+  expect_same_actions(*l, *m, *f.data.split("new_demo")[0]);
   const std::string no_coords = "single-map/no-obstacles/no-coords";
   const Dataset data = f.suite.generate_dataset(no_coords, 0, "smoke");
   auto env = f.suite.make_env(no_coords, data);
