@@ -149,6 +149,7 @@ DemoTransformerImpl::DemoTransformerImpl(const NetDef& d) : def(d) {
     obs_center = register_buffer("obs_center", center);
     obs_inv_half_range = register_buffer("obs_inv_half_range", inv);
   }
+  if (def.position_prior > 0) position_index = torch::tensor(def.position_dims, torch::kLong);
   state_encoder = register_module("state_encoder", TokenEncoder(def.obs_dim, def));
   value_encoder = register_module("value_encoder", TokenEncoder(def.obs_dim + def.act_dim, def));
   if (!def.demo_keys) query_encoder = register_module("query_encoder", TokenEncoder(def.obs_dim, def));
@@ -161,10 +162,12 @@ torch::Tensor DemoTransformerImpl::prepare(const torch::Tensor& obs) const {
   return def.normalize_obs ? (obs - obs_center) * obs_inv_half_range : obs;
 }
 
+torch::Tensor DemoTransformerImpl::positions(const torch::Tensor& states) const {
+  return states.index_select(-1, position_index);
+}
+
 torch::Tensor DemoTransformerImpl::position_bias(const torch::Tensor& obs, const torch::Tensor& demo_positions) const {
-  if (def.position_prior <= 0) return {};
-  const torch::Tensor dims = torch::tensor(def.position_dims, torch::kLong);
-  const torch::Tensor p = obs.index_select(-1, dims);                                      // [G, M, P]
+  const torch::Tensor p = positions(obs);                                                  // [G, M, P]
   const torch::Tensor d2 = (p.unsqueeze(2) - demo_positions.unsqueeze(1)).pow(2).sum(-1);  // [G, M, L]
   return -def.position_prior * d2;
 }
@@ -178,8 +181,7 @@ DemoMemory DemoTransformerImpl::encode_demo(const torch::Tensor& demo_states, co
                                             const torch::Tensor& pad) {
   DemoMemory m;
   m.pad = pad;
-  if (def.position_prior > 0)
-    m.positions = demo_states.index_select(-1, torch::tensor(def.position_dims, torch::kLong));
+  if (def.position_prior > 0) m.positions = positions(demo_states);
   const torch::Tensor states = prepare(demo_states);
   const torch::Tensor values = value_encoder(for_members(torch::cat({states, demo_actions}, -1), def.members));
   const torch::Tensor keys =
@@ -206,10 +208,7 @@ torch::Tensor DemoTransformerImpl::forward_naive(const torch::Tensor& obs, const
   const torch::Tensor values = value_encoder(for_members(torch::cat({states, demo_actions}, -1), def.members));
   const torch::Tensor keys = def.demo_keys ? state_encoder(for_members(states, def.members)) : values;
   torch::Tensor c = encode_query(obs);
-  const torch::Tensor bias =
-      def.position_prior > 0
-          ? position_bias(obs, demo_states.index_select(-1, torch::tensor(def.position_dims, torch::kLong)))
-          : torch::Tensor();
+  const torch::Tensor bias = def.position_prior > 0 ? position_bias(obs, positions(demo_states)) : torch::Tensor();
   for (DemoAttention& layer : layers) c = layer->forward_naive(c, keys, values, pad, bias);
   return final_norm(c);
 }

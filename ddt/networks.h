@@ -127,8 +127,12 @@ struct DemoTransformerImpl : torch::nn::Module {
   NetDef def;
   /// obs [..., obs] -> the encoders' input: (obs - center) * inv_half_range when def.normalize_obs, else obs.
   torch::Tensor prepare(const torch::Tensor& obs) const;
-  /// The position prior's logit bias [G, M, L] for obs [G, M, obs] and demo positions [G, L, P]; undefined when off.
+  /// The raw position dimensions of states [..., obs] -> [..., P] (position prior only).
+  torch::Tensor positions(const torch::Tensor& states) const;
+  /// The position prior's logit bias [G, M, L] for obs [G, M, obs] and demo positions [G, L, P].
   torch::Tensor position_bias(const torch::Tensor& obs, const torch::Tensor& demo_positions) const;
+  torch::Tensor position_index;  ///< def.position_dims as a tensor, built once (not saved: it is in the config).
+
   torch::Tensor obs_center, obs_inv_half_range;  ///< Buffers [obs] (registered only when def.normalize_obs).
   TokenEncoder state_encoder{nullptr}, value_encoder{nullptr};
   TokenEncoder query_encoder{nullptr};  ///< Only in the standard-transformer ablation.
