@@ -90,6 +90,12 @@ class Learner {
   /// Everything imitator() needs; parameter-free learners write nothing.
   virtual void save(const std::string& dir) const {}
   virtual void load(const std::string& dir) {}
+  /// Diagnostics (render --q-probe): the learner's action values Q(obs, a; demo) for n actions (n * act_dim floats),
+  /// where it has a critic loaded; false where it has none.
+  virtual bool q_values(const Demo& demo, const float* obs, const std::vector<float>& actions,
+                        std::vector<float>* q) const {
+    return false;
+  }
 
  protected:
   TaskSpaces spaces_;

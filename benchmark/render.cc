@@ -4,13 +4,16 @@
 #include <cairo-svg.h>
 #include <cairo.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 #include <vector>
 
 #include "benchmark/render_surface.h"
 #include "benchmark/runner.h"
 #include "suites/core/error.h"
+#include "suites/core/io.h"
 #include "suites/vpam/vpam_env.h"
 
 namespace osil {
@@ -141,6 +144,19 @@ std::string render_vpam(const Suite& suite, const RenderRequest& req) {
   std::vector<float> rays(8);
   const vpam::VpamConfig& cfg = env->config();
   env->world().rays(ray_x, ray_y, cfg.ray_length, cfg.diagonal_length(), rays.data());
+  if (!req.q_probe.empty() && !req.learner) throw InputError("--q-probe needs --learner");
+  std::ostringstream q_csv;
+  std::vector<float> probe_moves;  // 16 directions x {0.5, 1} world units, then the three named actions
+  if (!req.q_probe.empty()) {
+    for (const double len : {0.5, 1.0})
+      for (int k = 0; k < 16; ++k) {
+        probe_moves.push_back(static_cast<float>(len * std::cos(k * M_PI / 8)));
+        probe_moves.push_back(static_cast<float>(len * std::sin(k * M_PI / 8)));
+      }
+    q_csv << "step,x,y";
+    for (const std::string& n : env->observation_space().names) q_csv << ",obs:" << n;
+    q_csv << ",nearest_demo_step,policy_dx,policy_dy,q_policy,q_stay,demo_dx,demo_dy,q_demo,best_dx,best_dy,q_best\n";
+  }
   if (req.learner) {
     std::unique_ptr<Imitator> im = req.learner->imitator(demo);
     im->reset();
@@ -148,6 +164,29 @@ std::string render_vpam(const Suite& suite, const RenderRequest& req) {
     int steps = 0;
     while (true) {
       im->act(obs, action);
+      if (!req.q_probe.empty()) {
+        // The nearest demo step by position (the reward's i*), its action, and the probe moves.
+        int nearest = 0;
+        double best_d2 = INFINITY;
+        for (int t = 0; t < demo.length; ++t) {
+          const double dx = env->x() - demo.sim_states[2 * t], dy = env->y() - demo.sim_states[2 * t + 1];
+          if (dx * dx + dy * dy < best_d2) best_d2 = dx * dx + dy * dy, nearest = t;
+        }
+        const float* demo_action = demo.action(nearest, 2);
+        std::vector<float> moves = probe_moves;
+        moves.insert(moves.end(), {action[0], action[1], 0.0f, 0.0f, demo_action[0], demo_action[1]});
+        std::vector<float> q;
+        if (!req.learner->q_values(demo, obs, moves, &q))
+          throw InputError("--q-probe: this learner has no critic loaded (give a training checkpoint, seed_<k>.ckpt, "
+                           "as --model)");
+        const size_t n_grid = probe_moves.size() / 2;
+        const size_t best = static_cast<size_t>(std::max_element(q.begin(), q.begin() + n_grid) - q.begin());
+        q_csv << steps << "," << env->x() << "," << env->y();
+        for (size_t i = 0; i < env->observation_space().dim(); ++i) q_csv << "," << obs[i];
+        q_csv << "," << nearest << "," << action[0] << "," << action[1] << "," << q[n_grid] << "," << q[n_grid + 1]
+              << "," << demo_action[0] << "," << demo_action[1] << "," << q[n_grid + 2] << "," << moves[2 * best]
+              << "," << moves[2 * best + 1] << "," << q[best] << "\n";
+      }
       std::vector<float> w;
       if (req.attention) {
         if (!im->attention(&w)) throw InputError("--attention: this learner's imitator has no attention to draw");
@@ -168,6 +207,7 @@ std::string render_vpam(const Suite& suite, const RenderRequest& req) {
         break;
       }
     }
+    if (!req.q_probe.empty()) write_file_atomic(req.q_probe, q_csv.str());
   }
 
   Canvas cv;

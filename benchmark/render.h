@@ -19,6 +19,10 @@ struct RenderRequest {
   int ray_step = 0;        ///< Draw the rays at this rollout step (demo step without a learner).
   bool attention = false;  ///< Draw the imitator's attention over demo steps beside the rollout.
   std::string out;         ///< .svg or .png
+  /// Diagnostics: where not empty, a CSV of the learner's action values along the rollout (Learner::q_values; a DDT
+  /// training checkpoint): per step the observation, and Q of the policy's action, of standing still, of the
+  /// nearest demo step's action and of the best of 32 probe moves (16 directions x 0.5 and 1 world unit).
+  std::string q_probe;
 };
 
 /// Draws the request with the suite's renderer; returns a one-line summary of the episode. Throws InputError on bad

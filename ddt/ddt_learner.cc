@@ -119,7 +119,7 @@ json DdtConfig::to_json() const {
   if (critic.shared_trunk) critic_json["trunk"] = "shared";  // absent = separate: older configs keep their hashes
   json reward_json{{"variant", to_string(reward.variant)}, {"eta", reward.eta}, {"alpha", reward.alpha}};
   if (!reward.bonus_on_timeout) reward_json["progress_bonus_at"] = "termination";  // absent = every end
-  return {{"preset", preset},
+  json j{{"preset", preset},
           {"network_format", kNetworkFormat},
           {"actor", n(actor)},
           {"critic", critic_json},
@@ -142,6 +142,8 @@ json DdtConfig::to_json() const {
           {"start_noise", start_noise},
           {"reward", reward_json},
           {"curriculum", curriculum ? "failure-rate" : "uniform"}};
+  if (timeouts_terminal) j["timeouts"] = "terminal";  // absent = bootstrapped: older configs keep their hashes
+  return j;
 }
 
 namespace {
@@ -387,7 +389,8 @@ void sac_update(DdtLearner::State& S, const DdtConfig& c, size_t od, size_t ad, 
     for (auto& k : am_fixed.keys) k = k.detach();
     for (auto& v : am_fixed.values) v = v.detach();
 
-    // Critic: y = r + gamma (1 - terminated) (min Q_target(s', a') - alpha log pi(a' | s')). Truncation bootstraps.
+    // Critic: y = r + gamma (1 - terminated) (min Q_target(s', a') - alpha log pi(a' | s')). Truncation bootstraps
+    // (unless timeouts=terminal, the authors' rule: then the buffers store time-outs as terminal).
     torch::Tensor y;
     {
       torch::NoGradGuard guard;
@@ -447,6 +450,7 @@ void DdtLearner::train(const TrainContext& ctx) {
   const std::vector<const Demo*>& demos = ctx.seen;
   if (demos.empty()) throw InputError("DDT needs at least one training demo");
   state_ = std::make_unique<State>(c, ctx.seed);
+  critics_loaded_ = true;
   State& S = *state_;
   const int n_demos = static_cast<int>(demos.size());
   std::unique_ptr<Env> probe = ctx.make_env();
@@ -473,7 +477,8 @@ void DdtLearner::train(const TrainContext& ctx) {
       const StepResult& r = probe->step(d.action(t, ad));
       const OsilRewardTerms rw = osil_reward(c.reward, d, sim_dim, ad, sim.data(), d.action(t, ad), r.reward,
                                              c.reward.pays_bonus(r.terminated, r.truncated));
-      dt.rows.push(obs.data(), d.action(t, ad), static_cast<float>(rw.reward), r.obs, r.terminated, od, ad);
+      dt.rows.push(obs.data(), d.action(t, ad), static_cast<float>(rw.reward), r.obs,
+                   c.stores_terminal(r.terminated, r.truncated), od, ad);
       obs.assign(r.obs, r.obs + od);
       if (r.terminated || r.truncated) break;
     }
@@ -688,7 +693,7 @@ void DdtLearner::train(const TrainContext& ctx) {
                                                r.reward, c.reward.pays_bonus(r.terminated, r.truncated));
         S.buffers[static_cast<size_t>(demo_of[static_cast<size_t>(e)])].push(
             obs[static_cast<size_t>(e)].data(), act + j * static_cast<int64_t>(ad), static_cast<float>(rw.reward),
-            r.obs, r.terminated, od, ad);
+            r.obs, c.stores_terminal(r.terminated, r.truncated), od, ad);
         obs[static_cast<size_t>(e)].assign(r.obs, r.obs + od);
         if (end) {
           active[static_cast<size_t>(e)] = false;
@@ -801,6 +806,34 @@ void DdtLearner::save(const std::string& dir) const {
   write_json_file((fs::path(dir) / "config.json").string(), config_.to_json());
 }
 
+namespace {
+
+// A network's sizes and options from its recorded configuration (DdtConfig::to_json's "actor" / "critic").
+void netdef_from_json(const json& a, NetDef& n) {
+  n.d_model = a.at("d_model").get<int64_t>();
+  n.heads = a.at("heads").get<int64_t>();
+  n.ff = a.at("ff").get<int64_t>();
+  n.encoder_layers = a.at("encoder_layers").get<int64_t>();
+  n.attention_layers = a.at("attention_layers").get<int64_t>();
+  n.action_scale = a.at("action_scale").get<double>();
+  n.demo_keys = a.value("architecture", std::string("demonstration-transformer")) == "demonstration-transformer";
+  n.tied_distance = a.value("attention_scores", std::string("dot-product")) == "tied-distance";
+  n.normalize_obs = a.value("observations", std::string("raw")) == "box-normalised";  // bounds: in the weights
+  n.shared_trunk = a.value("trunk", std::string("separate")) == "shared";
+  n.position_prior = 0;
+  n.position_dims.clear();
+  if (a.contains("position_prior")) {
+    n.position_prior = a.at("position_prior").at("weight").get<double>();
+    n.position_dims = a.at("position_prior").at("dims").get<std::vector<int64_t>>();
+    for (const int64_t i : n.position_dims)
+      if (i < 0 || i >= n.obs_dim) throw InputError("its position_prior dims are outside the observation");
+  }
+  if (n.d_model < 1 || n.heads < 1 || n.d_model % n.heads != 0 || n.encoder_layers < 1 || n.attention_layers < 1)
+    throw InputError("its network sizes are inconsistent");
+}
+
+}  // namespace
+
 void DdtLearner::load(const std::string& dir) {
   // A model folder (config.json + actor.pt, written after training) or a training checkpoint (state.json + actor.pt).
   const fs::path cfg = fs::path(dir) / "config.json", st = fs::path(dir) / "state.json",
@@ -811,31 +844,15 @@ void DdtLearner::load(const std::string& dir) {
       fs::exists(cfg) ? read_json_file(cfg.string()) : read_json_file(st.string()).value("config", json());
   check_network_format(saved, "DDT model '" + dir + "'");
   // The imitator needs the actor only: take its network from the model's own configuration, so a model trained with
-  // any options or budget loads without repeating them.
+  // any options or budget loads without repeating them. A training checkpoint also carries the critics, which
+  // q_values() reads (diagnostics).
+  const fs::path critic_weights = fs::path(dir) / "critics.pt";
+  const bool with_critics = !fs::exists(cfg) && fs::exists(critic_weights);
   try {
-    const json& a = saved.at("actor");
-    NetDef& n = config_.actor;
-    n.d_model = a.at("d_model").get<int64_t>();
-    n.heads = a.at("heads").get<int64_t>();
-    n.ff = a.at("ff").get<int64_t>();
-    n.encoder_layers = a.at("encoder_layers").get<int64_t>();
-    n.attention_layers = a.at("attention_layers").get<int64_t>();
-    n.action_scale = a.at("action_scale").get<double>();
-    n.demo_keys = a.value("architecture", std::string("demonstration-transformer")) == "demonstration-transformer";
-    n.tied_distance = a.value("attention_scores", std::string("dot-product")) == "tied-distance";
-    n.normalize_obs = a.value("observations", std::string("raw")) == "box-normalised";  // bounds: in the weights
-    n.position_prior = 0;
-    n.position_dims.clear();
-    if (a.contains("position_prior")) {
-      n.position_prior = a.at("position_prior").at("weight").get<double>();
-      n.position_dims = a.at("position_prior").at("dims").get<std::vector<int64_t>>();
-      for (const int64_t i : n.position_dims)
-        if (i < 0 || i >= n.obs_dim) throw InputError("its position_prior dims are outside the observation");
-    }
-    if (n.d_model < 1 || n.heads < 1 || n.d_model % n.heads != 0 || n.encoder_layers < 1 || n.attention_layers < 1)
-      throw InputError("its actor sizes are inconsistent");
+    netdef_from_json(saved.at("actor"), config_.actor);
+    if (with_critics) netdef_from_json(saved.at("critic"), config_.critic);
   } catch (const std::exception& e) {
-    throw InputError("DDT model '" + dir + "' has an unreadable actor configuration: " + e.what());
+    throw InputError("DDT model '" + dir + "' has an unreadable network configuration: " + e.what());
   }
   state_ = std::make_unique<State>(config_, 0);
   try {
@@ -843,6 +860,36 @@ void DdtLearner::load(const std::string& dir) {
   } catch (const c10::Error& e) {
     throw InputError("DDT model '" + weights.string() + "' cannot be read: " + std::string(e.what_without_backtrace()));
   }
+  critics_loaded_ = false;
+  if (with_critics) {
+    try {
+      torch::load(state_->critics, critic_weights.string());
+    } catch (const c10::Error& e) {
+      throw InputError("DDT checkpoint critics '" + critic_weights.string() +
+                       "' cannot be read: " + std::string(e.what_without_backtrace()));
+    }
+    critics_loaded_ = true;
+  }
+}
+
+bool DdtLearner::q_values(const Demo& demo, const float* obs, const std::vector<float>& actions,
+                          std::vector<float>* q) const {
+  if (!state_ || !critics_loaded_) return false;
+  const int64_t od = config_.critic.obs_dim, ad = config_.critic.act_dim;
+  const int64_t n = static_cast<int64_t>(actions.size()) / ad;
+  if (n * ad != static_cast<int64_t>(actions.size()))
+    throw InputError("q_values: the actions are not a whole number of " + std::to_string(ad) + "-float actions");
+  torch::NoGradGuard no_grad;
+  const auto f = torch::kFloat32;
+  // The demo memory exactly as training builds it for one demo: states [1, T, obs], actions [1, T, act], no padding.
+  const torch::Tensor ds = torch::from_blob(const_cast<float*>(demo.states.data()), {1, demo.length, od}, f).clone();
+  const torch::Tensor da = torch::from_blob(const_cast<float*>(demo.actions.data()), {1, demo.length, ad}, f).clone();
+  const DemoMemory m = state_->critics->trunk->encode_demo(ds, da, torch::Tensor());
+  const torch::Tensor o = torch::from_blob(const_cast<float*>(obs), {1, 1, od}, f).expand({1, n, od}).contiguous();
+  const torch::Tensor a = torch::from_blob(const_cast<float*>(actions.data()), {1, n, ad}, f).clone();
+  const torch::Tensor qmin = state_->critics->forward(o, a, m).amin(0).reshape({n}).contiguous();  // min over twins
+  q->assign(qmin.data_ptr<float>(), qmin.data_ptr<float>() + n);
+  return true;
 }
 
 void DdtLearner::set_budget(const Budget& budget) {
@@ -898,6 +945,10 @@ void DdtLearner::apply_options() {
       if (v != "end" && v != "termination")
         throw InputError("ddt option progress_bonus_at=" + v + " must be end (every episode end) or termination");
       c.reward.bonus_on_timeout = v == "end";
+    } else if (k == "timeouts") {
+      if (v != "bootstrap" && v != "terminal")
+        throw InputError("ddt option timeouts=" + v + " must be bootstrap (the default) or terminal (the authors')");
+      c.timeouts_terminal = v == "terminal";
     } else if (k == "optimizer") {
       if (v != "adam" && v != "rmsprop") throw InputError("ddt option optimizer=" + v + " must be adam or rmsprop");
       c.optimizer = v;
@@ -939,7 +990,8 @@ void DdtLearner::apply_options() {
                        "'; expected one of: env_steps, updates_per_step, lr, batch, demos_per_batch, demo_share, "
                        "num_envs, warmup_steps, buffer_per_demo, gamma, alpha, eta, reward, optimizer, curriculum, "
                        "eval_every_rounds, d_model, heads, ff, attention_layers, encoder_layers, checkpoint_every_s, "
-                       "architecture, attention_scores, critic_trunk");
+                       "architecture, attention_scores, critic_trunk, target_entropy, start_noise, obs_norm, "
+                       "progress_bonus_at, position_prior, timeouts");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
 }

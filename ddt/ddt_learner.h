@@ -38,6 +38,13 @@ struct DdtConfig {
   double start_noise = -1;      ///< Start noise at training, in the setting's units; < 0: the setting's own (VPAM 0.1).
   OsilRewardDef reward;
   bool curriculum = false;     ///< The authors' failure-rate curriculum over demos.
+  /// Time-outs in the TD target: false bootstraps them (the rule, a time-out is not a failure); true treats
+  /// them as terminal, as the authors' code does (option timeouts=terminal). With the bootstrap, a critic that
+  /// cannot tell a blocked place from the same place without obstacle keeps the blocked place's value high, since
+  /// nothing ever ends there (docs/results-vpam.md, session 6).
+  bool timeouts_terminal = false;
+  /// What a transition stores as "terminal" (no bootstrap) for an env step that ended this way.
+  bool stores_terminal(bool terminated, bool truncated) const { return terminated || (timeouts_terminal && truncated); }
   int eval_every_rounds = 50;  ///< Learning-curve point every this many rounds (0: never).
   int eval_demos = 20;         ///< Per split, for the learning curve.
   double checkpoint_every_s = 300;
@@ -59,7 +66,11 @@ class DdtLearner : public Learner {
   std::unique_ptr<Imitator> imitator(const Demo& demo) const override;
   json training_summary() const override;
   void save(const std::string& dir) const override;
+  /// A model folder (the actor) or a training checkpoint folder (the actor and, for q_values, the critics).
   void load(const std::string& dir) override;
+  /// min over the twin critics of Q(obs, a; demo); needs load() of a checkpoint folder.
+  bool q_values(const Demo& demo, const float* obs, const std::vector<float>& actions,
+                std::vector<float>* q) const override;
 
   /// Preset override (tests, benchmarks); call before setup().
   void set_config(const DdtConfig& c);
@@ -85,6 +96,7 @@ class DdtLearner : public Learner {
   bool config_fixed_ = false;
   std::vector<std::pair<std::string, std::string>> options_;
   std::unique_ptr<State> state_;
+  bool critics_loaded_ = false;  ///< load() read critics.pt (q_values works); training sets its own.
 };
 
 }  // namespace osil::ddt

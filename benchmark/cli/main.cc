@@ -196,6 +196,10 @@ int main(int argc, char** argv) {
   bool attention = false;
   render->add_option("--model", model_dir, "Trained model folder (a run's seed_<k>.model) for a trainable learner");
   render->add_flag("--attention", attention, "Draw the attention over demo steps beside the rollout (DDT)");
+  std::string q_probe;
+  render->add_option("--q-probe", q_probe,
+                     "Also write a CSV of the critic's action values along the rollout (DDT: --model a training "
+                     "checkpoint, seed_<k>.ckpt)");
 
   try {
     app.parse(argc, argv);
@@ -296,6 +300,7 @@ int main(int argc, char** argv) {
       req.ray_step = ray_step;
       req.attention = attention;
       req.out = out;
+      req.q_probe = q_probe;
       std::cout << osil::render(*suite, req) << "\n";
       return 0;
     }

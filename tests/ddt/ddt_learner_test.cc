@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -244,6 +245,51 @@ TEST(DdtLearner, PositionPriorReadsTheCoordinatesAndRoundTrips) {
   DdtLearner blind;
   blind.set_config(c);
   EXPECT_THROW(blind.setup({env->observation_space(), env->action_space(), env->horizon()}), InputError);
+}
+
+// render --q-probe reads the critics of a training checkpoint: loaded, they give the trained learner's values; a
+// model folder (the actor only) has none.
+TEST(DdtLearner, QValuesComeFromACheckpointsCritics) {
+  Fixture f;
+  const std::string ckpt = tmp("q-ckpt");
+  auto a = f.learner(tiny(300));
+  a->train(f.ctx(5, ckpt));
+  const Demo& demo = *f.data.split("new_demo")[0];
+  const std::vector<float> moves = {1, 0, 0, 1, -1, 0, 0, -1, 0, 0};
+  std::vector<float> qa, qb, none;
+  ASSERT_TRUE(a->q_values(demo, demo.state(1, 10), moves, &qa));
+  ASSERT_EQ(qa.size(), 5u);
+  auto b = f.learner(tiny(300));
+  b->load(ckpt);
+  ASSERT_TRUE(b->q_values(demo, demo.state(1, 10), moves, &qb));
+  for (size_t i = 0; i < qa.size(); ++i) {
+    EXPECT_TRUE(std::isfinite(qa[i]));
+    EXPECT_EQ(qa[i], qb[i]) << "move " << i;
+  }
+  EXPECT_NE(qa[0], qa[2]);  // the action reaches the value
+  expect_same_actions(*a, *b, demo);
+  const std::string model = tmp("q-model");
+  a->save(model);
+  auto c = f.learner(tiny(300));
+  c->load(model);
+  EXPECT_FALSE(c->q_values(demo, demo.state(1, 10), moves, &none));
+  EXPECT_THROW(a->q_values(demo, demo.state(1, 10), {1, 0, 0}, &none), InputError);  // not whole actions
+}
+
+// timeouts=terminal (the authors' rule) stores a time-out as terminal; the default bootstraps it. Recorded in the
+// configuration only when set, so the default's configuration (and every existing cell id) is unchanged.
+TEST(DdtLearner, TimeoutsOptionDecidesWhatATimeOutStores) {
+  DdtLearner authors, ours;
+  authors.set_budget(Budget{"quick"});
+  authors.set_options({{"timeouts", "terminal"}});
+  ours.set_budget(Budget{"quick"});
+  EXPECT_TRUE(authors.ddt_config().stores_terminal(false, true));
+  EXPECT_FALSE(ours.ddt_config().stores_terminal(false, true));
+  EXPECT_TRUE(ours.ddt_config().stores_terminal(true, false));
+  EXPECT_FALSE(ours.ddt_config().stores_terminal(false, false));
+  EXPECT_EQ(authors.config().value("timeouts", ""), "terminal");
+  EXPECT_FALSE(ours.config().contains("timeouts"));
+  EXPECT_THROW(ours.set_options({{"timeouts", "never"}}), InputError);
 }
 
 TEST(DdtLearner, NonFiniteTrainingStopsWithAClearMessage) {
