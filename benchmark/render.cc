@@ -110,6 +110,7 @@ std::string render(const Suite& suite, const RenderRequest& req) {
     throw InputError("--demo " + std::to_string(req.demo) + " is outside the dataset's 0.." +
                      std::to_string(d.demos.size() - 1));
   if (suite.name() == "vpam") return render_vpam(suite, req);
+  if (!req.q_probe.empty()) throw InputError("--q-probe is written for the vpam suite only");
   if (suite.name() == "gymnasium" || suite.name() == "metaworld") return render_mujoco(suite, req);
   throw InputError("render does not know how to draw suite '" + suite.name() + "'");
 }

@@ -194,7 +194,7 @@ int main(int argc, char** argv) {
   render->add_option("--out", out, "Output .svg or .png")->required();
   std::string model_dir;
   bool attention = false;
-  render->add_option("--model", model_dir, "Trained model folder (a run's seed_<k>.model) for a trainable learner");
+  render->add_option("--model", model_dir, "Trained model folder (a run's seed_<k>.model, or its training checkpoint seed_<k>.ckpt) for a trainable learner");
   render->add_flag("--attention", attention, "Draw the attention over demo steps beside the rollout (DDT)");
   std::string q_probe;
   render->add_option("--q-probe", q_probe,

@@ -158,6 +158,22 @@ TEST(Cli, DdtTrainsAndScoresAtSmokeSize) {
       cli("render --setting single-map/obstacles/coords --budget smoke --demo 1 --learner ddt --attention --model " +
           cell + ".model --out " + tmp("att.svg"));
   EXPECT_EQ(img.code, 0) << img.output;
+  // The critic's action values along the rollout come from the training checkpoint; a model folder has no critic.
+  const std::string csv = tmp("q.csv");
+  const Result probe = cli("render --setting single-map/obstacles/coords --budget smoke --demo 1 --learner ddt --model " +
+                           cell + ".ckpt --q-probe " + csv + " --out " + tmp("q.svg"));
+  EXPECT_EQ(probe.code, 0) << probe.output;
+  std::ifstream in(csv);
+  std::string header, row;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("step,x,y,", 0), 0u) << header;
+  EXPECT_NE(header.find("q_best"), std::string::npos) << header;
+  ASSERT_TRUE(static_cast<bool>(std::getline(in, row)));
+  EXPECT_EQ(row.rfind("0,", 0), 0u) << row;
+  const Result no_critic = cli("render --setting single-map/obstacles/coords --budget smoke --demo 1 --learner ddt "
+                               "--model " + cell + ".model --q-probe " + tmp("q2.csv") + " --out " + tmp("q2.svg"));
+  EXPECT_EQ(no_critic.code, 2);
+  EXPECT_NE(no_critic.output.find("no critic"), std::string::npos) << no_critic.output;
 }
 
 TEST(Cli, MujocoSuitesRunThroughTheSameRunner) {
