@@ -143,6 +143,7 @@ json DdtConfig::to_json() const {
           {"reward", reward_json},
           {"curriculum", curriculum ? "failure-rate" : "uniform"}};
   if (timeouts_terminal) j["timeouts"] = "terminal";  // absent = bootstrapped: older configs keep their hashes
+  if (stall_explore > 0) j["stall_explore"] = stall_explore;  // absent = off
   return j;
 }
 
@@ -636,11 +637,15 @@ void DdtLearner::train(const TrainContext& ctx) {
   std::vector<std::unique_ptr<Env>> envs;
   for (int e = 0; e < c.num_envs; ++e) envs.push_back(ctx.make_env());
   auto last_ckpt = Clock::now();
-  std::vector<float> obs_batch, act_out;
+  std::vector<float> obs_batch, act_out, random_action(ad);
   while (S.stats.env_steps < c.env_steps) {
     std::vector<int> demo_of(static_cast<size_t>(c.num_envs));
     std::vector<std::vector<float>> obs(static_cast<size_t>(c.num_envs));
     std::vector<bool> active(static_cast<size_t>(c.num_envs), true);
+    // Stall-triggered exploration (c.stall_explore): per episode, its best nearest demo step so far, the steps since
+    // it last advanced, and the random actions still to take.
+    std::vector<int> best_nearest(static_cast<size_t>(c.num_envs), -1), since_advance(best_nearest.size(), 0),
+        explore_left(best_nearest.size(), 0);
     for (int e = 0; e < c.num_envs; ++e) {
       int di = static_cast<int>(S.rng.index(static_cast<uint64_t>(n_demos)));
       if (c.curriculum && !S.rng.bernoulli(0.1)) {  // the authors' sampler: proportional to failure rate
@@ -687,13 +692,29 @@ void DdtLearner::train(const TrainContext& ctx) {
         Env& env = *envs[static_cast<size_t>(e)];
         const Demo& d = *demos[static_cast<size_t>(demo_of[static_cast<size_t>(e)])];
         env.sim_state(sim.data());
-        const StepResult& r = env.step(act + j * static_cast<int64_t>(ad));
+        const float* a = act + j * static_cast<int64_t>(ad);
+        const size_t es = static_cast<size_t>(e);
+        if (explore_left[es] > 0) {  // a uniform action from the box instead of the policy's
+          --explore_left[es];
+          for (size_t k = 0; k < ad; ++k)
+            random_action[k] = static_cast<float>(S.rng.uniform(spaces_.action.low[k], spaces_.action.high[k]));
+          a = random_action.data();
+        }
+        const StepResult& r = env.step(a);
         const bool end = r.terminated || r.truncated;
-        const OsilRewardTerms rw = osil_reward(c.reward, d, sim_dim, ad, sim.data(), act + j * static_cast<int64_t>(ad),
-                                               r.reward, c.reward.pays_bonus(r.terminated, r.truncated));
-        S.buffers[static_cast<size_t>(demo_of[static_cast<size_t>(e)])].push(
-            obs[static_cast<size_t>(e)].data(), act + j * static_cast<int64_t>(ad), static_cast<float>(rw.reward),
-            r.obs, c.stores_terminal(r.terminated, r.truncated), od, ad);
+        const OsilRewardTerms rw =
+            osil_reward(c.reward, d, sim_dim, ad, sim.data(), a, r.reward, c.reward.pays_bonus(r.terminated, r.truncated));
+        S.buffers[static_cast<size_t>(demo_of[es])].push(obs[es].data(), a, static_cast<float>(rw.reward), r.obs,
+                                                         c.stores_terminal(r.terminated, r.truncated), od, ad);
+        if (c.stall_explore > 0) {
+          if (rw.nearest > best_nearest[es]) {
+            best_nearest[es] = rw.nearest;
+            since_advance[es] = 0;
+          } else if (++since_advance[es] >= c.stall_explore && explore_left[es] == 0) {
+            explore_left[es] = c.stall_explore;
+            since_advance[es] = 0;
+          }
+        }
         obs[static_cast<size_t>(e)].assign(r.obs, r.obs + od);
         if (end) {
           active[static_cast<size_t>(e)] = false;
@@ -949,6 +970,8 @@ void DdtLearner::apply_options() {
       if (v != "bootstrap" && v != "terminal")
         throw InputError("ddt option timeouts=" + v + " must be bootstrap (the default) or terminal (the authors')");
       c.timeouts_terminal = v == "terminal";
+    } else if (k == "stall_explore") {
+      c.stall_explore = static_cast<int>(integer(k, v, 0, 1000));
     } else if (k == "optimizer") {
       if (v != "adam" && v != "rmsprop") throw InputError("ddt option optimizer=" + v + " must be adam or rmsprop");
       c.optimizer = v;
@@ -991,7 +1014,7 @@ void DdtLearner::apply_options() {
                        "num_envs, warmup_steps, buffer_per_demo, gamma, alpha, eta, reward, optimizer, curriculum, "
                        "eval_every_rounds, d_model, heads, ff, attention_layers, encoder_layers, checkpoint_every_s, "
                        "architecture, attention_scores, critic_trunk, target_entropy, start_noise, obs_norm, "
-                       "progress_bonus_at, position_prior, timeouts");
+                       "progress_bonus_at, position_prior, timeouts, stall_explore");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
 }

@@ -43,6 +43,12 @@ struct DdtConfig {
   /// cannot tell a blocked place from the same place without obstacle keeps the blocked place's value high, since
   /// nothing ever ends there (docs/results-vpam.md, session 6).
   bool timeouts_terminal = false;
+  /// Stall-triggered exploration in training rollouts (a deviation, default 0 = off): when an episode's nearest
+  /// demo step (the OSIL reward's i*) has not advanced past its best for this many steps, the next this-many actions
+  /// are drawn uniformly from the action box instead of from the policy. SAC is off-policy, so the transitions are
+  /// learned from as any other. For the obstacle stall: the policy's own noise (sigma ~0.09 world units) never
+  /// reaches a detour's 0.35-1.0 sidestep (docs/results-vpam.md, session 6).
+  int stall_explore = 0;
   /// What a transition stores as "terminal" (no bootstrap) for an env step that ended this way.
   bool stores_terminal(bool terminated, bool truncated) const { return terminated || (timeouts_terminal && truncated); }
   int eval_every_rounds = 50;  ///< Learning-curve point every this many rounds (0: never).

@@ -292,6 +292,25 @@ TEST(DdtLearner, TimeoutsOptionDecidesWhatATimeOutStores) {
   EXPECT_THROW(ours.set_options({{"timeouts", "never"}}), InputError);
 }
 
+// stall_explore replaces the policy's actions after a stall by uniform ones: training changes, stays deterministic,
+// and the default (off) draws nothing extra (the golden hash above holds).
+TEST(DdtLearner, StallExplorationChangesTrainingDeterministically) {
+  Fixture f;
+  DdtConfig c = tiny(400);
+  c.stall_explore = 3;
+  auto a = f.learner(c), b = f.learner(c), plain = f.learner(tiny(400));
+  a->train(f.ctx(7, ""));
+  b->train(f.ctx(7, ""));
+  plain->train(f.ctx(7, ""));
+  EXPECT_EQ(params_hash(a->actor()), params_hash(b->actor()));
+  EXPECT_NE(params_hash(a->actor()), params_hash(plain->actor()));
+  EXPECT_EQ(a->config().value("stall_explore", 0), 3);
+  EXPECT_FALSE(plain->config().contains("stall_explore"));
+  DdtLearner bad;
+  EXPECT_THROW(bad.set_options({{"stall_explore", "-1"}}), InputError);
+  EXPECT_THROW(bad.set_options({{"stall_explore", "often"}}), InputError);
+}
+
 TEST(DdtLearner, NonFiniteTrainingStopsWithAClearMessage) {
   Fixture f;
   DdtConfig c = tiny(2000);
