@@ -167,12 +167,8 @@ std::string render_vpam(const Suite& suite, const RenderRequest& req) {
       im->act(obs, action);
       if (!req.q_probe.empty()) {
         // The nearest demo step by position (the reward's i*), its action, and the probe moves.
-        int nearest = 0;
-        double best_d2 = INFINITY;
-        for (int t = 0; t < demo.length; ++t) {
-          const double dx = env->x() - demo.sim_states[2 * t], dy = env->y() - demo.sim_states[2 * t + 1];
-          if (dx * dx + dy * dy < best_d2) best_d2 = dx * dx + dy * dy, nearest = t;
-        }
+        const double position[2] = {env->x(), env->y()};
+        const int nearest = demo.nearest_sim_step(position, 2);
         const float* demo_action = demo.action(nearest, 2);
         std::vector<float> moves = probe_moves;
         moves.insert(moves.end(), {action[0], action[1], 0.0f, 0.0f, demo_action[0], demo_action[1]});

@@ -32,13 +32,8 @@ OsilRewardTerms osil_reward(const OsilRewardDef& def, const Demo& demo, size_t s
     out.reward = def.alpha * task_reward;
     return out;
   }
-  double best = INFINITY;
-  for (int t = 0; t < demo.length; ++t) {
-    const double* s = demo.sim_states.data() + static_cast<size_t>(t) * sim_dim;
-    double d2 = 0;
-    for (size_t k = 0; k < sim_dim; ++k) d2 += (sim[k] - s[k]) * (sim[k] - s[k]);
-    if (d2 < best) best = d2, out.nearest = t;  // first index on ties
-  }
+  double best = 0;
+  out.nearest = demo.nearest_sim_step(sim, sim_dim, &best);
   const float* a_bar = demo.action(out.nearest, act_dim);
   double da2 = 0;
   for (size_t k = 0; k < act_dim; ++k) da2 += (action[k] - a_bar[k]) * (action[k] - a_bar[k]);

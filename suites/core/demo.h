@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -31,6 +32,20 @@ struct Demo {
   std::vector<double> full_states;
   const float* state(int t, size_t obs_dim) const { return states.data() + static_cast<size_t>(t) * obs_dim; }
   const float* action(int t, size_t act_dim) const { return actions.data() + static_cast<size_t>(t) * act_dim; }
+  /// The step whose sim state is nearest to `sim` (squared L2 over sim_dim; the first on ties) — the OSIL reward's
+  /// i* — and, if asked, that squared distance.
+  int nearest_sim_step(const double* sim, size_t sim_dim, double* dist2 = nullptr) const {
+    double best = std::numeric_limits<double>::infinity();
+    int nearest = 0;
+    for (int t = 0; t < length; ++t) {
+      const double* s = sim_states.data() + static_cast<size_t>(t) * sim_dim;
+      double d2 = 0;
+      for (size_t k = 0; k < sim_dim; ++k) d2 += (sim[k] - s[k]) * (sim[k] - s[k]);
+      if (d2 < best) best = d2, nearest = t;
+    }
+    if (dist2) *dist2 = best;
+    return nearest;
+  }
 };
 
 /// The split names, in display order.
