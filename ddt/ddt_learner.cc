@@ -120,30 +120,32 @@ json DdtConfig::to_json() const {
   json reward_json{{"variant", to_string(reward.variant)}, {"eta", reward.eta}, {"alpha", reward.alpha}};
   if (!reward.bonus_on_timeout) reward_json["progress_bonus_at"] = "termination";  // absent = every end
   json j{{"preset", preset},
-          {"network_format", kNetworkFormat},
-          {"actor", n(actor)},
-          {"critic", critic_json},
-          {"batch", batch},
-          {"demos_per_batch", demos_per_batch},
-          {"demo_share", demo_share},
-          {"gamma", gamma},
-          {"tau", tau},
-          {"optimizer", optimizer},
-          {"lr", lr},
-          {"init_alpha", init_alpha},
-          {"target_entropy", std::isnan(target_entropy) ? json("-|A|") : json(target_entropy)},
-          {"buffer_per_demo", buffer_per_demo},
-          {"total_buffer", total_buffer},
-          {"env_steps", env_steps},
-          {"updates_per_step", updates_per_step},
-          {"warmup_steps", warmup_steps},
-          {"num_envs", num_envs},
-          {"start", "uniform demo step + uniform noise"},
-          {"start_noise", start_noise},
-          {"reward", reward_json},
-          {"curriculum", curriculum ? "failure-rate" : "uniform"}};
-  if (timeouts_terminal) j["timeouts"] = "terminal";  // absent = bootstrapped: older configs keep their hashes
+         {"network_format", kNetworkFormat},
+         {"actor", n(actor)},
+         {"critic", critic_json},
+         {"batch", batch},
+         {"demos_per_batch", demos_per_batch},
+         {"demo_share", demo_share},
+         {"gamma", gamma},
+         {"tau", tau},
+         {"optimizer", optimizer},
+         {"lr", lr},
+         {"init_alpha", init_alpha},
+         {"target_entropy", std::isnan(target_entropy) ? json("-|A|") : json(target_entropy)},
+         {"buffer_per_demo", buffer_per_demo},
+         {"total_buffer", total_buffer},
+         {"env_steps", env_steps},
+         {"updates_per_step", updates_per_step},
+         {"warmup_steps", warmup_steps},
+         {"num_envs", num_envs},
+         {"start", "uniform demo step + uniform noise"},
+         {"start_noise", start_noise},
+         {"reward", reward_json},
+         {"curriculum", curriculum ? "failure-rate" : "uniform"}};
+  if (timeouts_terminal) j["timeouts"] = "terminal";          // absent = bootstrapped: older configs keep their hashes
   if (stall_explore > 0) j["stall_explore"] = stall_explore;  // absent = off
+  if (disturbance_starts > 0)                                 // absent = off
+    j["disturbance_starts"] = {{"share", disturbance_starts}, {"steps_before", 1}, {"noise", disturbance_start_noise}};
   return j;
 }
 
@@ -660,6 +662,10 @@ void DdtLearner::train(const TrainContext& ctx) {
       const Demo& d = *demos[static_cast<size_t>(di)];
       EpisodeSpec spec{&d, static_cast<int>(S.rng.index(static_cast<uint64_t>(d.length))), c.start_noise, S.rng.next(),
                        true};
+      if (c.disturbance_starts > 0 && S.rng.bernoulli(c.disturbance_starts)) {  // no draw when off: same stream
+        spec.start_before_disturbance = 1;
+        spec.disturbance_start_noise = c.disturbance_start_noise;
+      }
       const float* o = envs[static_cast<size_t>(e)]->reset(spec);
       obs[static_cast<size_t>(e)].assign(o, o + od);
     }
@@ -702,8 +708,8 @@ void DdtLearner::train(const TrainContext& ctx) {
         }
         const StepResult& r = env.step(a);
         const bool end = r.terminated || r.truncated;
-        const OsilRewardTerms rw =
-            osil_reward(c.reward, d, sim_dim, ad, sim.data(), a, r.reward, c.reward.pays_bonus(r.terminated, r.truncated));
+        const OsilRewardTerms rw = osil_reward(c.reward, d, sim_dim, ad, sim.data(), a, r.reward,
+                                               c.reward.pays_bonus(r.terminated, r.truncated));
         S.buffers[static_cast<size_t>(demo_of[es])].push(obs[es].data(), a, static_cast<float>(rw.reward), r.obs,
                                                          c.stores_terminal(r.terminated, r.truncated), od, ad);
         if (c.stall_explore > 0) {
@@ -972,6 +978,10 @@ void DdtLearner::apply_options() {
       c.timeouts_terminal = v == "terminal";
     } else if (k == "stall_explore") {
       c.stall_explore = static_cast<int>(integer(k, v, 0, 1000));
+    } else if (k == "disturbance_starts") {
+      c.disturbance_starts = number(k, v, 0, 1);
+    } else if (k == "disturbance_start_noise") {
+      c.disturbance_start_noise = number(k, v, 0, 0.5);  // demo states keep >= 1 from walls
     } else if (k == "optimizer") {
       if (v != "adam" && v != "rmsprop") throw InputError("ddt option optimizer=" + v + " must be adam or rmsprop");
       c.optimizer = v;
@@ -1014,7 +1024,8 @@ void DdtLearner::apply_options() {
                        "num_envs, warmup_steps, buffer_per_demo, gamma, alpha, eta, reward, optimizer, curriculum, "
                        "eval_every_rounds, d_model, heads, ff, attention_layers, encoder_layers, checkpoint_every_s, "
                        "architecture, attention_scores, critic_trunk, target_entropy, start_noise, obs_norm, "
-                       "progress_bonus_at, position_prior, timeouts, stall_explore");
+                       "progress_bonus_at, position_prior, timeouts, stall_explore, disturbance_starts, "
+                       "disturbance_start_noise");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
 }

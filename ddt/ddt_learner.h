@@ -37,7 +37,7 @@ struct DdtConfig {
   int num_envs = 8;             ///< Episodes stepped together with one batched actor forward.
   double start_noise = -1;      ///< Start noise at training, in the setting's units; < 0: the setting's own (VPAM 0.1).
   OsilRewardDef reward;
-  bool curriculum = false;     ///< The authors' failure-rate curriculum over demos.
+  bool curriculum = false;  ///< The authors' failure-rate curriculum over demos.
   /// Time-outs in the TD target: false bootstraps them (the rule, a time-out is not a failure); true treats
   /// them as terminal, as the authors' code does (option timeouts=terminal). With the bootstrap, a critic that
   /// cannot tell a blocked place from the same place without obstacle keeps the blocked place's value high, since
@@ -49,6 +49,13 @@ struct DdtConfig {
   /// learned from as any other. For the obstacle stall: the policy's own noise (sigma ~0.09 world units) never
   /// reaches a detour's 0.35-1.0 sidestep (docs/results-vpam.md, session 6).
   int stall_explore = 0;
+  /// Exploring starts at disturbances in training rollouts (a deviation, default 0 = off): this share of training
+  /// episodes asks the env to start one demo step before the last demo state in front of one of its obstacles
+  /// (EpisodeSpec::start_before_disturbance), with uniform noise of half-width `disturbance_start_noise` [world
+  /// units] per coordinate, so that starts spread across the corridor, some into the obstacle's free gap. For the
+  /// obstacle stall: the critic sees too few passes of an obstacle to value a detour (docs/results-vpam.md).
+  double disturbance_starts = 0;
+  double disturbance_start_noise = 0.5;
   /// What a transition stores as "terminal" (no bootstrap) for an env step that ended this way.
   bool stores_terminal(bool terminated, bool truncated) const { return terminated || (timeouts_terminal && truncated); }
   int eval_every_rounds = 50;  ///< Learning-curve point every this many rounds (0: never).

@@ -89,9 +89,10 @@ double ObstaclePlacer::rect_point_distance(const Rect& r, double x, double y) {
 }
 
 std::vector<Rect> ObstaclePlacer::place(const double* pos, const float* act, int T, const double start[2],
-                                        const double goal[2], const ObstacleDef& def, Rng& rng,
-                                        PlacementStats* stats) const {
+                                        const double goal[2], const ObstacleDef& def, Rng& rng, PlacementStats* stats,
+                                        std::vector<int>* steps) const {
   std::vector<Rect> placed, gaps;
+  if (steps) steps->clear();
   if (def.probability <= 0.0 || T < 5) return placed;
   // Only demo steps ahead of the start (nearest demo state by L1) are eligible.
   int begin = 0;
@@ -166,6 +167,7 @@ std::vector<Rect> ObstaclePlacer::place(const double* pos, const float* act, int
     }
     placed.push_back(rect);
     gaps.push_back(gap_probe);
+    if (steps) steps->push_back(i);
     cooldown = def.cooldown;
   }
   return placed;

@@ -42,9 +42,11 @@ class ObstaclePlacer {
   ObstaclePlacer& operator=(const ObstaclePlacer&) = delete;
 
   /// Places obstacles for one episode. `positions` and `actions` are the demo's T x 2 arrays [world units];
-  /// `start` is the episode's (noisy) start, `goal` its goal. Deterministic in the RNG state.
+  /// `start` is the episode's (noisy) start, `goal` its goal. Deterministic in the RNG state. `steps`, if given,
+  /// receives for each obstacle the demo step i of its straight stretch (i, i+1, i+2): it lies 0.4-0.6 past i+1.
   std::vector<Rect> place(const double* positions, const float* actions, int length, const double start[2],
-                          const double goal[2], const ObstacleDef& def, Rng& rng, PlacementStats* stats) const;
+                          const double goal[2], const ObstacleDef& def, Rng& rng, PlacementStats* stats,
+                          std::vector<int>* steps = nullptr) const;
 
   /// FCL queries (GST_INDEP), exposed for tests.
   bool rect_hits_walls(const Rect& r) const;

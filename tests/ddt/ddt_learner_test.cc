@@ -34,8 +34,9 @@ DdtConfig tiny(int64_t env_steps) {
 }
 
 struct Fixture {
+  explicit Fixture(std::string s = "single-map/no-obstacles/coords") : setting(std::move(s)) {}
   vpam::VpamSuite suite;
-  std::string setting = "single-map/no-obstacles/coords";
+  std::string setting;
   Dataset data = suite.generate_dataset(setting, 0, "smoke");
   TrainContext ctx(uint64_t seed, const std::string& ckpt, int n_seen = 4) {
     TrainContext c;
@@ -309,6 +310,26 @@ TEST(DdtLearner, StallExplorationChangesTrainingDeterministically) {
   DdtLearner bad;
   EXPECT_THROW(bad.set_options({{"stall_explore", "-1"}}), InputError);
   EXPECT_THROW(bad.set_options({{"stall_explore", "often"}}), InputError);
+}
+
+// disturbance_starts moves a share of the training starts next to an obstacle: on an obstacle setting training
+// changes and stays deterministic; the default (off) draws nothing extra and leaves the configuration unchanged.
+TEST(DdtLearner, DisturbanceStartsChangeTrainingDeterministically) {
+  Fixture f("single-map/obstacles/coords:obstacle_probability=0.5");
+  DdtConfig c = tiny(400);
+  c.disturbance_starts = 1;
+  auto a = f.learner(c), b = f.learner(c), plain = f.learner(tiny(400));
+  a->train(f.ctx(7, ""));
+  b->train(f.ctx(7, ""));
+  plain->train(f.ctx(7, ""));
+  EXPECT_EQ(params_hash(a->actor()), params_hash(b->actor()));
+  EXPECT_NE(params_hash(a->actor()), params_hash(plain->actor()));
+  EXPECT_DOUBLE_EQ(a->config()["disturbance_starts"].value("share", 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(a->config()["disturbance_starts"].value("noise", 0.0), 0.5);
+  EXPECT_FALSE(plain->config().contains("disturbance_starts"));
+  DdtLearner bad;
+  EXPECT_THROW(bad.set_options({{"disturbance_starts", "1.5"}}), InputError);
+  EXPECT_THROW(bad.set_options({{"disturbance_start_noise", "0.8"}}), InputError);
 }
 
 TEST(DdtLearner, NonFiniteTrainingStopsWithAClearMessage) {
