@@ -293,20 +293,27 @@ TEST(DdtLearner, TimeoutsOptionDecidesWhatATimeOutStores) {
   EXPECT_THROW(ours.set_options({{"timeouts", "never"}}), InputError);
 }
 
+// A default-off exploration option: two trainings with it are identical and differ from one without it (same
+// seed), so the option acts and stays deterministic. Returns the configurations of the option's and the plain run.
+std::pair<json, json> expect_option_changes_training(Fixture& f, const DdtConfig& with_option) {
+  auto a = f.learner(with_option), b = f.learner(with_option), plain = f.learner(tiny(400));
+  a->train(f.ctx(7, ""));
+  b->train(f.ctx(7, ""));
+  plain->train(f.ctx(7, ""));
+  EXPECT_EQ(params_hash(a->actor()), params_hash(b->actor()));
+  EXPECT_NE(params_hash(a->actor()), params_hash(plain->actor()));
+  return {a->config(), plain->config()};
+}
+
 // stall_explore replaces the policy's actions after a stall by uniform ones: training changes, stays deterministic,
 // and the default (off) draws nothing extra (the golden hash above holds).
 TEST(DdtLearner, StallExplorationChangesTrainingDeterministically) {
   Fixture f;
   DdtConfig c = tiny(400);
   c.stall_explore = 3;
-  auto a = f.learner(c), b = f.learner(c), plain = f.learner(tiny(400));
-  a->train(f.ctx(7, ""));
-  b->train(f.ctx(7, ""));
-  plain->train(f.ctx(7, ""));
-  EXPECT_EQ(params_hash(a->actor()), params_hash(b->actor()));
-  EXPECT_NE(params_hash(a->actor()), params_hash(plain->actor()));
-  EXPECT_EQ(a->config().value("stall_explore", 0), 3);
-  EXPECT_FALSE(plain->config().contains("stall_explore"));
+  const auto [with, plain] = expect_option_changes_training(f, c);
+  EXPECT_EQ(with.value("stall_explore", 0), 3);
+  EXPECT_FALSE(plain.contains("stall_explore"));
   DdtLearner bad;
   EXPECT_THROW(bad.set_options({{"stall_explore", "-1"}}), InputError);
   EXPECT_THROW(bad.set_options({{"stall_explore", "often"}}), InputError);
@@ -318,15 +325,10 @@ TEST(DdtLearner, DisturbanceStartsChangeTrainingDeterministically) {
   Fixture f("single-map/obstacles/coords:obstacle_probability=0.5");
   DdtConfig c = tiny(400);
   c.disturbance_starts = 1;
-  auto a = f.learner(c), b = f.learner(c), plain = f.learner(tiny(400));
-  a->train(f.ctx(7, ""));
-  b->train(f.ctx(7, ""));
-  plain->train(f.ctx(7, ""));
-  EXPECT_EQ(params_hash(a->actor()), params_hash(b->actor()));
-  EXPECT_NE(params_hash(a->actor()), params_hash(plain->actor()));
-  EXPECT_DOUBLE_EQ(a->config()["disturbance_starts"].value("share", 0.0), 1.0);
-  EXPECT_DOUBLE_EQ(a->config()["disturbance_starts"].value("noise", 0.0), 0.5);
-  EXPECT_FALSE(plain->config().contains("disturbance_starts"));
+  const auto [with, plain] = expect_option_changes_training(f, c);
+  EXPECT_DOUBLE_EQ(with["disturbance_starts"].value("share", 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(with["disturbance_starts"].value("noise", 0.0), 0.5);
+  EXPECT_FALSE(plain.contains("disturbance_starts"));
   DdtLearner bad;
   EXPECT_THROW(bad.set_options({{"disturbance_starts", "1.5"}}), InputError);
   EXPECT_THROW(bad.set_options({{"disturbance_start_noise", "0.8"}}), InputError);
