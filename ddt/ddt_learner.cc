@@ -144,7 +144,9 @@ json DdtConfig::to_json() const {
          {"curriculum", curriculum ? "failure-rate" : "uniform"}};
   if (timeouts_terminal) j["timeouts"] = "terminal";          // absent = bootstrapped: older configs keep their hashes
   if (stall_explore > 0) j["stall_explore"] = stall_explore;  // absent = off
-  if (disturbance_starts > 0)                                 // absent = off
+  if (actor_probes > 0)                                       // absent = off
+    j["actor_probes"] = {{"count", actor_probes}, {"margin", actor_probe_margin}, {"weight", actor_probe_weight}};
+  if (disturbance_starts > 0)  // absent = off
     j["disturbance_starts"] = {{"share", disturbance_starts}, {"steps_before", 1}, {"noise", disturbance_start_noise}};
   return j;
 }
@@ -420,8 +422,24 @@ void sac_update(DdtLearner::State& S, const DdtConfig& c, size_t od, size_t ad, 
     }
     const torch::Tensor q = S.critics->head(features, ps.action).amin(0);
     const torch::Tensor actor_loss = (alpha * ps.log_prob - q).mean();
+    torch::Tensor actor_total = actor_loss;
+    if (c.actor_probes > 0) {  // probe-action improvement: pull the mean toward a clearly better probe action
+      const int64_t P = c.actor_probes, A = static_cast<int64_t>(ad);
+      torch::Tensor best, better;
+      {
+        torch::NoGradGuard guard;
+        const torch::Tensor probes = torch::rand({K, M * P, A}, S.gen) * 2 - 1;  // [G, M*P, act], P per state
+        const torch::Tensor qp =
+            S.critics->head(features.repeat_interleave(P, 2), probes).amin(0).view({K, M, P});  // [G, M, P]
+        const auto [q_best, at] = qp.max(2);
+        best = probes.view({K, M, P, A}).gather(2, at.view({K, M, 1, 1}).expand({K, M, 1, A})).squeeze(2);
+        const torch::Tensor q_mean = S.critics->head(features, ps.mean_action.detach()).amin(0);
+        better = (q_best > q_mean + c.actor_probe_margin).to(torch::kFloat);  // [G, M]
+      }
+      actor_total = actor_total + c.actor_probe_weight * (better * (ps.mean_action - best).pow(2).sum(-1)).mean();
+    }
     S.actor_opt->zero_grad();
-    actor_loss.backward();
+    actor_total.backward();
     S.actor_opt->step();
     S.critic_opt->zero_grad();  // the actor loss left gradients in the critics' heads; they are not applied
 
@@ -978,6 +996,12 @@ void DdtLearner::apply_options() {
       c.timeouts_terminal = v == "terminal";
     } else if (k == "stall_explore") {
       c.stall_explore = static_cast<int>(integer(k, v, 0, 1000));
+    } else if (k == "actor_probes") {
+      c.actor_probes = static_cast<int>(integer(k, v, 0, 1024));
+    } else if (k == "actor_probe_margin") {
+      c.actor_probe_margin = number(k, v, 0, 1e6);
+    } else if (k == "actor_probe_weight") {
+      c.actor_probe_weight = number(k, v, 0, 1e6);
     } else if (k == "disturbance_starts") {
       c.disturbance_starts = number(k, v, 0, 1);
     } else if (k == "disturbance_start_noise") {
@@ -1025,7 +1049,7 @@ void DdtLearner::apply_options() {
                        "eval_every_rounds, d_model, heads, ff, attention_layers, encoder_layers, checkpoint_every_s, "
                        "architecture, attention_scores, critic_trunk, target_entropy, start_noise, obs_norm, "
                        "progress_bonus_at, position_prior, timeouts, stall_explore, disturbance_starts, "
-                       "disturbance_start_noise");
+                       "disturbance_start_noise, actor_probes, actor_probe_margin, actor_probe_weight");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
 }

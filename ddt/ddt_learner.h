@@ -56,6 +56,15 @@ struct DdtConfig {
   /// obstacle stall: the critic sees too few passes of an obstacle to value a detour (docs/results-vpam.md).
   double disturbance_starts = 0;
   double disturbance_start_noise = 0.5;
+  /// Probe-action actor improvement (a deviation, default 0 = off): per batch state, this many actions drawn
+  /// uniformly from [-1, 1]^|A| (the box the actor's 1.2 tanh is clipped to) are scored by the critics' min Q, and
+  /// where the best beats the actor's deterministic action by more than `actor_probe_margin` (in Q units) the
+  /// actor's mean is also pulled toward it, `actor_probe_weight` times the squared distance. SAC's own actor step
+  /// follows dQ/da at the policy's action only, which cannot leave a place where Q is flat in the action
+  /// (docs/results-vpam.md, sessions 6-7).
+  int actor_probes = 0;
+  double actor_probe_margin = 0.5;
+  double actor_probe_weight = 1.0;
   /// What a transition stores as "terminal" (no bootstrap) for an env step that ended this way.
   bool stores_terminal(bool terminated, bool truncated) const { return terminated || (timeouts_terminal && truncated); }
   int eval_every_rounds = 50;  ///< Learning-curve point every this many rounds (0: never).

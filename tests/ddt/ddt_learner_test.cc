@@ -96,8 +96,10 @@ TEST(DdtLearner, SameSeedSameWeightsGoldenHash) {
   EXPECT_EQ(params_hash(a->actor()), params_hash(b->actor()));
   EXPECT_NE(params_hash(a->actor()), params_hash(c->actor()));
   // Golden value: a change in the network, the update, the reward, the env or the data changes it. Update it
-  // deliberately and say why in the commit.
-  EXPECT_EQ(params_hash(a->actor()), 0x8ccedeb3fca72498ull) << std::hex << params_hash(a->actor());
+  // deliberately and say why in the commit. It holds for OpenBLAS's AVX2 (Haswell) kernels, which ./osil-bench
+  // pins (OPENBLAS_CORETYPE=Haswell); the AVX-512 ones sum in another order and give another value.
+  EXPECT_EQ(params_hash(a->actor()), 0x8ccedeb3fca72498ull)
+      << std::hex << params_hash(a->actor()) << " (run through ./osil-bench test, which pins the BLAS kernels)";
 }
 
 TEST(DdtLearner, ResumedEqualsUninterrupted) {
@@ -332,6 +334,21 @@ TEST(DdtLearner, DisturbanceStartsChangeTrainingDeterministically) {
   DdtLearner bad;
   EXPECT_THROW(bad.set_options({{"disturbance_starts", "1.5"}}), InputError);
   EXPECT_THROW(bad.set_options({{"disturbance_start_noise", "0.8"}}), InputError);
+}
+
+// actor_probes adds a pull of the actor's mean toward clearly better probe actions: training changes, stays
+// deterministic; off, the configuration is unchanged (and the golden hash above holds).
+TEST(DdtLearner, ActorProbesChangeTrainingDeterministically) {
+  Fixture f;
+  DdtConfig c = tiny(400);
+  c.actor_probes = 8;
+  c.actor_probe_margin = 0;
+  const auto [with, plain] = expect_option_changes_training(f, c);
+  EXPECT_EQ(with["actor_probes"].value("count", 0), 8);
+  EXPECT_FALSE(plain.contains("actor_probes"));
+  DdtLearner bad;
+  EXPECT_THROW(bad.set_options({{"actor_probes", "-2"}}), InputError);
+  EXPECT_THROW(bad.set_options({{"actor_probe_margin", "-1"}}), InputError);
 }
 
 TEST(DdtLearner, NonFiniteTrainingStopsWithAClearMessage) {
