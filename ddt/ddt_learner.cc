@@ -540,6 +540,11 @@ void DdtLearner::train(const TrainContext& ctx) {
     S.stats.updates = st["updates"];
     S.stats.rounds = st["rounds"];
     S.update_debt = st["update_debt"];
+    if (st.contains("time_s")) {  // absent in checkpoints before session 7: timing then restarts at the resume
+      S.stats.update_s = st["time_s"].value("update", 0.0);
+      S.stats.act_s = st["time_s"].value("act", 0.0);
+      S.stats.env_s = st["time_s"].value("env", 0.0);
+    }
     S.outcomes = st["outcomes"].get<std::vector<std::vector<uint8_t>>>();
     if (S.outcomes.size() != static_cast<size_t>(n_demos))
       throw InputError("checkpoint '" + ckpt + "' does not match the dataset (curriculum record)");
@@ -599,10 +604,16 @@ void DdtLearner::train(const TrainContext& ctx) {
       std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(v));
       rng.push_back(hex);
     }
-    const json st = {{"config", c.to_json()},        {"env_steps", S.stats.env_steps},
-                     {"updates", S.stats.updates},   {"rounds", S.stats.rounds},
-                     {"update_debt", S.update_debt}, {"rng", rng},
-                     {"outcomes", S.outcomes},       {"curve", S.curve}};
+    const json st = {{"config", c.to_json()},
+                     {"env_steps", S.stats.env_steps},
+                     {"updates", S.stats.updates},
+                     {"rounds", S.stats.rounds},
+                     {"update_debt", S.update_debt},
+                     {"rng", rng},
+                     {"outcomes", S.outcomes},
+                     {"curve", S.curve},
+                     // Time spent so far, so that a resumed run's timing covers all of its training.
+                     {"time_s", {{"update", S.stats.update_s}, {"act", S.stats.act_s}, {"env", S.stats.env_s}}}};
     write_json_file((tmp / "state.json").string(), st);  // written last: its presence marks a complete checkpoint
     const fs::path old = ckpt + ".old";
     fs::remove_all(old);

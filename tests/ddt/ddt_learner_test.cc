@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "suites/core/error.h"
+#include "suites/core/io.h"
 #include "suites/core/rng.h"
 #include "suites/vpam/vpam_suite.h"
 
@@ -124,6 +125,21 @@ TEST(DdtLearner, ResumedEqualsUninterrupted) {
   EXPECT_EQ(resumed->stats().env_steps, straight->stats().env_steps);
   EXPECT_EQ(resumed->stats().updates, straight->stats().updates);
   EXPECT_EQ(params_hash(resumed->actor()), params_hash(straight->actor()));
+}
+
+// A resumed run's timing covers its whole training: the checkpoint carries the time spent so far.
+TEST(DdtLearner, ResumedRunKeepsItsTimeSpent) {
+  Fixture f;
+  const std::string ckpt = tmp("resume-time");
+  f.learner(tiny(300))->train(f.ctx(3, ckpt));
+  json st = read_json_file(ckpt + "/state.json");
+  ASSERT_TRUE(st.contains("time_s"));
+  st["time_s"]["update"] = 1e6;  // as if the first part had taken that long
+  write_json_file(ckpt + "/state.json", st);
+  auto resumed = f.learner(tiny(600));
+  resumed->train(f.ctx(3, ckpt));
+  EXPECT_GE(resumed->stats().update_s, 1e6);
+  EXPECT_LT(resumed->stats().update_s, 1e6 + 3600);
 }
 
 TEST(DdtLearner, CheckpointOfAnotherConfigurationIsRefused) {
