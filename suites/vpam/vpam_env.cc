@@ -227,8 +227,9 @@ const float* VpamEnv::reset(const EpisodeSpec& spec) {
     if (!slot.placer) slot.placer = std::make_unique<ObstaclePlacer>(slot.world->walls());
     const double start[2] = {x_, y_};
     std::vector<int> steps;
-    obstacles = slot.placer->place(demo->sim_states.data(), demo->actions.data(), demo->length, start, goal_,
-                                   config_.obstacle, rng, &stats_, &steps);
+    obstacles =
+        slot.placer->place(demo->sim_states.data(), demo->actions.data(), demo->length, start, goal_, config_.obstacle,
+                           rng, &stats_, spec.start_before_disturbance > 0 ? &steps : nullptr);
     // Exploring start: k demo steps before a drawn obstacle, which stays ahead (its stretch is straight from step
     // i on). Obstacles behind the new start stay where they are; a start too close to any is not taken.
     if (spec.start_before_disturbance > 0 && !steps.empty()) {
