@@ -255,6 +255,28 @@ struct DdtLearner::State {
     return failures / static_cast<double>(o.size());
   }
   json curve = json::array();
+  /// Training episodes since the last learning-curve point, by condition and outcome, and the obstacles (the env's
+  /// disturbance_steps) they met and passed: tells exploration (a detour never tried) from learning (tried, not
+  /// kept) apart. Checkpointed, so that a resumed run logs what an uninterrupted one does.
+  struct TrainingOutcomes {
+    int64_t episodes[2][3] = {};  ///< [undisturbed, disturbed][success, death, time-out]
+    int64_t obstacles_ahead = 0, obstacles_passed = 0;
+    json to_json() const {
+      const auto row = [](const int64_t* n) { return json{{"success", n[0]}, {"death", n[1]}, {"timeout", n[2]}}; };
+      return {{"undisturbed", row(episodes[0])},
+              {"disturbed", row(episodes[1])},
+              {"obstacles_ahead", obstacles_ahead},
+              {"obstacles_passed", obstacles_passed}};
+    }
+    void from_json(const json& j) {
+      const char* cond[2] = {"undisturbed", "disturbed"};
+      const char* out[3] = {"success", "death", "timeout"};
+      for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 3; ++b) episodes[a][b] = j.at(cond[a]).at(out[b]).get<int64_t>();
+      obstacles_ahead = j.at("obstacles_ahead").get<int64_t>();
+      obstacles_passed = j.at("obstacles_passed").get<int64_t>();
+    }
+  } train_outcomes;
 
   explicit State(const DdtConfig& c, uint64_t seed) : gen(at::detail::createCPUGenerator(seed)), rng(seed) {
     torch::manual_seed(seed);  // parameter initialisation
@@ -549,6 +571,7 @@ void DdtLearner::train(const TrainContext& ctx) {
     if (S.outcomes.size() != static_cast<size_t>(n_demos))
       throw InputError("checkpoint '" + ckpt + "' does not match the dataset (curriculum record)");
     S.curve = st["curve"];
+    if (st.contains("train_outcomes")) S.train_outcomes.from_json(st["train_outcomes"]);  // absent before session 8
     const std::string bpath = (fs::path(ckpt) / "buffers.bin").string();
     std::ifstream in(bpath, std::ios::binary);
     if (!in) throw InputError("checkpoint '" + ckpt + "' has no buffers.bin");
@@ -612,6 +635,7 @@ void DdtLearner::train(const TrainContext& ctx) {
                      {"rng", rng},
                      {"outcomes", S.outcomes},
                      {"curve", S.curve},
+                     {"train_outcomes", S.train_outcomes.to_json()},
                      // Time spent so far, so that a resumed run's timing covers all of its training.
                      {"time_s", {{"update", S.stats.update_s}, {"act", S.stats.act_s}, {"env", S.stats.env_s}}}};
     write_json_file((tmp / "state.json").string(), st);  // written last: its presence marks a complete checkpoint
@@ -655,7 +679,9 @@ void DdtLearner::train(const TrainContext& ctx) {
                        {"alpha", S.stats.alpha},
                        {"update_s", S.stats.update_s},
                        {"act_s", S.stats.act_s},
-                       {"env_s", S.stats.env_s}});
+                       {"env_s", S.stats.env_s},
+                       {"train", S.train_outcomes.to_json()}});
+    S.train_outcomes = {};
     if (!ckpt.empty()) {
       std::string lines;
       for (const json& p : S.curve) lines += p.dump() + "\n";
@@ -677,6 +703,8 @@ void DdtLearner::train(const TrainContext& ctx) {
     // it last advanced, and the random actions still to take.
     std::vector<int> best_nearest(static_cast<size_t>(c.num_envs), -1), since_advance(best_nearest.size(), 0),
         explore_left(best_nearest.size(), 0);
+    // For the training-outcome log: each episode's nearest demo step at its start and the furthest it reached.
+    std::vector<int> start_nearest(best_nearest.size(), -1), reached(best_nearest.size(), -1);
     for (int e = 0; e < c.num_envs; ++e) {
       int di = static_cast<int>(S.rng.index(static_cast<uint64_t>(n_demos)));
       if (c.curriculum && !S.rng.bernoulli(0.1)) {  // the authors' sampler: proportional to failure rate
@@ -741,6 +769,8 @@ void DdtLearner::train(const TrainContext& ctx) {
                                                c.reward.pays_bonus(r.terminated, r.truncated));
         S.buffers[static_cast<size_t>(demo_of[es])].push(obs[es].data(), a, static_cast<float>(rw.reward), r.obs,
                                                          c.stores_terminal(r.terminated, r.truncated), od, ad);
+        if (start_nearest[es] < 0) start_nearest[es] = rw.nearest;
+        reached[es] = std::max(reached[es], rw.nearest);
         if (c.stall_explore > 0) {
           if (rw.nearest > best_nearest[es]) {
             best_nearest[es] = rw.nearest;
@@ -757,6 +787,13 @@ void DdtLearner::train(const TrainContext& ctx) {
           std::vector<uint8_t>& o = S.outcomes[static_cast<size_t>(demo_of[static_cast<size_t>(e)])];
           o.push_back(r.info.success ? 0 : 1);
           if (o.size() > 100) o.erase(o.begin());
+          State::TrainingOutcomes& to = S.train_outcomes;
+          ++to.episodes[env.disturbances() > 0 ? 1 : 0][r.info.success ? 0 : r.terminated ? 1 : 2];
+          for (int step : env.disturbance_steps())
+            if (start_nearest[es] <= step + 2) {  // not already behind the agent at its start
+              ++to.obstacles_ahead;
+              to.obstacles_passed += r.info.success || reached[es] >= step + 3;
+            }
         }
       }
       S.stats.env_steps += A;

@@ -54,6 +54,13 @@ class Env {
   virtual const StepResult& step(const float* action) = 0;
   /// Disturbances placed at reset (VPAM: obstacles), for records and rendering.
   virtual int disturbances() const = 0;
+  /// Where the disturbances placed at reset sit along the demo, as demo steps, for trainers' diagnostics (VPAM: an
+  /// obstacle of step i lies across the demo path between demo states i+1 and i+3, so reaching state i+3 passes
+  /// it). Empty where an env cannot locate its disturbances on the demo.
+  virtual const std::vector<int>& disturbance_steps() const {
+    static const std::vector<int> none;
+    return none;
+  }
   /// The simulator state in the layout of Demo::sim_states (VPAM: x, y [world units]); learners may use it for
   /// training signals (DDT's OSIL reward measures distances in it), never as an observation.
   virtual size_t sim_dim() const = 0;

@@ -221,15 +221,15 @@ const float* VpamEnv::reset(const EpisodeSpec& spec) {
   goal_[0] = demo->variant.params[0];
   goal_[1] = demo->variant.params[1];
   stats_ = PlacementStats{};
+  obstacle_steps_.clear();
   std::vector<Rect> obstacles;
   if (config_.obstacles && spec.disturb && config_.obstacle.probability > 0) {
     auto& slot = *map_cache_[static_cast<size_t>(map_)];
     if (!slot.placer) slot.placer = std::make_unique<ObstaclePlacer>(slot.world->walls());
     const double start[2] = {x_, y_};
-    std::vector<int> steps;
-    obstacles =
-        slot.placer->place(demo->sim_states.data(), demo->actions.data(), demo->length, start, goal_, config_.obstacle,
-                           rng, &stats_, spec.start_before_disturbance > 0 ? &steps : nullptr);
+    std::vector<int>& steps = obstacle_steps_;
+    obstacles = slot.placer->place(demo->sim_states.data(), demo->actions.data(), demo->length, start, goal_,
+                                   config_.obstacle, rng, &stats_, &steps);
     // Exploring start: k demo steps before a drawn obstacle, which stays ahead (its stretch is straight from step
     // i on). Obstacles behind the new start stay where they are; a start too close to any is not taken.
     if (spec.start_before_disturbance > 0 && !steps.empty()) {

@@ -77,6 +77,7 @@ class VpamEnv : public Env {
     out[1] = y_;
   }
   int disturbances() const override { return map_ < 0 ? 0 : static_cast<int>(world().obstacles().size()); }
+  const std::vector<int>& disturbance_steps() const override { return obstacle_steps_; }
 
   // Introspection for rendering and tests.
   const VpamConfig& config() const { return config_; }
@@ -110,6 +111,7 @@ class VpamEnv : public Env {
   std::vector<float> obs_;
   StepResult result_;
   PlacementStats stats_;
+  std::vector<int> obstacle_steps_;  ///< The demo step of each obstacle placed at reset (ObstaclePlacer::place).
 };
 
 }  // namespace osil::vpam

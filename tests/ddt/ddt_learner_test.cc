@@ -367,6 +367,35 @@ TEST(DdtLearner, ActorProbesChangeTrainingDeterministically) {
   EXPECT_THROW(bad.set_options({{"actor_probe_margin", "-1"}}), InputError);
 }
 
+// The learning curve logs every training episode once, by condition and outcome, and the obstacles met and passed.
+TEST(DdtLearner, CurveLogsTrainingOutcomesAndObstaclesPassed) {
+  Fixture f("single-map/obstacles/coords:obstacle_probability=0.5");
+  const std::string ckpt = tmp("outcomes");
+  DdtConfig c = tiny(400);
+  c.eval_every_rounds = 1;
+  c.eval_demos = 1;
+  auto l = f.learner(c);
+  l->train(f.ctx(5, ckpt));
+  std::ifstream in(ckpt + ".curve.jsonl");
+  ASSERT_TRUE(in) << "no learning curve";
+  int64_t episodes = 0, disturbed = 0, ahead = 0, passed = 0;
+  for (std::string line; std::getline(in, line);) {
+    const json t = json::parse(line).at("train");
+    for (const char* cond : {"undisturbed", "disturbed"})
+      for (const char* out : {"success", "death", "timeout"}) {
+        const int64_t n = t.at(cond).at(out).get<int64_t>();
+        episodes += n;
+        if (std::string(cond) == "disturbed") disturbed += n;
+      }
+    ahead += t.at("obstacles_ahead").get<int64_t>();
+    passed += t.at("obstacles_passed").get<int64_t>();
+  }
+  EXPECT_EQ(episodes, l->stats().rounds * c.num_envs);
+  EXPECT_GT(disturbed, 0);
+  EXPECT_GE(ahead, disturbed);  // obstacles are placed ahead of the start only
+  EXPECT_LE(passed, ahead);
+}
+
 TEST(DdtLearner, NonFiniteTrainingStopsWithAClearMessage) {
   Fixture f;
   DdtConfig c = tiny(2000);

@@ -78,6 +78,16 @@ TEST_F(ObstacleEpisodes, InvariantsHoldOnManyEpisodes) {
         EXPECT_GE(ObstaclePlacer::rect_point_distance(r, env->x(), env->y()), config.obstacle.clearance);
         EXPECT_GE(ObstaclePlacer::rect_point_distance(r, env->goal_x(), env->goal_y()), config.obstacle.clearance);
         for (size_t j = 0; j < i; ++j) EXPECT_FALSE(ObstaclePlacer::rects_overlap(r, obs[j]));
+        // Its demo step i: the obstacle lies across the path between demo states i+1 and i+3 (on it or beside it).
+        ASSERT_EQ(env->disturbance_steps().size(), obs.size());
+        const int at = env->disturbance_steps()[i];
+        ASSERT_LE(at + 3, demo.length - 1);
+        const auto dist = [&](int t) {
+          return ObstaclePlacer::rect_point_distance(r, demo.sim_states[2 * t], demo.sim_states[2 * t + 1]);
+        };
+        EXPECT_LE(dist(at + 2), 0.35 + 1e-9);
+        EXPECT_GT(dist(at + 1), 0.05);
+        EXPECT_GT(dist(at + 3), 0.05);
       }
     }
   }
