@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -144,7 +145,8 @@ json DdtConfig::to_json() const {
          {"curriculum", curriculum ? "failure-rate" : "uniform"}};
   if (timeouts_terminal) j["timeouts"] = "terminal";          // absent = bootstrapped: older configs keep their hashes
   if (stall_explore > 0) j["stall_explore"] = stall_explore;  // absent = off
-  if (actor_probes > 0)                                       // absent = off
+  if (noise_correlation > 0) j["noise_correlation"] = noise_correlation;  // absent = off (white noise)
+  if (actor_probes > 0)                                                   // absent = off
     j["actor_probes"] = {{"count", actor_probes}, {"margin", actor_probe_margin}, {"weight", actor_probe_weight}};
   if (disturbance_starts > 0)  // absent = off
     j["disturbance_starts"] = {{"share", disturbance_starts}, {"steps_before", 1}, {"noise", disturbance_start_noise}};
@@ -705,6 +707,9 @@ void DdtLearner::train(const TrainContext& ctx) {
         explore_left(best_nearest.size(), 0);
     // For the training-outcome log: each episode's nearest demo step at its start and the furthest it reached.
     std::vector<int> start_nearest(best_nearest.size(), -1), reached(best_nearest.size(), -1);
+    // Correlated exploration noise (c.noise_correlation): each episode's AR(1) state, started at its first draw.
+    std::vector<float> noise_state(best_nearest.size() * ad, 0.0f);
+    std::vector<bool> noise_started(best_nearest.size(), false);
     for (int e = 0; e < c.num_envs; ++e) {
       int di = static_cast<int>(S.rng.index(static_cast<uint64_t>(n_demos)));
       if (c.curriculum && !S.rng.bernoulli(0.1)) {  // the authors' sampler: proportional to failure rate
@@ -744,8 +749,25 @@ void DdtLearner::train(const TrainContext& ctx) {
         c10::InferenceMode guard;
         const DemoBatch db = stack_demos(group);
         const DemoMemory mem = S.actor->trunk->encode_demo(db.states, db.actions, db.pad);
-        action = S.actor->sample(torch::from_blob(obs_batch.data(), {A, 1, static_cast<int64_t>(od)}), mem, S.gen)
-                     .action.contiguous();
+        const torch::Tensor obs_t = torch::from_blob(obs_batch.data(), {A, 1, static_cast<int64_t>(od)});
+        if (c.noise_correlation > 0) {
+          // The same standard-normal draws as white noise, filtered per episode: eps = rho eps + sqrt(1-rho^2) xi.
+          const torch::Tensor xi = torch::randn({A, 1, static_cast<int64_t>(ad)}, S.gen).contiguous();
+          const float rho = static_cast<float>(c.noise_correlation), keep = std::sqrt(1.0f - rho * rho);
+          for (int64_t j = 0; j < A; ++j) {
+            const size_t e = static_cast<size_t>(idx[static_cast<size_t>(j)]);
+            for (size_t k = 0; k < ad; ++k) {
+              float& z = noise_state[e * ad + k];
+              const float x = xi.data_ptr<float>()[j * static_cast<int64_t>(ad) + static_cast<int64_t>(k)];
+              z = noise_started[e] ? rho * z + keep * x : x;
+            }
+            noise_started[e] = true;
+            std::memcpy(xi.data_ptr<float>() + j * static_cast<int64_t>(ad), &noise_state[e * ad], ad * sizeof(float));
+          }
+          action = S.actor->sample_with_noise(obs_t, mem, xi).action.contiguous();
+        } else {
+          action = S.actor->sample(obs_t, mem, S.gen).action.contiguous();
+        }
       }
       const float* act = action.data_ptr<float>();
       const auto t_env = Clock::now();
@@ -1044,6 +1066,8 @@ void DdtLearner::apply_options() {
       c.timeouts_terminal = v == "terminal";
     } else if (k == "stall_explore") {
       c.stall_explore = static_cast<int>(integer(k, v, 0, 1000));
+    } else if (k == "noise_correlation") {
+      c.noise_correlation = number(k, v, 0, 0.99);
     } else if (k == "actor_probes") {
       c.actor_probes = static_cast<int>(integer(k, v, 0, 1024));
     } else if (k == "actor_probe_margin") {
@@ -1091,13 +1115,14 @@ void DdtLearner::apply_options() {
         throw InputError("ddt option critic_trunk=" + v + " must be separate or shared");
       c.critic.shared_trunk = v == "shared";
     } else
-      throw InputError("unknown ddt option '" + k +
-                       "'; expected one of: env_steps, updates_per_step, lr, batch, demos_per_batch, demo_share, "
-                       "num_envs, warmup_steps, buffer_per_demo, gamma, alpha, eta, reward, optimizer, curriculum, "
-                       "eval_every_rounds, d_model, heads, ff, attention_layers, encoder_layers, checkpoint_every_s, "
-                       "architecture, attention_scores, critic_trunk, target_entropy, start_noise, obs_norm, "
-                       "progress_bonus_at, position_prior, timeouts, stall_explore, disturbance_starts, "
-                       "disturbance_start_noise, actor_probes, actor_probe_margin, actor_probe_weight");
+      throw InputError(
+          "unknown ddt option '" + k +
+          "'; expected one of: env_steps, updates_per_step, lr, batch, demos_per_batch, demo_share, "
+          "num_envs, warmup_steps, buffer_per_demo, gamma, alpha, eta, reward, optimizer, curriculum, "
+          "eval_every_rounds, d_model, heads, ff, attention_layers, encoder_layers, checkpoint_every_s, "
+          "architecture, attention_scores, critic_trunk, target_entropy, start_noise, obs_norm, "
+          "progress_bonus_at, position_prior, timeouts, stall_explore, disturbance_starts, "
+          "disturbance_start_noise, actor_probes, actor_probe_margin, actor_probe_weight, noise_correlation");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
 }

@@ -65,6 +65,12 @@ struct DdtConfig {
   int actor_probes = 0;
   double actor_probe_margin = 0.5;
   double actor_probe_weight = 1.0;
+  /// Temporally correlated exploration (a deviation, default 0 = white noise, SAC's): in training rollouts the
+  /// Gaussian noise of the policy's sample follows, per episode and action dimension, the AR(1) process
+  /// eps_t = rho eps_{t-1} + sqrt(1 - rho^2) xi_t (unit variance; correlation time ~1/(1 - rho) steps), so that a
+  /// noise of sigma per step drifts ~sigma/(1 - rho) instead of ~sigma sqrt(t) -- colored-noise exploration
+  /// (Eberhard et al., ICLR 2023). SAC's update never uses the rollout's log-probability, so nothing else changes.
+  double noise_correlation = 0;
   /// What a transition stores as "terminal" (no bootstrap) for an env step that ended this way.
   bool stores_terminal(bool terminated, bool truncated) const { return terminated || (timeouts_terminal && truncated); }
   int eval_every_rounds = 50;  ///< Learning-curve point every this many rounds (0: never).

@@ -226,8 +226,17 @@ std::pair<torch::Tensor, torch::Tensor> ActorImpl::heads(const torch::Tensor& fe
 
 PolicySample ActorImpl::sample(const torch::Tensor& obs, const DemoMemory& memory, at::Generator& gen) {
   auto [m, ls] = heads(trunk(obs, memory));
+  return squash(m, ls, torch::randn(m.sizes(), gen, m.options()));
+}
+
+PolicySample ActorImpl::sample_with_noise(const torch::Tensor& obs, const DemoMemory& memory,
+                                          const torch::Tensor& eps) {
+  auto [m, ls] = heads(trunk(obs, memory));
+  return squash(m, ls, eps);
+}
+
+PolicySample ActorImpl::squash(const torch::Tensor& m, const torch::Tensor& ls, const torch::Tensor& eps) {
   const torch::Tensor std = ls.exp();
-  const torch::Tensor eps = torch::randn(m.sizes(), gen, m.options());
   const torch::Tensor u = m + std * eps;
   PolicySample s;
   s.action = def.action_scale * torch::tanh(u);

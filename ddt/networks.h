@@ -153,9 +153,13 @@ struct PolicySample {
 struct ActorImpl : torch::nn::Module {
   explicit ActorImpl(const NetDef& def);
   PolicySample sample(const torch::Tensor& obs, const DemoMemory& memory, at::Generator& gen);
+  /// The same with the standard-normal noise given ([G, M, act]), e.g. temporally correlated across steps.
+  PolicySample sample_with_noise(const torch::Tensor& obs, const DemoMemory& memory, const torch::Tensor& eps);
   torch::Tensor deterministic(const torch::Tensor& obs, const DemoMemory& memory);
   /// features [1, G, M, d] (the trunk's output) -> mu, log std [G, M, act].
   std::pair<torch::Tensor, torch::Tensor> heads(const torch::Tensor& features);
+  /// u = mu + std * eps, a = scale tanh(u), and its log-probability.
+  PolicySample squash(const torch::Tensor& mu, const torch::Tensor& log_std, const torch::Tensor& eps);
   NetDef def;
   DemoTransformer trunk{nullptr};
   LinearE mu{nullptr}, log_std{nullptr};

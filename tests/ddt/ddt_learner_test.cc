@@ -396,6 +396,20 @@ TEST(DdtLearner, CurveLogsTrainingOutcomesAndObstaclesPassed) {
   EXPECT_LE(passed, ahead);
 }
 
+// noise_correlation filters the rollouts' exploration noise through an AR(1) process: training changes and stays
+// deterministic; off, the configuration is unchanged.
+TEST(DdtLearner, NoiseCorrelationChangesTrainingDeterministically) {
+  Fixture f;
+  DdtConfig c = tiny(400);
+  c.noise_correlation = 0.9;
+  const auto [with, plain] = expect_option_changes_training(f, c);
+  EXPECT_DOUBLE_EQ(with.value("noise_correlation", 0.0), 0.9);
+  EXPECT_FALSE(plain.contains("noise_correlation"));
+  DdtLearner bad;
+  EXPECT_THROW(bad.set_options({{"noise_correlation", "1"}}), InputError);
+  EXPECT_THROW(bad.set_options({{"noise_correlation", "-0.5"}}), InputError);
+}
+
 TEST(DdtLearner, NonFiniteTrainingStopsWithAClearMessage) {
   Fixture f;
   DdtConfig c = tiny(2000);
