@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "ddt/fast_actor.h"
+#include "ddt/n_step.h"
 #include "suites/core/error.h"
 #include "suites/core/rng.h"
 
@@ -145,6 +146,7 @@ json DdtConfig::to_json() const {
          {"curriculum", curriculum ? "failure-rate" : "uniform"}};
   if (timeouts_terminal) j["timeouts"] = "terminal";          // absent = bootstrapped: older configs keep their hashes
   if (stall_explore > 0) j["stall_explore"] = stall_explore;  // absent = off
+  if (n_step > 1) j["n_step"] = n_step;                       // absent = one-step targets
   if (noise_correlation > 0) j["noise_correlation"] = noise_correlation;  // absent = off (white noise)
   if (actor_probes > 0)                                                   // absent = off
     j["actor_probes"] = {{"count", actor_probes}, {"margin", actor_probe_margin}, {"weight", actor_probe_weight}};
@@ -182,13 +184,15 @@ struct DemoBuffer {
     rew.assign(static_cast<size_t>(cap), 0);
     term.assign(static_cast<size_t>(cap), 0);
   }
-  void push(const float* o, const float* a, float r, const float* n, bool t, size_t od, size_t ad) {
+  /// `t` is the row's stored terminal flag: 1 (no bootstrap), 0 (one-step bootstrap), or 1 - gamma^(k-1) for a
+  /// k-step return (NStepQueue).
+  void push(const float* o, const float* a, float r, const float* n, float t, size_t od, size_t ad) {
     const size_t i = static_cast<size_t>(head);
     std::copy(o, o + od, obs.begin() + static_cast<long>(i * od));
     std::copy(n, n + od, next.begin() + static_cast<long>(i * od));
     std::copy(a, a + ad, act.begin() + static_cast<long>(i * ad));
     rew[i] = r;
-    term[i] = t ? 1.0f : 0.0f;
+    term[i] = t;
     head = (head + 1) % capacity;
     size = std::min(size + 1, capacity);
   }
@@ -517,13 +521,18 @@ void DdtLearner::train(const TrainContext& ctx) {
     EpisodeSpec spec{&d, 0, 0.0, 0, false};
     const float* first = probe->reset(spec);
     std::vector<float> obs(first, first + od);
+    NStepQueue queue(c.n_step, c.gamma, od, ad);
     for (int t = 0; t < d.length; ++t) {
       probe->sim_state(sim.data());
       const StepResult& r = probe->step(d.action(t, ad));
       const OsilRewardTerms rw = osil_reward(c.reward, d, sim_dim, ad, sim.data(), d.action(t, ad), r.reward,
                                              c.reward.pays_bonus(r.terminated, r.truncated));
-      dt.rows.push(obs.data(), d.action(t, ad), static_cast<float>(rw.reward), r.obs,
-                   c.stores_terminal(r.terminated, r.truncated), od, ad);
+      // The demo ends one step short of the goal's check in some maps: its last row is then flushed as truncated.
+      const bool end = r.terminated || r.truncated || t + 1 == d.length;
+      queue.step(obs.data(), d.action(t, ad), rw.reward, r.obs, end, c.stores_terminal(r.terminated, r.truncated),
+                 [&](const float* o, const float* a, float ret, const float* n, float term) {
+                   dt.rows.push(o, a, ret, n, term, od, ad);
+                 });
       obs.assign(r.obs, r.obs + od);
       if (r.terminated || r.truncated) break;
     }
@@ -709,6 +718,7 @@ void DdtLearner::train(const TrainContext& ctx) {
     std::vector<int> start_nearest(best_nearest.size(), -1), reached(best_nearest.size(), -1);
     // Correlated exploration noise (c.noise_correlation): each episode's AR(1) state, started at its first draw.
     std::vector<float> noise_state(best_nearest.size() * ad, 0.0f);
+    std::vector<NStepQueue> queues(best_nearest.size(), NStepQueue(c.n_step, c.gamma, od, ad));
     std::vector<bool> noise_started(best_nearest.size(), false);
     for (int e = 0; e < c.num_envs; ++e) {
       int di = static_cast<int>(S.rng.index(static_cast<uint64_t>(n_demos)));
@@ -789,8 +799,11 @@ void DdtLearner::train(const TrainContext& ctx) {
         const bool end = r.terminated || r.truncated;
         const OsilRewardTerms rw = osil_reward(c.reward, d, sim_dim, ad, sim.data(), a, r.reward,
                                                c.reward.pays_bonus(r.terminated, r.truncated));
-        S.buffers[static_cast<size_t>(demo_of[es])].push(obs[es].data(), a, static_cast<float>(rw.reward), r.obs,
-                                                         c.stores_terminal(r.terminated, r.truncated), od, ad);
+        DemoBuffer& buffer = S.buffers[static_cast<size_t>(demo_of[es])];
+        queues[es].step(obs[es].data(), a, rw.reward, r.obs, end, c.stores_terminal(r.terminated, r.truncated),
+                        [&](const float* o, const float* act_row, float ret, const float* next, float term) {
+                          buffer.push(o, act_row, ret, next, term, od, ad);
+                        });
         if (start_nearest[es] < 0) start_nearest[es] = rw.nearest;
         reached[es] = std::max(reached[es], rw.nearest);
         if (c.stall_explore > 0) {
@@ -1066,6 +1079,8 @@ void DdtLearner::apply_options() {
       c.timeouts_terminal = v == "terminal";
     } else if (k == "stall_explore") {
       c.stall_explore = static_cast<int>(integer(k, v, 0, 1000));
+    } else if (k == "n_step") {
+      c.n_step = static_cast<int>(integer(k, v, 1, 100));
     } else if (k == "noise_correlation") {
       c.noise_correlation = number(k, v, 0, 0.99);
     } else if (k == "actor_probes") {
@@ -1122,7 +1137,7 @@ void DdtLearner::apply_options() {
           "eval_every_rounds, d_model, heads, ff, attention_layers, encoder_layers, checkpoint_every_s, "
           "architecture, attention_scores, critic_trunk, target_entropy, start_noise, obs_norm, "
           "progress_bonus_at, position_prior, timeouts, stall_explore, disturbance_starts, "
-          "disturbance_start_noise, actor_probes, actor_probe_margin, actor_probe_weight, noise_correlation");
+          "disturbance_start_noise, actor_probes, actor_probe_margin, actor_probe_weight, noise_correlation, n_step");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
 }

@@ -71,6 +71,11 @@ struct DdtConfig {
   /// noise of sigma per step drifts ~sigma/(1 - rho) instead of ~sigma sqrt(t) -- colored-noise exploration
   /// (Eberhard et al., ICLR 2023). SAC's update never uses the rollout's log-probability, so nothing else changes.
   double noise_correlation = 0;
+  /// n-step returns in the replay rows (a deviation, default 1 = SAC's one-step target): y = sum_{i<n} gamma^i
+  /// r_{t+i} + gamma^n (min Q'(s_{t+n}, a') - alpha log pi), shorter at an episode's end (NStepQueue). Off-policy
+  /// without correction, as in Rainbow/R2D2-style agents; it carries a detour's value n steps back per backup
+  /// where one-step targets through slow target critics take ~n times longer (docs/results-vpam.md, session 8).
+  int n_step = 1;
   /// What a transition stores as "terminal" (no bootstrap) for an env step that ended this way.
   bool stores_terminal(bool terminated, bool truncated) const { return terminated || (timeouts_terminal && truncated); }
   int eval_every_rounds = 50;  ///< Learning-curve point every this many rounds (0: never).

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "ddt/n_step.h"
 #include "suites/core/error.h"
 #include "suites/core/io.h"
 #include "suites/core/rng.h"
@@ -408,6 +409,58 @@ TEST(DdtLearner, NoiseCorrelationChangesTrainingDeterministically) {
   DdtLearner bad;
   EXPECT_THROW(bad.set_options({{"noise_correlation", "1"}}), InputError);
   EXPECT_THROW(bad.set_options({{"noise_correlation", "-0.5"}}), InputError);
+}
+
+// n-step rows worked by hand: n = 3, gamma = 0.5, rewards 1, 2, 3, 4, then the episode ends.
+TEST(NStepQueue, RowsSumDiscountedRewardsAndStoreTheRemainingDiscount) {
+  for (const bool terminal : {true, false}) {
+    NStepQueue q(3, 0.5, 1, 1);
+    struct Row {
+      float obs, ret, next, term;
+    };
+    std::vector<Row> rows;
+    const auto emit = [&](const float* o, const float*, float ret, const float* n, float term) {
+      rows.push_back({*o, ret, *n, term});
+    };
+    const float s[5] = {0, 1, 2, 3, 4}, a = 0;
+    for (int t = 0; t < 4; ++t) q.step(&s[t], &a, t + 1.0, &s[t + 1], t == 3, terminal, emit);
+    ASSERT_EQ(rows.size(), 4u);
+    // s0: 1 + 0.5*2 + 0.25*3, bootstrapping from s3 with gamma^3 (stored 1 - gamma^2).
+    EXPECT_FLOAT_EQ(rows[0].obs, 0);
+    EXPECT_FLOAT_EQ(rows[0].ret, 2.75f);
+    EXPECT_FLOAT_EQ(rows[0].next, 3);
+    EXPECT_FLOAT_EQ(rows[0].term, 0.75f);
+    // The rest leave at the end, from s4: 2 + 1.5 + 1, 3 + 2, 4.
+    const float ret[3] = {4.5f, 5.0f, 4.0f}, left[3] = {0.75f, 0.5f, 0.0f};
+    for (int k = 1; k < 4; ++k) {
+      EXPECT_FLOAT_EQ(rows[static_cast<size_t>(k)].obs, static_cast<float>(k));
+      EXPECT_FLOAT_EQ(rows[static_cast<size_t>(k)].ret, ret[k - 1]);
+      EXPECT_FLOAT_EQ(rows[static_cast<size_t>(k)].next, 4);
+      EXPECT_FLOAT_EQ(rows[static_cast<size_t>(k)].term, terminal ? 1.0f : left[k - 1]);
+    }
+  }
+  // n = 1 is the one-step transition.
+  NStepQueue one(1, 0.99, 1, 1);
+  int emitted = 0;
+  const float s0 = 0, s1 = 1, a = 0;
+  one.step(&s0, &a, 0.5, &s1, false, false, [&](const float*, const float*, float ret, const float*, float term) {
+    ++emitted;
+    EXPECT_FLOAT_EQ(ret, 0.5f);
+    EXPECT_FLOAT_EQ(term, 0.0f);
+  });
+  EXPECT_EQ(emitted, 1);
+}
+
+// n_step changes training deterministically; 1 (the default) leaves the configuration unchanged.
+TEST(DdtLearner, NStepChangesTrainingDeterministically) {
+  Fixture f;
+  DdtConfig c = tiny(400);
+  c.n_step = 3;
+  const auto [with, plain] = expect_option_changes_training(f, c);
+  EXPECT_EQ(with.value("n_step", 0), 3);
+  EXPECT_FALSE(plain.contains("n_step"));
+  DdtLearner bad;
+  EXPECT_THROW(bad.set_options({{"n_step", "0"}}), InputError);
 }
 
 TEST(DdtLearner, NonFiniteTrainingStopsWithAClearMessage) {
