@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include "ddt/n_step.h"
 #include "suites/core/error.h"
@@ -324,48 +325,66 @@ std::pair<json, json> expect_option_changes_training(Fixture& f, const DdtConfig
   return {a->config(), plain->config()};
 }
 
-// stall_explore replaces the policy's actions after a stall by uniform ones: training changes, stays deterministic,
-// and the default (off) draws nothing extra (the golden hash above holds).
-TEST(DdtLearner, StallExplorationChangesTrainingDeterministically) {
-  Fixture f;
-  DdtConfig c = tiny(400);
-  c.stall_explore = 3;
-  const auto [with, plain] = expect_option_changes_training(f, c);
-  EXPECT_EQ(with.value("stall_explore", 0), 3);
-  EXPECT_FALSE(plain.contains("stall_explore"));
-  DdtLearner bad;
-  EXPECT_THROW(bad.set_options({{"stall_explore", "-1"}}), InputError);
-  EXPECT_THROW(bad.set_options({{"stall_explore", "often"}}), InputError);
-}
-
-// disturbance_starts moves a share of the training starts next to an obstacle: on an obstacle setting training
-// changes and stays deterministic; the default (off) draws nothing extra and leaves the configuration unchanged.
-TEST(DdtLearner, DisturbanceStartsChangeTrainingDeterministically) {
-  Fixture f("single-map/obstacles/coords:obstacle_probability=0.5");
-  DdtConfig c = tiny(400);
-  c.disturbance_starts = 1;
-  const auto [with, plain] = expect_option_changes_training(f, c);
-  EXPECT_DOUBLE_EQ(with["disturbance_starts"].value("share", 0.0), 1.0);
-  EXPECT_DOUBLE_EQ(with["disturbance_starts"].value("noise", 0.0), 0.5);
-  EXPECT_FALSE(plain.contains("disturbance_starts"));
-  DdtLearner bad;
-  EXPECT_THROW(bad.set_options({{"disturbance_starts", "1.5"}}), InputError);
-  EXPECT_THROW(bad.set_options({{"disturbance_start_noise", "0.8"}}), InputError);
-}
-
-// actor_probes adds a pull of the actor's mean toward clearly better probe actions: training changes, stays
-// deterministic; off, the configuration is unchanged (and the golden hash above holds).
-TEST(DdtLearner, ActorProbesChangeTrainingDeterministically) {
-  Fixture f;
-  DdtConfig c = tiny(400);
-  c.actor_probes = 8;
-  c.actor_probe_margin = 0;
-  const auto [with, plain] = expect_option_changes_training(f, c);
-  EXPECT_EQ(with["actor_probes"].value("count", 0), 8);
-  EXPECT_FALSE(plain.contains("actor_probes"));
-  DdtLearner bad;
-  EXPECT_THROW(bad.set_options({{"actor_probes", "-2"}}), InputError);
-  EXPECT_THROW(bad.set_options({{"actor_probe_margin", "-1"}}), InputError);
+// The default-off training options, each: it changes training and stays deterministic; off, it is absent from the
+// configuration (so older configuration hashes and the golden hash above hold); bad values are refused.
+TEST(DdtLearner, DefaultOffOptionsChangeTrainingDeterministically) {
+  struct Case {
+    std::string key, setting;
+    std::function<void(DdtConfig&)> set;
+    std::function<void(const json&)> check;
+    std::vector<std::pair<std::string, std::string>> bad;
+  };
+  const std::vector<Case> cases = {
+      // Uniform actions after a stall along the demo.
+      {"stall_explore",
+       "single-map/no-obstacles/coords",
+       [](DdtConfig& c) { c.stall_explore = 3; },
+       [](const json& j) { EXPECT_EQ(j.value("stall_explore", 0), 3); },
+       {{"stall_explore", "-1"}, {"stall_explore", "often"}}},
+      // Starts next to an obstacle: needs an obstacle setting to act.
+      {"disturbance_starts",
+       "single-map/obstacles/coords:obstacle_probability=0.5",
+       [](DdtConfig& c) { c.disturbance_starts = 1; },
+       [](const json& j) {
+         EXPECT_DOUBLE_EQ(j["disturbance_starts"].value("share", 0.0), 1.0);
+         EXPECT_DOUBLE_EQ(j["disturbance_starts"].value("noise", 0.0), 0.5);
+       },
+       {{"disturbance_starts", "1.5"}, {"disturbance_start_noise", "0.8"}}},
+      // A pull of the actor's mean toward clearly better probe actions.
+      {"actor_probes",
+       "single-map/no-obstacles/coords",
+       [](DdtConfig& c) {
+         c.actor_probes = 8;
+         c.actor_probe_margin = 0;
+       },
+       [](const json& j) { EXPECT_EQ(j["actor_probes"].value("count", 0), 8); },
+       {{"actor_probes", "-2"}, {"actor_probe_margin", "-1"}}},
+      // The rollouts' exploration noise through an AR(1) filter.
+      {"noise_correlation",
+       "single-map/no-obstacles/coords",
+       [](DdtConfig& c) { c.noise_correlation = 0.9; },
+       [](const json& j) { EXPECT_DOUBLE_EQ(j.value("noise_correlation", 0.0), 0.9); },
+       {{"noise_correlation", "1"}, {"noise_correlation", "-0.5"}}},
+      // n-step returns in the replay rows.
+      {"n_step",
+       "single-map/no-obstacles/coords",
+       [](DdtConfig& c) { c.n_step = 3; },
+       [](const json& j) { EXPECT_EQ(j.value("n_step", 0), 3); },
+       {{"n_step", "0"}}},
+  };
+  for (const Case& k : cases) {
+    SCOPED_TRACE(k.key);
+    Fixture f(k.setting);
+    DdtConfig c = tiny(400);
+    k.set(c);
+    const auto [with, plain] = expect_option_changes_training(f, c);
+    k.check(with);
+    EXPECT_FALSE(plain.contains(k.key));
+    for (const auto& [key, value] : k.bad) {
+      DdtLearner bad;
+      EXPECT_THROW(bad.set_options({{key, value}}), InputError) << key << "=" << value;
+    }
+  }
 }
 
 // The learning curve logs every training episode once, by condition and outcome, and the obstacles met and passed.
@@ -395,20 +414,6 @@ TEST(DdtLearner, CurveLogsTrainingOutcomesAndObstaclesPassed) {
   EXPECT_GT(disturbed, 0);
   EXPECT_GE(ahead, disturbed);  // obstacles are placed ahead of the start only
   EXPECT_LE(passed, ahead);
-}
-
-// noise_correlation filters the rollouts' exploration noise through an AR(1) process: training changes and stays
-// deterministic; off, the configuration is unchanged.
-TEST(DdtLearner, NoiseCorrelationChangesTrainingDeterministically) {
-  Fixture f;
-  DdtConfig c = tiny(400);
-  c.noise_correlation = 0.9;
-  const auto [with, plain] = expect_option_changes_training(f, c);
-  EXPECT_DOUBLE_EQ(with.value("noise_correlation", 0.0), 0.9);
-  EXPECT_FALSE(plain.contains("noise_correlation"));
-  DdtLearner bad;
-  EXPECT_THROW(bad.set_options({{"noise_correlation", "1"}}), InputError);
-  EXPECT_THROW(bad.set_options({{"noise_correlation", "-0.5"}}), InputError);
 }
 
 // n-step rows worked by hand: n = 3, gamma = 0.5, rewards 1, 2, 3, 4, then the episode ends.
@@ -449,18 +454,6 @@ TEST(NStepQueue, RowsSumDiscountedRewardsAndStoreTheRemainingDiscount) {
     EXPECT_FLOAT_EQ(term, 0.0f);
   });
   EXPECT_EQ(emitted, 1);
-}
-
-// n_step changes training deterministically; 1 (the default) leaves the configuration unchanged.
-TEST(DdtLearner, NStepChangesTrainingDeterministically) {
-  Fixture f;
-  DdtConfig c = tiny(400);
-  c.n_step = 3;
-  const auto [with, plain] = expect_option_changes_training(f, c);
-  EXPECT_EQ(with.value("n_step", 0), 3);
-  EXPECT_FALSE(plain.contains("n_step"));
-  DdtLearner bad;
-  EXPECT_THROW(bad.set_options({{"n_step", "0"}}), InputError);
 }
 
 TEST(DdtLearner, NonFiniteTrainingStopsWithAClearMessage) {
