@@ -5,7 +5,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -764,15 +763,15 @@ void DdtLearner::train(const TrainContext& ctx) {
           // The same standard-normal draws as white noise, filtered per episode: eps = rho eps + sqrt(1-rho^2) xi.
           const torch::Tensor xi = torch::randn({A, 1, static_cast<int64_t>(ad)}, S.gen).contiguous();
           const float rho = static_cast<float>(c.noise_correlation), keep = std::sqrt(1.0f - rho * rho);
+          float* x = xi.data_ptr<float>();  // filtered in place: row j becomes episode idx[j]'s noise
           for (int64_t j = 0; j < A; ++j) {
             const size_t e = static_cast<size_t>(idx[static_cast<size_t>(j)]);
             for (size_t k = 0; k < ad; ++k) {
               float& z = noise_state[e * ad + k];
-              const float x = xi.data_ptr<float>()[j * static_cast<int64_t>(ad) + static_cast<int64_t>(k)];
-              z = noise_started[e] ? rho * z + keep * x : x;
+              float& xk = x[static_cast<size_t>(j) * ad + k];
+              xk = z = noise_started[e] ? rho * z + keep * xk : xk;
             }
             noise_started[e] = true;
-            std::memcpy(xi.data_ptr<float>() + j * static_cast<int64_t>(ad), &noise_state[e * ad], ad * sizeof(float));
           }
           action = S.actor->sample_with_noise(obs_t, mem, xi).action.contiguous();
         } else {

@@ -23,6 +23,10 @@ class NStepQueue {
   template <typename Emit>
   void step(const float* obs, const float* action, double reward, const float* next_obs, bool end, bool terminal,
             Emit&& emit) {
+    if (n_ == 1) {  // the default: the one-step row, without queueing copies on the rollouts' hot path
+      emit(obs, action, static_cast<float>(reward), next_obs, terminal && end ? 1.0f : 0.0f);
+      return;
+    }
     queue_.push_back({std::vector<float>(obs, obs + od_), std::vector<float>(action, action + ad_), 0.0, 0});
     for (Pending& p : queue_) p.ret += std::pow(gamma_, p.k++) * reward;
     while (!queue_.empty() && (end || queue_.front().k == n_)) {
