@@ -181,7 +181,7 @@ std::vector<Cell> plan(const RunRequest& req) {
                        {"protocol", kProtocolVersion},
                        {"dataset", req.dataset_path.empty() ? json(req.dataset_seed) : json(req.dataset_path)},
                        {"code", git_commit()}};
-      c.cell_id = hex(fnv1a64(id.dump()));
+      c.cell_id = hex(fnv1a64(req.model_dir.empty() ? id.dump() : (id.dump() + "model:" + req.model_dir)));
       cells.push_back(c);
     }
   }
@@ -196,6 +196,13 @@ int run(const RunRequest& req, std::string* table_out) {
   const Budget budget = parse_budget(req.budget);
   std::unique_ptr<Suite> suite = SuiteRegistry::instance().create(req.suite);
   const std::vector<Cell> all_cells = plan(req);
+  if (!req.model_dir.empty()) {
+    if (all_cells.size() != 1)
+      throw InputError("--model evaluates one trained model: give one --setting and --seeds 1 (the plan has " +
+                       std::to_string(all_cells.size()) + " cells)");
+    if (!std::filesystem::is_directory(req.model_dir))
+      throw InputError("--model '" + req.model_dir + "' is not a folder");
+  }
 
   // Load or validate the given dataset before anything is written.
   std::map<std::string, PreparedSetting> prepared;
@@ -316,8 +323,24 @@ int run(const RunRequest& req, std::string* table_out) {
       ctx.progress = &bar;
       ctx.checkpoint_dir = c.path.substr(0, c.path.size() - 5) + ".ckpt";
       const auto tt = Clock::now();
-      learner->train(ctx);
-      learner->save(c.path.substr(0, c.path.size() - 5) + ".model");  // parameter-free learners write nothing
+      if (req.model_dir.empty()) {
+        learner->train(ctx);
+        learner->save(c.path.substr(0, c.path.size() - 5) + ".model");  // parameter-free learners write nothing
+      } else {
+        learner->load(req.model_dir);  // evaluation only
+        json model = {{"path", req.model_dir}};
+        for (const char* f : {"config.json", "state.json"}) {
+          const std::filesystem::path cfg = std::filesystem::path(req.model_dir) / f;
+          if (std::filesystem::exists(cfg)) {
+            const json saved = read_json_file(cfg.string());
+            model["config"] = saved.contains("config") ? saved["config"] : saved;  // a checkpoint nests it
+            if (saved.contains("env_steps")) model["env_steps"] = saved["env_steps"];
+            if (saved.contains("updates")) model["updates"] = saved["updates"];
+            break;
+          }
+        }
+        run_json["spec"]["model"] = model;
+      }
       train_s = seconds_since(tt);
       const auto te = Clock::now();
       const std::vector<metrics::EpisodeRecord> episodes = evaluate(
@@ -333,7 +356,9 @@ int run(const RunRequest& req, std::string* table_out) {
                               {"min_episodes_per_split", budget.min_episodes_per_split},
                               {"start", "demo step 0 plus uniform noise"},
                               {"start_noise", suite->setting_config(c.setting).value("start_noise", 0.0)},
-                              {"actions", "deterministic"},
+                              {"actions", learner->config().value("eval_policy", "") == "sample"
+                                              ? "policy samples, noise seeded per demo and episode"
+                                              : "deterministic"},
                               {"episode_seeds", "derive_seed(run seed, episode/<setting>/<split>, demo, episode)"},
                               {"horizon", probe->horizon()},
                               {"success_definition", suite->success_definition()}};

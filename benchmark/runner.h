@@ -29,6 +29,9 @@ struct RunRequest {
   bool progress = false;                 ///< Draw a progress bar on stderr.
   bool force = false;                    ///< Rerun cells that already have a matching run file.
   std::vector<std::pair<std::string, std::string>> learner_options;  ///< --learner-option key=value
+  /// Evaluate this trained model folder (a run's seed_<k>.model, or a training checkpoint) instead of training;
+  /// one cell only. For re-scoring a model under other evaluation options (DDT eval_policy=sample).
+  std::string model_dir;
 };
 
 struct Cell {

@@ -146,6 +146,7 @@ json DdtConfig::to_json() const {
   if (timeouts_terminal) j["timeouts"] = "terminal";          // absent = bootstrapped: older configs keep their hashes
   if (stall_explore > 0) j["stall_explore"] = stall_explore;  // absent = off
   if (n_step > 1) j["n_step"] = n_step;                       // absent = one-step targets
+  if (eval_sample) j["eval_policy"] = "sample";               // absent = the deterministic mean action
   if (noise_correlation > 0) j["noise_correlation"] = noise_correlation;  // absent = off (white noise)
   if (actor_probes > 0)                                                   // absent = off
     j["actor_probes"] = {{"count", actor_probes}, {"margin", actor_probe_margin}, {"weight", actor_probe_weight}};
@@ -160,6 +161,7 @@ namespace {
 // files have no "architecture" field: they were all the demonstration transformer.
 json comparable(json j) {
   j.erase("env_steps");
+  j.erase("eval_policy");     // evaluation only: training is the same
   j.erase("network_format");  // checked apart, with its own message
   for (const char* net : {"actor", "critic"})
     if (j.contains(net) && !j[net].contains("architecture")) j[net]["architecture"] = "demonstration-transformer";
@@ -564,6 +566,7 @@ void DdtLearner::train(const TrainContext& ctx) {
       torch::NoGradGuard g;
       S.log_alpha.copy_(la);
     }
+    S.stats.alpha = S.log_alpha.exp().item<double>();
     S.gen.set_state(gen_state);
     std::array<uint64_t, 4> rs;
     for (size_t k = 0; k < 4; ++k) rs[k] = std::stoull(st["rng"][k].get<std::string>(), nullptr, 16);
@@ -576,6 +579,12 @@ void DdtLearner::train(const TrainContext& ctx) {
       S.stats.update_s = st["time_s"].value("update", 0.0);
       S.stats.act_s = st["time_s"].value("act", 0.0);
       S.stats.env_s = st["time_s"].value("env", 0.0);
+    }
+    // The last update's losses, so that a run resumed at its end (run --model, eval-only) reports them; the
+    // temperature is the checkpoint's own (log_alpha.pt, read below).
+    if (st.contains("last_losses")) {
+      S.stats.last_critic_loss = st["last_losses"].value("critic", 0.0);
+      S.stats.last_actor_loss = st["last_losses"].value("actor", 0.0);
     }
     S.outcomes = st["outcomes"].get<std::vector<std::vector<uint8_t>>>();
     if (S.outcomes.size() != static_cast<size_t>(n_demos))
@@ -647,7 +656,8 @@ void DdtLearner::train(const TrainContext& ctx) {
                      {"curve", S.curve},
                      {"train_outcomes", S.train_outcomes.to_json()},
                      // Time spent so far, so that a resumed run's timing covers all of its training.
-                     {"time_s", {{"update", S.stats.update_s}, {"act", S.stats.act_s}, {"env", S.stats.env_s}}}};
+                     {"time_s", {{"update", S.stats.update_s}, {"act", S.stats.act_s}, {"env", S.stats.env_s}}},
+                     {"last_losses", {{"critic", S.stats.last_critic_loss}, {"actor", S.stats.last_actor_loss}}}};
     write_json_file((tmp / "state.json").string(), st);  // written last: its presence marks a complete checkpoint
     const fs::path old = ckpt + ".old";
     fs::remove_all(old);
@@ -893,15 +903,44 @@ namespace {
 // The per-step path runs on FastActor (Eigen); the torch path computes the same numbers (fast_actor_test.cc).
 class DdtImitator : public Imitator {
  public:
-  DdtImitator(Actor actor, const Demo& demo) : fast_(*actor, demo.states.data(), demo.actions.data(), demo.length) {}
-  void act(const float* obs, float* action) override { fast_.act(obs, action, &attention_); }
+  DdtImitator(Actor actor, const Demo& demo, bool sample)
+      : fast_(*actor, demo.states.data(), demo.actions.data(), demo.length),
+        sample_(sample),
+        demo_id_(static_cast<uint64_t>(demo.id)),
+        noise_(static_cast<size_t>(actor->def.act_dim)) {}
+  void reset() override {
+    // eval_policy=sample: the noise stream is a function of (demo, episode index of this imitator) only.
+    rng_ = splitmix64(demo_id_ * 0x9E3779B97F4A7C15ULL + episode_++);
+  }
+  void act(const float* obs, float* action) override {
+    if (!sample_) return fast_.act(obs, action, &attention_);
+    for (float& e : noise_) e = standard_normal();
+    fast_.sample(obs, noise_.data(), action, &attention_);
+  }
   bool attention(std::vector<float>* weights) const override {
     *weights = attention_;
     return true;
   }
 
  private:
+  static uint64_t splitmix64(uint64_t x) {
+    x += 0x9E3779B97F4A7C15ULL;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+    return x ^ (x >> 31);
+  }
+  double uniform01() {  // (0, 1], 53 bits
+    rng_ = splitmix64(rng_);
+    return (static_cast<double>(rng_ >> 11) + 1.0) * 0x1.0p-53;
+  }
+  float standard_normal() {  // Box-Muller, written out so every standard library draws the same numbers
+    const double r = std::sqrt(-2.0 * std::log(uniform01())), t = 2.0 * M_PI * uniform01();
+    return static_cast<float>(r * std::cos(t));
+  }
   FastActor fast_;
+  bool sample_;
+  uint64_t demo_id_, episode_ = 0, rng_ = 0;
+  std::vector<float> noise_;
   std::vector<float> attention_;
 };
 
@@ -922,7 +961,7 @@ json DdtLearner::training_summary() const {
 
 std::unique_ptr<Imitator> DdtLearner::imitator(const Demo& demo) const {
   if (!state_) throw InputError("DDT: imitator() before train() or load()");
-  return std::make_unique<DdtImitator>(state_->actor, demo);
+  return std::make_unique<DdtImitator>(state_->actor, demo, config_.eval_sample);
 }
 
 void DdtLearner::save(const std::string& dir) const {
@@ -1078,6 +1117,9 @@ void DdtLearner::apply_options() {
       c.timeouts_terminal = v == "terminal";
     } else if (k == "stall_explore") {
       c.stall_explore = static_cast<int>(integer(k, v, 0, 1000));
+    } else if (k == "eval_policy") {
+      if (v != "mean" && v != "sample") throw InputError("ddt option eval_policy=" + v + " must be mean or sample");
+      c.eval_sample = v == "sample";
     } else if (k == "n_step") {
       c.n_step = static_cast<int>(integer(k, v, 1, 100));
     } else if (k == "noise_correlation") {
@@ -1136,7 +1178,8 @@ void DdtLearner::apply_options() {
           "eval_every_rounds, d_model, heads, ff, attention_layers, encoder_layers, checkpoint_every_s, "
           "architecture, attention_scores, critic_trunk, target_entropy, start_noise, obs_norm, "
           "progress_bonus_at, position_prior, timeouts, stall_explore, disturbance_starts, "
-          "disturbance_start_noise, actor_probes, actor_probe_margin, actor_probe_weight, noise_correlation, n_step");
+          "disturbance_start_noise, actor_probes, actor_probe_margin, actor_probe_weight, noise_correlation, n_step, "
+          "eval_policy");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
 }

@@ -78,6 +78,11 @@ struct DdtConfig {
   int n_step = 1;
   /// What a transition stores as "terminal" (no bootstrap) for an env step that ended this way.
   bool stores_terminal(bool terminated, bool truncated) const { return terminated || (timeouts_terminal && truncated); }
+  /// How the imitator acts at evaluation (an evaluation-only option; checkpoints resume across it): false = the
+  /// deterministic action scale * tanh(mu) (SAC's usual evaluation, the default); true = a policy sample, its noise
+  /// seeded per demo and episode, so a rerun gives the same numbers (eval_policy=sample; a diagnostic of how much
+  /// of the training policy's behaviour its mean keeps, docs/results-vpam.md, session 9).
+  bool eval_sample = false;
   int eval_every_rounds = 50;  ///< Learning-curve point every this many rounds (0: never).
   int eval_demos = 20;         ///< Per split, for the learning curve.
   double checkpoint_every_s = 300;

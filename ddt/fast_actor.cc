@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "ddt/fast_actor.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace osil::ddt {
@@ -100,6 +101,7 @@ FastActor::FastActor(ActorImpl& actor, const float* demo_states, const float* de
   }
   final_norm_ = copy(trunk.final_norm);
   mu_ = copy(actor.mu);
+  log_std_ = copy(actor.log_std);
 }
 
 FastActor::Vec FastActor::prepare(const float* obs) const {
@@ -108,7 +110,7 @@ FastActor::Vec FastActor::prepare(const float* obs) const {
   return (x - obs_center_).cwiseProduct(obs_inv_half_range_);
 }
 
-void FastActor::act(const float* obs, float* action, std::vector<float>* attention) const {
+FastActor::Vec FastActor::features(const float* obs, std::vector<float>* attention) const {
   const int64_t heads = def_.heads, dh = def_.d_model / def_.heads;
   const float scale = 1.0f / std::sqrt(static_cast<float>(dh));
   Vec c = state_encoder_(prepare(obs));
@@ -139,8 +141,21 @@ void FastActor::act(const float* obs, float* action, std::vector<float>* attenti
     Vec x = l.norm1(c + l.out(att));
     c = l.norm2(x + l.ff2(leaky(l.ff1(x))));
   }
-  const Vec mu = mu_(final_norm_(c));
+  return final_norm_(c);
+}
+
+void FastActor::act(const float* obs, float* action, std::vector<float>* attention) const {
+  const Vec mu = mu_(features(obs, attention));
   for (int64_t k = 0; k < def_.act_dim; ++k) action[k] = static_cast<float>(def_.action_scale) * std::tanh(mu[k]);
+}
+
+void FastActor::sample(const float* obs, const float* noise, float* action, std::vector<float>* attention) const {
+  const Vec f = features(obs, attention);
+  const Vec mu = mu_(f), log_std = log_std_(f);
+  for (int64_t k = 0; k < def_.act_dim; ++k) {
+    const float std_k = std::exp(std::min(2.0f, std::max(-20.0f, log_std[k])));  // ActorImpl::heads' clamp
+    action[k] = static_cast<float>(def_.action_scale) * std::tanh(mu[k] + std_k * noise[k]);
+  }
 }
 
 }  // namespace osil::ddt

@@ -19,6 +19,9 @@ class FastActor {
   /// The deterministic action scale * tanh(mu) for one observation.
   /// `attention`, when given, receives the last layer's attention over the demo steps, averaged over heads.
   void act(const float* obs, float* action, std::vector<float>* attention = nullptr) const;
+  /// A policy sample scale * tanh(mu + exp(log_std) * noise) for one observation, noise: act_dim standard normal
+  /// draws (the same squashing as ActorImpl::sample).
+  void sample(const float* obs, const float* noise, float* action, std::vector<float>* attention = nullptr) const;
 
  private:
   using Mat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -52,10 +55,11 @@ class FastActor {
   Vec obs_center_, obs_inv_half_range_;  ///< The trunk's observation normalisation (empty: raw observations).
   Mat demo_positions_;                   ///< [L, P] raw demo positions when the position prior is on.
   Vec prepare(const float* obs) const;
+  Vec features(const float* obs, std::vector<float>* attention) const;  ///< The trunk's output (before the heads).
   Encoder state_encoder_;
   std::vector<Layer> layers_;
   Norm final_norm_;
-  Linear mu_;
+  Linear mu_, log_std_;
 };
 
 }  // namespace osil::ddt

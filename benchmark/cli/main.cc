@@ -31,6 +31,16 @@ std::string shard_from_environment() {
   throw InputError("--shard auto: no SLURM_ARRAY_TASK_ID/COUNT, OMPI_COMM_WORLD_RANK/SIZE or PMI_RANK/SIZE set");
 }
 
+std::vector<std::pair<std::string, std::string>> parse_learner_options(const std::vector<std::string>& flags) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const std::string& kv : flags) {
+    const size_t eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) throw InputError("--learner-option '" + kv + "' must be key=value");
+    out.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  return out;
+}
+
 void parse_shard(std::string s, RunRequest& req) {
   if (s.empty()) return;
   if (s == "auto") s = shard_from_environment();
@@ -93,7 +103,8 @@ int run_jobs(int jobs, int argc, char** argv, const RunRequest& req, bool quiet)
   const json board = metrics::build_leaderboard(loaded, metrics::BootstrapDef{});
   write_json_file(req.out_dir + "/leaderboard.json", board);
   if (!quiet) std::cout << metrics::format_leaderboard(board, "text") << std::flush;
-  std::fprintf(stderr, "osil-bench: %d worker(s) finished, %d failed; results in %s\n", jobs, failed, req.out_dir.c_str());
+  std::fprintf(stderr, "osil-bench: %d worker(s) finished, %d failed; results in %s\n", jobs, failed,
+               req.out_dir.c_str());
   return failed ? 1 : 0;
 }
 
@@ -153,6 +164,10 @@ int main(int argc, char** argv) {
   run->add_flag("--force", force, "Rerun cells that already have a result");
   std::vector<std::string> learner_options;
   run->add_option("--learner-option", learner_options, "Learner hyper-parameter override key=value; repeatable");
+  std::string run_model;
+  run->add_option("--model", run_model,
+                  "Evaluate this trained model folder (seed_<k>.model or a checkpoint seed_<k>.ckpt) instead of "
+                  "training; one --setting, --seeds 1");
   run->add_flag("--no-progress", no_progress, "No progress bar");
   run->add_flag("--quiet", quiet, "Do not print the table");
   int jobs = 1;
@@ -194,8 +209,12 @@ int main(int argc, char** argv) {
   render->add_option("--out", out, "Output .svg or .png")->required();
   std::string model_dir;
   bool attention = false;
-  render->add_option("--model", model_dir, "Trained model folder (a run's seed_<k>.model, or its training checkpoint seed_<k>.ckpt) for a trainable learner");
+  render->add_option("--model", model_dir,
+                     "Trained model folder (a run's seed_<k>.model, or its training checkpoint seed_<k>.ckpt) for a "
+                     "trainable learner");
   render->add_flag("--attention", attention, "Draw the attention over demo steps beside the rollout (DDT)");
+  render->add_option("--learner-option", learner_options,
+                     "Learner option key=value, as for run (e.g. DDT eval_policy=sample); repeatable");
   std::string q_probe;
   render->add_option("--q-probe", q_probe,
                      "Also write a CSV of the critic's action values along the rollout (DDT: --model a training "
@@ -242,11 +261,8 @@ int main(int argc, char** argv) {
       req.force = force;
       req.progress = !no_progress;
       parse_shard(shard, req);
-      for (const std::string& kv : learner_options) {
-        const size_t eq = kv.find('=');
-        if (eq == std::string::npos || eq == 0) throw InputError("--learner-option '" + kv + "' must be key=value");
-        req.learner_options.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-      }
+      req.learner_options = parse_learner_options(learner_options);
+      req.model_dir = run_model;
       if (jobs > 1) {
         if (!shard.empty()) throw InputError("--jobs and --shard cannot be combined");
         osil::plan(req);  // validate names before starting workers
@@ -261,8 +277,12 @@ int main(int argc, char** argv) {
     if (plan_cmd->parsed()) {
       const auto cells = osil::plan(base_request());
       for (size_t i = 0; i < cells.size(); ++i)
-        std::cout << json{{"index", i}, {"suite", cells[i].suite}, {"setting", cells[i].setting},
-                          {"learner", cells[i].learner}, {"seed", cells[i].seed}, {"cell_id", cells[i].cell_id},
+        std::cout << json{{"index", i},
+                          {"suite", cells[i].suite},
+                          {"setting", cells[i].setting},
+                          {"learner", cells[i].learner},
+                          {"seed", cells[i].seed},
+                          {"cell_id", cells[i].cell_id},
                           {"path", cells[i].path}}
                          .dump()
                   << "\n";
@@ -284,6 +304,7 @@ int main(int argc, char** argv) {
       if (!render_learner.empty()) {
         learner = LearnerRegistry::instance().create(render_learner);
         learner->set_budget(parse_budget(budget));
+        if (!learner_options.empty()) learner->set_options(parse_learner_options(learner_options));
         auto env = suite->make_env(setting, d);
         learner->setup({env->observation_space(), env->action_space(), env->horizon()});
         if (!model_dir.empty()) learner->load(model_dir);

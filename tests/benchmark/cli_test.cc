@@ -160,8 +160,9 @@ TEST(Cli, DdtTrainsAndScoresAtSmokeSize) {
   EXPECT_EQ(img.code, 0) << img.output;
   // The critic's action values along the rollout come from the training checkpoint; a model folder has no critic.
   const std::string csv = tmp("q.csv");
-  const Result probe = cli("render --setting single-map/obstacles/coords --budget smoke --demo 1 --learner ddt --model " +
-                           cell + ".ckpt --q-probe " + csv + " --out " + tmp("q.svg"));
+  const Result probe =
+      cli("render --setting single-map/obstacles/coords --budget smoke --demo 1 --learner ddt --model " + cell +
+          ".ckpt --q-probe " + csv + " --out " + tmp("q.svg"));
   EXPECT_EQ(probe.code, 0) << probe.output;
   std::ifstream in(csv);
   std::string header, row;
@@ -170,10 +171,40 @@ TEST(Cli, DdtTrainsAndScoresAtSmokeSize) {
   EXPECT_NE(header.find("q_best"), std::string::npos) << header;
   ASSERT_TRUE(static_cast<bool>(std::getline(in, row)));
   EXPECT_EQ(row.rfind("0,", 0), 0u) << row;
-  const Result no_critic = cli("render --setting single-map/obstacles/coords --budget smoke --demo 1 --learner ddt "
-                               "--model " + cell + ".model --q-probe " + tmp("q2.csv") + " --out " + tmp("q2.svg"));
+  const Result no_critic =
+      cli("render --setting single-map/obstacles/coords --budget smoke --demo 1 --learner ddt "
+          "--model " +
+          cell + ".model --q-probe " + tmp("q2.csv") + " --out " + tmp("q2.svg"));
   EXPECT_EQ(no_critic.code, 2);
   EXPECT_NE(no_critic.output.find("no critic"), std::string::npos) << no_critic.output;
+
+  // run --model re-scores the trained model without training: with the same (deterministic) evaluation it gives the
+  // trained run's episodes exactly; with eval_policy=sample, seeded samples, the same on a rerun and recorded.
+  const std::string base = "run --learner ddt --setting single-map/obstacles/coords --budget smoke --quiet ";
+  const std::string rescored = tmp("ddt-rescored"), sampled = tmp("ddt-sampled"), sampled2 = tmp("ddt-sampled2");
+  for (const std::string& d : {rescored, sampled, sampled2}) fs::remove_all(d);
+  const std::string tail = "/vpam/single-map/obstacles/coords/ddt/seed_0.json";
+  ASSERT_EQ(cli(base + "--seeds 1 --model " + cell + ".model --out " + rescored).code, 0);
+  const osil::json again = osil::read_json_file(rescored + tail);
+  EXPECT_EQ(again["episodes"], run["episodes"]);
+  EXPECT_EQ(again["spec"]["model"]["path"], cell + ".model");
+  EXPECT_FALSE(fs::exists(rescored + "/vpam/single-map/obstacles/coords/ddt/seed_0.model"));  // nothing trained
+  for (const std::string& d : {sampled, sampled2}) {
+    const Result s = cli(base + "--seeds 1 --model " + cell + ".ckpt --learner-option eval_policy=sample --out " + d);
+    ASSERT_EQ(s.code, 0) << s.output;
+  }
+  const osil::json s1 = osil::read_json_file(sampled + tail), s2 = osil::read_json_file(sampled2 + tail);
+  EXPECT_EQ(s1["episodes"], s2["episodes"]);
+  EXPECT_EQ(s1["protocol"]["actions"].get<std::string>().rfind("policy samples", 0), 0u);
+  EXPECT_EQ(s1["spec"]["model"]["env_steps"], run["timing"]["env_steps"]);
+  // --model with more than one cell, or a missing folder, is refused before anything is written.
+  const std::string refused = tmp("ddt-refused");
+  fs::remove_all(refused);
+  EXPECT_EQ(cli(base + "--seeds 2 --model " + cell + ".model --out " + refused).code, 2);
+  EXPECT_EQ(cli(base + "--seeds 1 --model " + tmp("no-such-model") + " --out " + refused).code, 2);
+  EXPECT_EQ(cli(base + "--seeds 1 --model " + cell + ".model --learner-option eval_policy=noisy --out " + refused).code,
+            2);
+  EXPECT_FALSE(fs::exists(refused));
 }
 
 TEST(Cli, MujocoSuitesRunThroughTheSameRunner) {

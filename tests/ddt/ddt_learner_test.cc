@@ -217,6 +217,49 @@ TEST(DdtLearner, SaveLoadRoundTripGivesTheSameActions) {
   }
 }
 
+// eval_policy=sample: the imitator acts with policy samples whose noise is a function of the demo and of the
+// episode index only (reproducible), unlike the mean; the option is evaluation-only, so a checkpoint resumes across
+// it.
+TEST(DdtLearner, EvalPolicySampleIsSeededPerEpisodeAndCheckpointsResumeAcrossIt) {
+  Fixture f;
+  const std::string ckpt = tmp("eval-policy-ckpt");
+  auto a = f.learner(tiny(300));
+  a->train(f.ctx(5, ckpt));
+  DdtConfig sc = tiny(300);
+  sc.eval_sample = true;
+  auto b = f.learner(sc);
+  b->train(f.ctx(5, ckpt));  // resumes the finished checkpoint: no "another configuration" refusal
+  EXPECT_EQ(b->stats().updates, a->stats().updates);
+  EXPECT_EQ(b->config().value("eval_policy", ""), "sample");
+  const Demo& demo = *f.data.split("new_demo")[0];
+  const auto actions = [&](Imitator& im, int episodes) {
+    std::vector<float> out;
+    float x[2];
+    for (int e = 0; e < episodes; ++e) {
+      im.reset();
+      for (int t = 0; t < demo.length; ++t) {
+        im.act(demo.state(t, 10), x);
+        out.insert(out.end(), x, x + 2);
+      }
+    }
+    return out;
+  };
+  auto mean = a->imitator(demo), s1 = b->imitator(demo), s2 = b->imitator(demo);
+  const std::vector<float> m = actions(*mean, 2), x = actions(*s1, 2), y = actions(*s2, 2);
+  EXPECT_EQ(x, y);  // the same demo and episode index: the same samples
+  const size_t half = x.size() / 2;
+  EXPECT_NE(std::vector<float>(x.begin(), x.begin() + half), std::vector<float>(x.begin() + half, x.end()));
+  double spread = 0;
+  for (size_t i = 0; i < m.size(); ++i) {
+    spread += std::abs(x[i] - m[i]);
+    EXPECT_LE(std::abs(x[i]), 1.2f + 1e-6f);  // squashed into the action box
+  }
+  EXPECT_GT(spread / static_cast<double>(m.size()), 1e-3);
+  EXPECT_EQ(actions(*mean, 2), m);  // the mean ignores resets
+  auto bad = std::make_unique<DdtLearner>();
+  EXPECT_THROW(bad->set_options({{"eval_policy", "noisy"}}), InputError);
+}
+
 // The temperature chases the target entropy: an unreachable target (above the entropy of the uniform policy on the
 // 1.2-scaled square, log 5.76 = 1.75 nats) drives it up, the paper's -|A| drives it down from its initial 0.2.
 TEST(DdtLearner, TargetEntropyOptionMovesTheTemperatureAndBadExplorationOptionsAreRefused) {

@@ -45,6 +45,13 @@ TEST_P(FastActorArch, EqualsTheTorchActor) {
     const auto ref = actor->deterministic(obs.view({1, 1, 10}), mem).flatten();
     EXPECT_NEAR(a[0], ref[0].item<float>(), 1e-5);
     EXPECT_NEAR(a[1], ref[1].item<float>(), 1e-5);
+    // a policy sample with the same noise (the eval_policy=sample path)
+    const auto eps = torch::randn({2});
+    fast.sample(obs.data_ptr<float>(), eps.data_ptr<float>(), a);
+    const auto sampled = actor->sample_with_noise(obs.view({1, 1, 10}), mem, eps.view({1, 1, 2})).action.flatten();
+    EXPECT_NEAR(a[0], sampled[0].item<float>(), 1e-5);
+    EXPECT_NEAR(a[1], sampled[1].item<float>(), 1e-5);
+    EXPECT_GT(std::abs(a[0] - ref[0].item<float>()) + std::abs(a[1] - ref[1].item<float>()), 1e-4);
   }
 }
 
