@@ -1,0 +1,71 @@
+#!/usr/bin/env python3
+"""Are a DDT policy's time-outs limit cycles? Re-renders a run's disturbed time-outs and checks their ends.
+
+Usage: scripts/limit_cycles.py RUN_FILE CRITICS_DIR [--episodes N] [--split seen] [--tolerance 1e-3]
+
+RUN_FILE is a run's seed_<k>.json (VPAM); CRITICS_DIR a training checkpoint (seed_<k>.ckpt, or a committed
+seed_<k>.critics), which `osil-bench render --q-probe` needs for its per-step CSV. For the first N disturbed
+time-outs of the split it prints the smallest period p <= 60 steps with which the last p positions repeat the p
+before them (to the tolerance, world units), the radius of the last 40 positions around their mean, and the
+nearest demo steps there; then how many were periodic. The deterministic policy (the default evaluation) is
+re-rendered; pass --learner-option through --option for others. Run from the repository root after building.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import subprocess
+import tempfile
+
+
+def period_of(xy, tol, longest=60):
+    for p in range(1, longest + 1):
+        if 2 * p > len(xy):
+            break
+        if all(abs(xy[-1 - k][0] - xy[-1 - k - p][0]) < tol and abs(xy[-1 - k][1] - xy[-1 - k - p][1]) < tol
+               for k in range(p)):
+            return p
+    return None
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("run_file")
+    ap.add_argument("critics_dir")
+    ap.add_argument("--episodes", type=int, default=25)
+    ap.add_argument("--split", default="seen")
+    ap.add_argument("--tolerance", type=float, default=1e-3)
+    ap.add_argument("--option", action="append", default=[], help="--learner-option for the render")
+    a = ap.parse_args()
+    run = json.load(open(a.run_file))
+    setting, budget = run["spec"]["setting"], run["spec"]["budget"]["name"]
+    e = run["episodes"]
+    picked = [i for i in range(len(e["demo"]))
+              if e["split"][i] == a.split and e["timeout"][i] and e["disturbances"][i] > 0][: a.episodes]
+    periodic = 0
+    with tempfile.TemporaryDirectory() as tmp:
+        for i in picked:
+            csv_path = os.path.join(tmp, "q.csv")
+            cmd = ["build/osil-bench", "render", "--suite", run["spec"]["suite"], "--setting", setting, "--budget",
+                   budget, "--demo", str(e["demo"][i]), "--episode", str(e["episode"][i]), "--run-seed",
+                   str(run["spec"]["seed"]), "--learner", "ddt", "--model", a.critics_dir, "--q-probe", csv_path,
+                   "--out", os.path.join(tmp, "r.svg")]
+            for o in a.option:
+                cmd += ["--learner-option", o]
+            subprocess.run(cmd, check=True, capture_output=True)
+            rows = list(csv.DictReader(open(csv_path)))
+            xy = [(float(r["x"]), float(r["y"])) for r in rows]
+            tail = xy[-40:]
+            cx, cy = sum(p[0] for p in tail) / len(tail), sum(p[1] for p in tail) / len(tail)
+            radius = max(math.hypot(p[0] - cx, p[1] - cy) for p in tail)
+            near = [int(r["nearest_demo_step"]) for r in rows[-40:]]
+            p = period_of(xy, a.tolerance)
+            periodic += p is not None
+            print(f"demo {e['demo'][i]:3d} episode {e['episode'][i]}  period {p}  radius of the last 40 steps "
+                  f"{radius:.2f}  nearest demo steps {min(near)}..{max(near)}")
+    print(f"periodic: {periodic} of {len(picked)} disturbed time-outs")
+
+
+if __name__ == "__main__":
+    main()
