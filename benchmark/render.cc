@@ -156,7 +156,8 @@ std::string render_vpam(const Suite& suite, const RenderRequest& req) {
       }
     q_csv << "step,x,y";
     for (const std::string& n : env->observation_space().names) q_csv << ",obs:" << n;
-    q_csv << ",nearest_demo_step,policy_dx,policy_dy,q_policy,q_stay,demo_dx,demo_dy,q_demo,best_dx,best_dy,q_best\n";
+    q_csv << ",nearest_demo_step,policy_dx,policy_dy,q_policy,q_stay,demo_dx,demo_dy,q_demo,best_dx,best_dy,q_best,"
+             "nearest_demo_dist [world units]\n";
   }
   if (req.learner) {
     std::unique_ptr<Imitator> im = req.learner->imitator(demo);
@@ -174,15 +175,19 @@ std::string render_vpam(const Suite& suite, const RenderRequest& req) {
         moves.insert(moves.end(), {action[0], action[1], 0.0f, 0.0f, demo_action[0], demo_action[1]});
         std::vector<float> q;
         if (!req.learner->q_values(demo, obs, moves, &q))
-          throw InputError("--q-probe: this learner has no critic loaded (give a training checkpoint, seed_<k>.ckpt, "
-                           "as --model)");
+          throw InputError(
+              "--q-probe: this learner has no critic loaded (give a training checkpoint, seed_<k>.ckpt, "
+              "as --model)");
         const size_t n_grid = probe_moves.size() / 2;
         const size_t best = static_cast<size_t>(std::max_element(q.begin(), q.begin() + n_grid) - q.begin());
         q_csv << steps << "," << env->x() << "," << env->y();
         for (size_t i = 0; i < env->observation_space().dim(); ++i) q_csv << "," << obs[i];
         q_csv << "," << nearest << "," << action[0] << "," << action[1] << "," << q[n_grid] << "," << q[n_grid + 1]
-              << "," << demo_action[0] << "," << demo_action[1] << "," << q[n_grid + 2] << "," << moves[2 * best]
-              << "," << moves[2 * best + 1] << "," << q[best] << "\n";
+              << "," << demo_action[0] << "," << demo_action[1] << "," << q[n_grid + 2] << "," << moves[2 * best] << ","
+              << moves[2 * best + 1] << "," << q[best] << ","
+              << std::hypot(position[0] - demo.sim_states[2 * static_cast<size_t>(nearest)],
+                            position[1] - demo.sim_states[2 * static_cast<size_t>(nearest) + 1])
+              << "\n";
       }
       std::vector<float> w;
       if (req.attention) {

@@ -21,7 +21,8 @@ struct RenderRequest {
   std::string out;         ///< .svg or .png
   /// Diagnostics: where not empty, a CSV of the learner's action values along the rollout (Learner::q_values; a DDT
   /// training checkpoint): per step the observation, and Q of the policy's action, of standing still, of the
-  /// nearest demo step's action and of the best of 32 probe moves (16 directions x 0.5 and 1 world unit).
+  /// nearest demo step's action and of the best of 32 probe moves (16 directions x 0.5 and 1 world unit), and the
+  /// distance to the nearest demo state.
   std::string q_probe;
 };
 

@@ -7,7 +7,10 @@ RUN_FILE is a run's seed_<k>.json (VPAM); CRITICS_DIR a training checkpoint (see
 seed_<k>.critics), which `osil-bench render --q-probe` needs for its per-step CSV. For the first N disturbed
 time-outs of the split it prints the smallest period p <= 60 steps with which the last p positions repeat the p
 before them (to the tolerance, world units), the radius of the last 40 positions around their mean, and the
-nearest demo steps there; then how many were periodic. The deterministic policy (the default evaluation) is
+nearest demo steps there; for the periodic ones, the mean over the last period of the authors' per-step OSIL reward
+(reward=authors, the preset's: (1 - min(d + exp(-d) |a - a_bar|, 2)) / 10, from the CSV's distance to the nearest
+demo state and the demo action there; no bonus) and what repeating it forever is worth, r / (1 - gamma), beside the
+critic's mean Q of the policy's move along the cycle. Then how many were periodic. The deterministic policy (the default evaluation) is
 re-rendered; pass --learner-option through --option for others. Run from the repository root after building.
 """
 import argparse
@@ -37,6 +40,7 @@ def main():
     ap.add_argument("--split", default="seen")
     ap.add_argument("--tolerance", type=float, default=1e-3)
     ap.add_argument("--option", action="append", default=[], help="--learner-option for the render")
+    ap.add_argument("--gamma", type=float, default=0.99)
     a = ap.parse_args()
     run = json.load(open(a.run_file))
     setting, budget = run["spec"]["setting"], run["spec"]["budget"]["name"]
@@ -62,8 +66,20 @@ def main():
             near = [int(r["nearest_demo_step"]) for r in rows[-40:]]
             p = period_of(xy, a.tolerance)
             periodic += p is not None
-            print(f"demo {e['demo'][i]:3d} episode {e['episode'][i]}  period {p}  radius of the last 40 steps "
-                  f"{radius:.2f}  nearest demo steps {min(near)}..{max(near)}")
+            line = (f"demo {e['demo'][i]:3d} episode {e['episode'][i]}  period {p}  radius of the last 40 steps "
+                    f"{radius:.2f}  nearest demo steps {min(near)}..{max(near)}")
+            if p is not None and "nearest_demo_dist [world units]" in rows[0]:
+                cycle = rows[-p:]
+                rewards, qs = [], []
+                for r in cycle:
+                    d = float(r["nearest_demo_dist [world units]"])
+                    da = math.hypot(float(r["policy_dx"]) - float(r["demo_dx"]), float(r["policy_dy"]) - float(r["demo_dy"]))
+                    rewards.append((1 - min(d + math.exp(-d) * da, 2.0)) / 10)
+                    qs.append(float(r["q_policy"]))
+                rbar = sum(rewards) / p
+                line += (f"  cycle reward {rbar:+.3f}/step (forever: {rbar / (1 - a.gamma):+.2f})  Q(policy) "
+                         f"{min(qs):.2f}..{max(qs):.2f}")
+            print(line)
     print(f"periodic: {periodic} of {len(picked)} disturbed time-outs")
 
 

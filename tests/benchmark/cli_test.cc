@@ -169,6 +169,7 @@ TEST(Cli, DdtTrainsAndScoresAtSmokeSize) {
   std::getline(in, header);
   EXPECT_EQ(header.rfind("step,x,y,", 0), 0u) << header;
   EXPECT_NE(header.find("q_best"), std::string::npos) << header;
+  EXPECT_NE(header.find("nearest_demo_dist"), std::string::npos) << header;
   ASSERT_TRUE(static_cast<bool>(std::getline(in, row)));
   EXPECT_EQ(row.rfind("0,", 0), 0u) << row;
   const Result no_critic =
