@@ -10,7 +10,7 @@ before them (to the tolerance, world units), the radius of the last 40 positions
 nearest demo steps there; for the periodic ones, the mean over the last period of the authors' per-step OSIL reward
 (reward=authors, the preset's: (1 - min(d + exp(-d) |a - a_bar|, 2)) / 10, from the CSV's distance to the nearest
 demo state and the demo action there; no bonus) and what repeating it forever is worth, r / (1 - gamma), beside the
-critic's mean Q of the policy's move along the cycle. Then how many were periodic. The deterministic policy (the default evaluation) is
+critic's Q of the policy's move along the cycle and how much the best of the 32 probe moves beats it. Then how many were periodic. The deterministic policy (the default evaluation) is
 re-rendered; pass --learner-option through --option for others. Run from the repository root after building.
 """
 import argparse
@@ -70,15 +70,16 @@ def main():
                     f"{radius:.2f}  nearest demo steps {min(near)}..{max(near)}")
             if p is not None and "nearest_demo_dist [world units]" in rows[0]:
                 cycle = rows[-p:]
-                rewards, qs = [], []
+                rewards, qs, gaps = [], [], []
                 for r in cycle:
                     d = float(r["nearest_demo_dist [world units]"])
                     da = math.hypot(float(r["policy_dx"]) - float(r["demo_dx"]), float(r["policy_dy"]) - float(r["demo_dy"]))
                     rewards.append((1 - min(d + math.exp(-d) * da, 2.0)) / 10)
                     qs.append(float(r["q_policy"]))
+                    gaps.append(float(r["q_best"]) - float(r["q_policy"]))
                 rbar = sum(rewards) / p
                 line += (f"  cycle reward {rbar:+.3f}/step (forever: {rbar / (1 - a.gamma):+.2f})  Q(policy) "
-                         f"{min(qs):.2f}..{max(qs):.2f}")
+                         f"{min(qs):.2f}..{max(qs):.2f}  best probe move above it by {min(gaps):.2f}..{max(gaps):.2f}")
             print(line)
     print(f"periodic: {periodic} of {len(picked)} disturbed time-outs")
 
