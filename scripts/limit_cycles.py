@@ -4,7 +4,7 @@
 Usage: scripts/limit_cycles.py RUN_FILE CRITICS_DIR [--episodes N] [--split seen] [--tolerance 1e-3]
 
 RUN_FILE is a run's seed_<k>.json (VPAM); CRITICS_DIR a training checkpoint (seed_<k>.ckpt, or a committed
-seed_<k>.critics), which `osil-bench render --q-probe` needs for its per-step CSV. For the first N disturbed
+seed_<k>.critics), which `osil-bench render --q-probe` needs for its per-step CSV. For the first N disturbed (--condition undisturbed: obstacle-free)
 time-outs of the split it prints the smallest period p <= 60 steps with which the last p positions repeat the p
 before them (to the tolerance, world units), the radius of the last 40 positions around their mean, and the
 nearest demo steps there; for the periodic ones, the mean over the last period of the authors' per-step OSIL reward
@@ -41,12 +41,15 @@ def main():
     ap.add_argument("--tolerance", type=float, default=1e-3)
     ap.add_argument("--option", action="append", default=[], help="--learner-option for the render")
     ap.add_argument("--gamma", type=float, default=0.99)
+    ap.add_argument("--condition", choices=["disturbed", "undisturbed"], default="disturbed",
+                    help="time-outs of episodes with an obstacle placed (default) or without")
     a = ap.parse_args()
     run = json.load(open(a.run_file))
     setting, budget = run["spec"]["setting"], run["spec"]["budget"]["name"]
     e = run["episodes"]
     picked = [i for i in range(len(e["demo"]))
-              if e["split"][i] == a.split and e["timeout"][i] and e["disturbances"][i] > 0][: a.episodes]
+              if e["split"][i] == a.split and e["timeout"][i]
+              and (e["disturbances"][i] > 0) == (a.condition == "disturbed")][: a.episodes]
     periodic = 0
     with tempfile.TemporaryDirectory() as tmp:
         for i in picked:
@@ -81,7 +84,7 @@ def main():
                 line += (f"  cycle reward {rbar:+.3f}/step (forever: {rbar / (1 - a.gamma):+.2f})  Q(policy) "
                          f"{min(qs):.2f}..{max(qs):.2f}  best probe move above it by {min(gaps):.2f}..{max(gaps):.2f}")
             print(line)
-    print(f"periodic: {periodic} of {len(picked)} disturbed time-outs")
+    print(f"periodic: {periodic} of {len(picked)} {a.condition} time-outs")
 
 
 if __name__ == "__main__":
