@@ -910,7 +910,7 @@ class DdtImitator : public Imitator {
         noise_(static_cast<size_t>(actor->def.act_dim)) {}
   void reset() override {
     // eval_policy=sample: the noise stream is a function of (demo, episode index of this imitator) only.
-    rng_ = splitmix64(demo_id_ * 0x9E3779B97F4A7C15ULL + episode_++);
+    rng_ = mix64(demo_id_ * 0x9E3779B97F4A7C15ULL + episode_++);
   }
   void act(const float* obs, float* action) override {
     if (!sample_) return fast_.act(obs, action, &attention_);
@@ -923,14 +923,8 @@ class DdtImitator : public Imitator {
   }
 
  private:
-  static uint64_t splitmix64(uint64_t x) {
-    x += 0x9E3779B97F4A7C15ULL;
-    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-    return x ^ (x >> 31);
-  }
   double uniform01() {  // (0, 1], 53 bits
-    rng_ = splitmix64(rng_);
+    rng_ = mix64(rng_);  // SplitMix64 stream
     return (static_cast<double>(rng_ >> 11) + 1.0) * 0x1.0p-53;
   }
   float standard_normal() {  // Box-Muller, written out so every standard library draws the same numbers
