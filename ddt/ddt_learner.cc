@@ -923,7 +923,7 @@ class DdtImitator : public Imitator {
   }
 
  private:
-  double uniform01() {  // (0, 1], 53 bits
+  double uniform01() {   // (0, 1], 53 bits
     rng_ = mix64(rng_);  // SplitMix64 stream
     return (static_cast<double>(rng_ >> 11) + 1.0) * 0x1.0p-53;
   }
