@@ -146,6 +146,7 @@ json DdtConfig::to_json() const {
   if (timeouts_terminal) j["timeouts"] = "terminal";          // absent = bootstrapped: older configs keep their hashes
   if (stall_explore > 0) j["stall_explore"] = stall_explore;  // absent = off
   if (n_step > 1) j["n_step"] = n_step;                       // absent = one-step targets
+  if (mean_rollouts > 0) j["mean_rollouts"] = mean_rollouts;  // absent = every training episode samples
   if (eval_sample) j["eval_policy"] = "sample";               // absent = the deterministic mean action
   if (noise_correlation > 0) j["noise_correlation"] = noise_correlation;  // absent = off (white noise)
   if (actor_probes > 0)                                                   // absent = off
@@ -283,7 +284,7 @@ struct DdtLearner::State {
       obstacles_ahead = j.at("obstacles_ahead").get<int64_t>();
       obstacles_passed = j.at("obstacles_passed").get<int64_t>();
     }
-  } train_outcomes;
+  } train_outcomes, mean_outcomes;  // the policy-sample episodes; the mean-action ones (c.mean_rollouts)
 
   explicit State(const DdtConfig& c, uint64_t seed) : gen(at::detail::createCPUGenerator(seed)), rng(seed) {
     torch::manual_seed(seed);  // parameter initialisation
@@ -591,6 +592,7 @@ void DdtLearner::train(const TrainContext& ctx) {
       throw InputError("checkpoint '" + ckpt + "' does not match the dataset (curriculum record)");
     S.curve = st["curve"];
     if (st.contains("train_outcomes")) S.train_outcomes.from_json(st["train_outcomes"]);  // absent before session 8
+    if (st.contains("mean_outcomes")) S.mean_outcomes.from_json(st["mean_outcomes"]);     // absent before session 11
     const std::string bpath = (fs::path(ckpt) / "buffers.bin").string();
     std::ifstream in(bpath, std::ios::binary);
     if (!in) throw InputError("checkpoint '" + ckpt + "' has no buffers.bin");
@@ -646,18 +648,19 @@ void DdtLearner::train(const TrainContext& ctx) {
       std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(v));
       rng.push_back(hex);
     }
-    const json st = {{"config", c.to_json()},
-                     {"env_steps", S.stats.env_steps},
-                     {"updates", S.stats.updates},
-                     {"rounds", S.stats.rounds},
-                     {"update_debt", S.update_debt},
-                     {"rng", rng},
-                     {"outcomes", S.outcomes},
-                     {"curve", S.curve},
-                     {"train_outcomes", S.train_outcomes.to_json()},
-                     // Time spent so far, so that a resumed run's timing covers all of its training.
-                     {"time_s", {{"update", S.stats.update_s}, {"act", S.stats.act_s}, {"env", S.stats.env_s}}},
-                     {"last_losses", {{"critic", S.stats.last_critic_loss}, {"actor", S.stats.last_actor_loss}}}};
+    json st = {{"config", c.to_json()},
+               {"env_steps", S.stats.env_steps},
+               {"updates", S.stats.updates},
+               {"rounds", S.stats.rounds},
+               {"update_debt", S.update_debt},
+               {"rng", rng},
+               {"outcomes", S.outcomes},
+               {"curve", S.curve},
+               {"train_outcomes", S.train_outcomes.to_json()},
+               // Time spent so far, so that a resumed run's timing covers all of its training.
+               {"time_s", {{"update", S.stats.update_s}, {"act", S.stats.act_s}, {"env", S.stats.env_s}}},
+               {"last_losses", {{"critic", S.stats.last_critic_loss}, {"actor", S.stats.last_actor_loss}}}};
+    if (c.mean_rollouts > 0) st["mean_outcomes"] = S.mean_outcomes.to_json();
     write_json_file((tmp / "state.json").string(), st);  // written last: its presence marks a complete checkpoint
     const fs::path old = ckpt + ".old";
     fs::remove_all(old);
@@ -701,7 +704,9 @@ void DdtLearner::train(const TrainContext& ctx) {
                        {"act_s", S.stats.act_s},
                        {"env_s", S.stats.env_s},
                        {"train", S.train_outcomes.to_json()}});
+    if (c.mean_rollouts > 0) S.curve.back()["train_mean"] = S.mean_outcomes.to_json();
     S.train_outcomes = {};
+    S.mean_outcomes = {};
     if (!ckpt.empty()) {
       std::string lines;
       for (const json& p : S.curve) lines += p.dump() + "\n";
@@ -729,6 +734,7 @@ void DdtLearner::train(const TrainContext& ctx) {
     std::vector<float> noise_state(best_nearest.size() * ad, 0.0f);
     std::vector<NStepQueue> queues(best_nearest.size(), NStepQueue(c.n_step, c.gamma, od, ad));
     std::vector<bool> noise_started(best_nearest.size(), false);
+    std::vector<bool> acts_mean(best_nearest.size(), false);  // c.mean_rollouts: this episode acts with the mean
     for (int e = 0; e < c.num_envs; ++e) {
       int di = static_cast<int>(S.rng.index(static_cast<uint64_t>(n_demos)));
       if (c.curriculum && !S.rng.bernoulli(0.1)) {  // the authors' sampler: proportional to failure rate
@@ -747,6 +753,8 @@ void DdtLearner::train(const TrainContext& ctx) {
         spec.start_before_disturbance = 1;
         spec.disturbance_start_noise = c.disturbance_start_noise;
       }
+      if (c.mean_rollouts > 0)
+        acts_mean[static_cast<size_t>(e)] = S.rng.bernoulli(c.mean_rollouts);  // no draw when off
       const float* o = envs[static_cast<size_t>(e)]->reset(spec);
       obs[static_cast<size_t>(e)].assign(o, o + od);
     }
@@ -762,7 +770,7 @@ void DdtLearner::train(const TrainContext& ctx) {
           obs_batch.insert(obs_batch.end(), obs[static_cast<size_t>(e)].begin(), obs[static_cast<size_t>(e)].end());
         }
       const int64_t A = static_cast<int64_t>(idx.size());
-      torch::Tensor action;
+      torch::Tensor action, mean_action;
       const auto t_act = Clock::now();
       {
         c10::InferenceMode guard;
@@ -783,9 +791,13 @@ void DdtLearner::train(const TrainContext& ctx) {
             }
             noise_started[e] = true;
           }
-          action = S.actor->sample_with_noise(obs_t, mem, xi).action.contiguous();
+          const PolicySample ps = S.actor->sample_with_noise(obs_t, mem, xi);
+          action = ps.action.contiguous();
+          mean_action = ps.mean_action.contiguous();
         } else {
-          action = S.actor->sample(obs_t, mem, S.gen).action.contiguous();
+          const PolicySample ps = S.actor->sample(obs_t, mem, S.gen);
+          action = ps.action.contiguous();
+          mean_action = ps.mean_action.contiguous();
         }
       }
       const float* act = action.data_ptr<float>();
@@ -796,8 +808,9 @@ void DdtLearner::train(const TrainContext& ctx) {
         Env& env = *envs[static_cast<size_t>(e)];
         const Demo& d = *demos[static_cast<size_t>(demo_of[static_cast<size_t>(e)])];
         env.sim_state(sim.data());
-        const float* a = act + j * static_cast<int64_t>(ad);
         const size_t es = static_cast<size_t>(e);
+        // The noise is drawn for every episode either way, so the other episodes' streams do not depend on the choice.
+        const float* a = (acts_mean[es] ? mean_action.data_ptr<float>() : act) + j * static_cast<int64_t>(ad);
         if (explore_left[es] > 0) {  // a uniform action from the box instead of the policy's
           --explore_left[es];
           for (size_t k = 0; k < ad; ++k)
@@ -831,7 +844,7 @@ void DdtLearner::train(const TrainContext& ctx) {
           std::vector<uint8_t>& o = S.outcomes[static_cast<size_t>(demo_of[static_cast<size_t>(e)])];
           o.push_back(r.info.success ? 0 : 1);
           if (o.size() > 100) o.erase(o.begin());
-          State::TrainingOutcomes& to = S.train_outcomes;
+          State::TrainingOutcomes& to = acts_mean[es] ? S.mean_outcomes : S.train_outcomes;
           ++to.episodes[env.disturbances() > 0 ? 1 : 0][r.info.success ? 0 : r.terminated ? 1 : 2];
           for (int step : env.disturbance_steps())
             if (start_nearest[es] <= step + 2) {  // not already behind the agent at its start
@@ -1118,6 +1131,8 @@ void DdtLearner::apply_options() {
       c.n_step = static_cast<int>(integer(k, v, 1, 100));
     } else if (k == "noise_correlation") {
       c.noise_correlation = number(k, v, 0, 0.99);
+    } else if (k == "mean_rollouts") {
+      c.mean_rollouts = number(k, v, 0, 1);
     } else if (k == "actor_probes") {
       c.actor_probes = static_cast<int>(integer(k, v, 0, 1024));
     } else if (k == "actor_probe_margin") {
@@ -1173,7 +1188,7 @@ void DdtLearner::apply_options() {
           "architecture, attention_scores, critic_trunk, target_entropy, start_noise, obs_norm, "
           "progress_bonus_at, position_prior, timeouts, stall_explore, disturbance_starts, "
           "disturbance_start_noise, actor_probes, actor_probe_margin, actor_probe_weight, noise_correlation, n_step, "
-          "eval_policy");
+          "mean_rollouts, eval_policy");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
 }

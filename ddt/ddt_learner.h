@@ -76,6 +76,13 @@ struct DdtConfig {
   /// without correction, as in Rainbow/R2D2-style agents; it carries a detour's value n steps back per backup
   /// where one-step targets through slow target critics take ~n times longer (docs/results-vpam.md, session 8).
   int n_step = 1;
+  /// Mean-action rollouts (a deviation, default 0 = off): this share of training episodes acts with the
+  /// deterministic action scale * tanh(mu) -- the evaluation policy -- instead of policy samples. SAC's critic only
+  /// sees the stochastic policy's states and actions, so the mean action's own closed loop (its limit cycles in
+  /// front of obstacles, rated far above what they earn) is never corrected by a TD target; these episodes put its
+  /// states and actions into the replay buffers (docs/results-vpam.md, sessions 9-11). Their outcomes are logged
+  /// apart in the learning curve ("train_mean").
+  double mean_rollouts = 0;
   /// What a transition stores as "terminal" (no bootstrap) for an env step that ended this way.
   bool stores_terminal(bool terminated, bool truncated) const { return terminated || (timeouts_terminal && truncated); }
   /// How the imitator acts at evaluation (an evaluation-only option; checkpoints resume across it): false = the

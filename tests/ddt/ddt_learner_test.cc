@@ -408,6 +408,12 @@ TEST(DdtLearner, DefaultOffOptionsChangeTrainingDeterministically) {
        [](DdtConfig& c) { c.noise_correlation = 0.9; },
        [](const json& j) { EXPECT_DOUBLE_EQ(j.value("noise_correlation", 0.0), 0.9); },
        {{"noise_correlation", "1"}, {"noise_correlation", "-0.5"}}},
+      // A share of the training episodes acting with the mean action.
+      {"mean_rollouts",
+       "single-map/no-obstacles/coords",
+       [](DdtConfig& c) { c.mean_rollouts = 0.5; },
+       [](const json& j) { EXPECT_DOUBLE_EQ(j.value("mean_rollouts", 0.0), 0.5); },
+       {{"mean_rollouts", "1.5"}, {"mean_rollouts", "-0.1"}}},
       // n-step returns in the replay rows.
       {"n_step",
        "single-map/no-obstacles/coords",
@@ -457,6 +463,44 @@ TEST(DdtLearner, CurveLogsTrainingOutcomesAndObstaclesPassed) {
   EXPECT_GT(disturbed, 0);
   EXPECT_GE(ahead, disturbed);  // obstacles are placed ahead of the start only
   EXPECT_LE(passed, ahead);
+}
+
+// mean_rollouts=1: every training episode acts with the mean action and is tallied apart ("train_mean"); a run
+// stopped and resumed ends with the same weights and tallies every episode once.
+TEST(DdtLearner, MeanRolloutsAreTalliedApartAndResume) {
+  Fixture f("single-map/obstacles/coords:obstacle_probability=0.5");
+  DdtConfig c = tiny(400);
+  c.mean_rollouts = 1;
+  c.eval_every_rounds = 2;
+  c.eval_demos = 1;
+  const auto tallies = [](const std::string& path) {
+    std::ifstream in(path + ".curve.jsonl");
+    EXPECT_TRUE(in) << "no learning curve";
+    std::pair<int64_t, int64_t> sampled_mean{0, 0};
+    for (std::string line; std::getline(in, line);) {
+      const json p = json::parse(line);
+      for (const char* cond : {"undisturbed", "disturbed"})
+        for (const char* out : {"success", "death", "timeout"}) {
+          sampled_mean.first += p.at("train").at(cond).at(out).get<int64_t>();
+          sampled_mean.second += p.at("train_mean").at(cond).at(out).get<int64_t>();
+        }
+    }
+    return sampled_mean;
+  };
+  const std::string whole = tmp("mean-rollouts-whole"), ckpt = tmp("mean-rollouts");
+  auto straight = f.learner(c);
+  straight->train(f.ctx(5, whole));
+  const auto [sampled, mean] = tallies(whole);
+  EXPECT_EQ(sampled, 0);
+  EXPECT_EQ(mean, straight->stats().rounds * c.num_envs);
+
+  DdtConfig first = c;
+  first.env_steps = 150;
+  f.learner(first)->train(f.ctx(5, ckpt));
+  auto resumed = f.learner(c);
+  resumed->train(f.ctx(5, ckpt));
+  EXPECT_EQ(params_hash(resumed->actor()), params_hash(straight->actor()));
+  EXPECT_EQ(tallies(ckpt).second, resumed->stats().rounds * c.num_envs);
 }
 
 // n-step rows worked by hand: n = 3, gamma = 0.5, rewards 1, 2, 3, 4, then the episode ends.
