@@ -147,7 +147,8 @@ json DdtConfig::to_json() const {
   if (stall_explore > 0) j["stall_explore"] = stall_explore;  // absent = off
   if (n_step > 1) j["n_step"] = n_step;                       // absent = one-step targets
   if (mean_rollouts > 0) j["mean_rollouts"] = mean_rollouts;  // absent = every training episode samples
-  if (eval_sample) j["eval_policy"] = "sample";               // absent = the deterministic mean action
+  if (mean_rollouts > 0 && mean_rollout_n_step > 0) j["mean_rollout_n_step"] = mean_rollout_n_step;  // absent = n_step
+  if (eval_sample) j["eval_policy"] = "sample";                           // absent = the deterministic mean action
   if (noise_correlation > 0) j["noise_correlation"] = noise_correlation;  // absent = off (white noise)
   if (actor_probes > 0)                                                   // absent = off
     j["actor_probes"] = {{"count", actor_probes}, {"margin", actor_probe_margin}, {"weight", actor_probe_weight}};
@@ -755,6 +756,8 @@ void DdtLearner::train(const TrainContext& ctx) {
       }
       if (c.mean_rollouts > 0)
         acts_mean[static_cast<size_t>(e)] = S.rng.bernoulli(c.mean_rollouts);  // no draw when off
+      if (acts_mean[static_cast<size_t>(e)] && c.mean_rollout_n_step > 0)
+        queues[static_cast<size_t>(e)] = NStepQueue(c.mean_rollout_n_step, c.gamma, od, ad);
       const float* o = envs[static_cast<size_t>(e)]->reset(spec);
       obs[static_cast<size_t>(e)].assign(o, o + od);
     }
@@ -1133,6 +1136,8 @@ void DdtLearner::apply_options() {
       c.noise_correlation = number(k, v, 0, 0.99);
     } else if (k == "mean_rollouts") {
       c.mean_rollouts = number(k, v, 0, 1);
+    } else if (k == "mean_rollout_n_step") {
+      c.mean_rollout_n_step = static_cast<int>(integer(k, v, 0, 100000));
     } else if (k == "actor_probes") {
       c.actor_probes = static_cast<int>(integer(k, v, 0, 1024));
     } else if (k == "actor_probe_margin") {
@@ -1188,7 +1193,7 @@ void DdtLearner::apply_options() {
           "architecture, attention_scores, critic_trunk, target_entropy, start_noise, obs_norm, "
           "progress_bonus_at, position_prior, timeouts, stall_explore, disturbance_starts, "
           "disturbance_start_noise, actor_probes, actor_probe_margin, actor_probe_weight, noise_correlation, n_step, "
-          "mean_rollouts, eval_policy");
+          "mean_rollouts, mean_rollout_n_step, eval_policy");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
 }

@@ -83,6 +83,10 @@ struct DdtConfig {
   /// states and actions into the replay buffers (docs/results-vpam.md, sessions 9-11). Their outcomes are logged
   /// apart in the learning curve ("train_mean").
   double mean_rollouts = 0;
+  /// The n of the n-step returns stored from mean-action episodes (0 = n_step). Bootstrapped targets value an
+  /// action as "then the stochastic policy", which escapes the mean's cycles, so a long n (e.g. the horizon: a
+  /// Monte Carlo return) is what makes those rows price the mean action's own closed loop.
+  int mean_rollout_n_step = 0;
   /// What a transition stores as "terminal" (no bootstrap) for an env step that ended this way.
   bool stores_terminal(bool terminated, bool truncated) const { return terminated || (timeouts_terminal && truncated); }
   /// How the imitator acts at evaluation (an evaluation-only option; checkpoints resume across it): false = the

@@ -413,7 +413,7 @@ TEST(DdtLearner, DefaultOffOptionsChangeTrainingDeterministically) {
        "single-map/no-obstacles/coords",
        [](DdtConfig& c) { c.mean_rollouts = 0.5; },
        [](const json& j) { EXPECT_DOUBLE_EQ(j.value("mean_rollouts", 0.0), 0.5); },
-       {{"mean_rollouts", "1.5"}, {"mean_rollouts", "-0.1"}}},
+       {{"mean_rollouts", "1.5"}, {"mean_rollouts", "-0.1"}, {"mean_rollout_n_step", "-1"}}},
       // n-step returns in the replay rows.
       {"n_step",
        "single-map/no-obstacles/coords",
@@ -501,6 +501,15 @@ TEST(DdtLearner, MeanRolloutsAreTalliedApartAndResume) {
   resumed->train(f.ctx(5, ckpt));
   EXPECT_EQ(params_hash(resumed->actor()), params_hash(straight->actor()));
   EXPECT_EQ(tallies(ckpt).second, resumed->stats().rounds * c.num_envs);
+
+  // Monte Carlo returns for the mean-action episodes' rows: other targets, other weights; named in the config.
+  DdtConfig mc = c;
+  mc.mean_rollout_n_step = 100;
+  auto long_returns = f.learner(mc);
+  long_returns->train(f.ctx(5, ""));
+  EXPECT_NE(params_hash(long_returns->actor()), params_hash(straight->actor()));
+  EXPECT_EQ(long_returns->config().value("mean_rollout_n_step", 0), 100);
+  EXPECT_FALSE(straight->config().contains("mean_rollout_n_step"));
 }
 
 // n-step rows worked by hand: n = 3, gamma = 0.5, rewards 1, 2, 3, 4, then the episode ends.
