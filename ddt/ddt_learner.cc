@@ -1196,6 +1196,8 @@ void DdtLearner::apply_options() {
           "mean_rollouts, mean_rollout_n_step, eval_policy");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
+  if (c.mean_rollout_n_step > 0 && c.mean_rollouts <= 0)
+    throw InputError("ddt option mean_rollout_n_step acts on mean-action episodes only: set mean_rollouts > 0 too");
 }
 
 OSIL_REGISTER_LEARNER(DdtLearner, "ddt", "Deep Demonstration Tracing: demonstration transformer + SAC + OSIL reward");

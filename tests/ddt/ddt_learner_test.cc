@@ -510,6 +510,9 @@ TEST(DdtLearner, MeanRolloutsAreTalliedApartAndResume) {
   EXPECT_NE(params_hash(long_returns->actor()), params_hash(straight->actor()));
   EXPECT_EQ(long_returns->config().value("mean_rollout_n_step", 0), 100);
   EXPECT_FALSE(straight->config().contains("mean_rollout_n_step"));
+  DdtLearner alone;  // without mean-action episodes it would change nothing: refused, not ignored
+  EXPECT_THROW(alone.set_options({{"mean_rollout_n_step", "100"}}), InputError);
+  EXPECT_NO_THROW(alone.set_options({{"mean_rollouts", "0.25"}, {"mean_rollout_n_step", "100"}}));
 }
 
 // n-step rows worked by hand: n = 3, gamma = 0.5, rewards 1, 2, 3, 4, then the episode ends.
