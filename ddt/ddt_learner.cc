@@ -780,6 +780,7 @@ void DdtLearner::train(const TrainContext& ctx) {
         const DemoBatch db = stack_demos(group);
         const DemoMemory mem = S.actor->trunk->encode_demo(db.states, db.actions, db.pad);
         const torch::Tensor obs_t = torch::from_blob(obs_batch.data(), {A, 1, static_cast<int64_t>(od)});
+        PolicySample ps;
         if (c.noise_correlation > 0) {
           // The same standard-normal draws as white noise, filtered per episode: eps = rho eps + sqrt(1-rho^2) xi.
           const torch::Tensor xi = torch::randn({A, 1, static_cast<int64_t>(ad)}, S.gen).contiguous();
@@ -794,14 +795,12 @@ void DdtLearner::train(const TrainContext& ctx) {
             }
             noise_started[e] = true;
           }
-          const PolicySample ps = S.actor->sample_with_noise(obs_t, mem, xi);
-          action = ps.action.contiguous();
-          mean_action = ps.mean_action.contiguous();
+          ps = S.actor->sample_with_noise(obs_t, mem, xi);
         } else {
-          const PolicySample ps = S.actor->sample(obs_t, mem, S.gen);
-          action = ps.action.contiguous();
-          mean_action = ps.mean_action.contiguous();
+          ps = S.actor->sample(obs_t, mem, S.gen);
         }
+        action = ps.action.contiguous();
+        mean_action = ps.mean_action.contiguous();
       }
       const float* act = action.data_ptr<float>();
       const auto t_env = Clock::now();
