@@ -90,6 +90,8 @@ class Learner {
   /// Everything imitator() needs; parameter-free learners write nothing.
   virtual void save(const std::string& dir) const {}
   virtual void load(const std::string& dir) {}
+  /// How its imitators choose actions at evaluation, in words, for the run file's `protocol.actions`.
+  virtual std::string evaluation_actions() const { return "deterministic"; }
   /// Diagnostics (render --q-probe): the learner's action values Q(obs, a; demo) for n actions (n * act_dim floats),
   /// where it has a critic loaded; false where it has none.
   virtual bool q_values(const Demo& demo, const float* obs, const std::vector<float>& actions,
@@ -126,7 +128,7 @@ class LearnerRegistry {
       name, description, [] { return std::unique_ptr<::osil::Learner>(new Class()); })
 
 /// Bumped whenever a class above changes layout; plugins built against another version are refused.
-inline constexpr int kPluginAbiVersion = 1;
+inline constexpr int kPluginAbiVersion = 2;  // 2: Learner::evaluation_actions
 
 /// Loads a plugin shared library and runs its registration; throws InputError naming the file on failure.
 void load_plugin(const std::string& path);

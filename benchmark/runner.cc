@@ -356,9 +356,7 @@ int run(const RunRequest& req, std::string* table_out) {
                               {"min_episodes_per_split", budget.min_episodes_per_split},
                               {"start", "demo step 0 plus uniform noise"},
                               {"start_noise", suite->setting_config(c.setting).value("start_noise", 0.0)},
-                              {"actions", learner->config().value("eval_policy", "") == "sample"
-                                              ? "policy samples, noise seeded per demo and episode"
-                                              : "deterministic"},
+                              {"actions", learner->evaluation_actions()},
                               {"episode_seeds", "derive_seed(run seed, episode/<setting>/<split>, demo, episode)"},
                               {"horizon", probe->horizon()},
                               {"success_definition", suite->success_definition()}};

@@ -117,6 +117,9 @@ class DdtLearner : public Learner {
   void save(const std::string& dir) const override;
   /// A model folder (the actor) or a training checkpoint folder (the actor and, for q_values, the critics).
   void load(const std::string& dir) override;
+  std::string evaluation_actions() const override {
+    return config_.eval_sample ? "policy samples, noise seeded per demo and episode" : "deterministic";
+  }
   /// min over the twin critics of Q(obs, a; demo); needs load() of a checkpoint folder.
   bool q_values(const Demo& demo, const float* obs, const std::vector<float>& actions,
                 std::vector<float>* q) const override;

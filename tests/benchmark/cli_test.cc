@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "metrics/schema.h"
 #include "suites/core/demo.h"
 
 namespace {
@@ -189,6 +190,7 @@ TEST(Cli, DdtTrainsAndScoresAtSmokeSize) {
   const osil::json again = osil::read_json_file(rescored + tail);
   EXPECT_EQ(again["episodes"], run["episodes"]);
   EXPECT_EQ(again["spec"]["model"]["path"], cell + ".model");
+  EXPECT_EQ(again["protocol"]["actions"], "deterministic");
   EXPECT_FALSE(fs::exists(rescored + "/vpam/single-map/obstacles/coords/ddt/seed_0.model"));  // nothing trained
   for (const std::string& d : {sampled, sampled2}) {
     const Result s = cli(base + "--seeds 1 --model " + cell + ".ckpt --learner-option eval_policy=sample --out " + d);
@@ -197,6 +199,8 @@ TEST(Cli, DdtTrainsAndScoresAtSmokeSize) {
   const osil::json s1 = osil::read_json_file(sampled + tail), s2 = osil::read_json_file(sampled2 + tail);
   EXPECT_EQ(s1["episodes"], s2["episodes"]);
   EXPECT_EQ(s1["protocol"]["actions"].get<std::string>().rfind("policy samples", 0), 0u);
+  const osil::json schema = osil::read_json_file(std::string(OSIL_SOURCE_DIR_FOR_TESTS) + "/docs/schema/run.schema.json");
+  EXPECT_EQ(osil::metrics::validate_schema(s1, schema), std::vector<std::string>{});
   EXPECT_EQ(s1["spec"]["model"]["env_steps"], run["timing"]["env_steps"]);
   // --model with more than one cell, or a missing folder, is refused before anything is written.
   const std::string refused = tmp("ddt-refused");

@@ -515,6 +515,71 @@ TEST(DdtLearner, MeanRolloutsAreTalliedApartAndResume) {
   EXPECT_NO_THROW(alone.set_options({{"mean_rollouts", "0.25"}, {"mean_rollout_n_step", "100"}}));
 }
 
+// A run killed between two learning-curve points resumes from a checkpoint whose outcome tallies (the point in
+// progress, policy-sample and mean-action episodes) are not empty: the resumed curve equals the uninterrupted one.
+TEST(DdtLearner, CheckpointBetweenCurvePointsKeepsTheTallies) {
+  Fixture f("single-map/obstacles/coords:obstacle_probability=0.5");
+  DdtConfig c = tiny(1500);
+  c.mean_rollouts = 0.5;
+  c.eval_every_rounds = 4;
+  c.eval_demos = 1;
+  c.checkpoint_every_s = 0;  // a checkpoint after every round
+  const std::string ckpt = tmp("midpoint"), killed = tmp("midpoint-killed"), whole = tmp("midpoint-whole");
+  const auto episodes = [](const json& tally) {
+    int64_t n = 0;
+    for (const char* cond : {"undisturbed", "disturbed"})
+      for (const char* out : {"success", "death", "timeout"}) n += tally.at(cond).at(out).get<int64_t>();
+    return n;
+  };
+  // Keeps a copy of the first checkpoint written after a curve point and before the next whose tallies both hold
+  // episodes, as a kill would leave it.
+  struct CopyMidpoint : ProgressSink {
+    std::string from, to;
+    std::function<int64_t(const json&)> episodes;
+    void training(double, const std::string&) override {
+      const std::string state = from + "/state.json";
+      if (fs::exists(to) || !fs::exists(state)) return;
+      const json st = read_json_file(state);
+      const int64_t rounds = st.at("rounds").get<int64_t>();
+      if (rounds < 4 || rounds % 4 == 0 || episodes(st.at("train_outcomes")) == 0 ||
+          episodes(st.at("mean_outcomes")) == 0)
+        return;
+      fs::copy(from, to, fs::copy_options::recursive);
+      fs::copy_file(from + ".curve.jsonl", to + ".curve.jsonl");
+    }
+  } sink;
+  sink.from = ckpt;
+  sink.to = killed;
+  sink.episodes = episodes;
+  TrainContext first = f.ctx(5, ckpt);
+  first.progress = &sink;
+  f.learner(c)->train(first);
+  ASSERT_TRUE(fs::exists(killed + "/state.json")) << "no checkpoint between curve points with both tallies filled";
+  const json st = read_json_file(killed + "/state.json");
+  EXPECT_EQ(episodes(st.at("train_outcomes")) + episodes(st.at("mean_outcomes")),
+            (st.at("rounds").get<int64_t>() % 4) * c.num_envs);  // the episodes since the last point
+
+  auto resumed = f.learner(c);
+  resumed->train(f.ctx(5, killed));
+  auto straight = f.learner(c);
+  straight->train(f.ctx(5, whole));
+  EXPECT_EQ(params_hash(resumed->actor()), params_hash(straight->actor()));
+  const auto curve = [](const std::string& path) {
+    std::ifstream in(path + ".curve.jsonl");
+    json points = json::array();
+    for (std::string line; std::getline(in, line);) {
+      json p = json::parse(line);
+      for (const char* timing : {"update_s", "act_s", "env_s"}) p.erase(timing);  // wall-clock, not state
+      points.push_back(p);
+    }
+    return points;
+  };
+  const json a = curve(killed), b = curve(whole);
+  ASSERT_GE(b.size(), 2u);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << "curve point " << i;
+}
+
 // n-step rows worked by hand: n = 3, gamma = 0.5, rewards 1, 2, 3, 4, then the episode ends.
 TEST(NStepQueue, RowsSumDiscountedRewardsAndStoreTheRemainingDiscount) {
   for (const bool terminal : {true, false}) {
