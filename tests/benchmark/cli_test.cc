@@ -199,7 +199,8 @@ TEST(Cli, DdtTrainsAndScoresAtSmokeSize) {
   const osil::json s1 = osil::read_json_file(sampled + tail), s2 = osil::read_json_file(sampled2 + tail);
   EXPECT_EQ(s1["episodes"], s2["episodes"]);
   EXPECT_EQ(s1["protocol"]["actions"].get<std::string>().rfind("policy samples", 0), 0u);
-  const osil::json schema = osil::read_json_file(std::string(OSIL_SOURCE_DIR_FOR_TESTS) + "/docs/schema/run.schema.json");
+  const osil::json schema =
+      osil::read_json_file(std::string(OSIL_SOURCE_DIR_FOR_TESTS) + "/docs/schema/run.schema.json");
   EXPECT_EQ(osil::metrics::validate_schema(s1, schema), std::vector<std::string>{});
   EXPECT_EQ(s1["spec"]["model"]["env_steps"], run["timing"]["env_steps"]);
   // --model with more than one cell, or a missing folder, is refused before anything is written.
