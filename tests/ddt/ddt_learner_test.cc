@@ -83,6 +83,14 @@ void expect_same_actions(const Learner& a, const Learner& b, const Demo& demo) {
   }
 }
 
+// Episodes in one training-outcome tally (a curve point's "train" or "train_mean", a checkpoint's *_outcomes).
+int64_t tallied_episodes(const json& tally) {
+  int64_t n = 0;
+  for (const char* cond : {"undisturbed", "disturbed"})
+    for (const char* out : {"success", "death", "timeout"}) n += tally.at(cond).at(out).get<int64_t>();
+  return n;
+}
+
 std::string tmp(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("osil-ddt-" + std::to_string(::getpid())) / name;
   fs::remove_all(d);
@@ -479,11 +487,8 @@ TEST(DdtLearner, MeanRolloutsAreTalliedApartAndResume) {
     std::pair<int64_t, int64_t> sampled_mean{0, 0};
     for (std::string line; std::getline(in, line);) {
       const json p = json::parse(line);
-      for (const char* cond : {"undisturbed", "disturbed"})
-        for (const char* out : {"success", "death", "timeout"}) {
-          sampled_mean.first += p.at("train").at(cond).at(out).get<int64_t>();
-          sampled_mean.second += p.at("train_mean").at(cond).at(out).get<int64_t>();
-        }
+      sampled_mean.first += tallied_episodes(p.at("train"));
+      sampled_mean.second += tallied_episodes(p.at("train_mean"));
     }
     return sampled_mean;
   };
@@ -525,24 +530,18 @@ TEST(DdtLearner, CheckpointBetweenCurvePointsKeepsTheTallies) {
   c.eval_demos = 1;
   c.checkpoint_every_s = 0;  // a checkpoint after every round
   const std::string ckpt = tmp("midpoint"), killed = tmp("midpoint-killed"), whole = tmp("midpoint-whole");
-  const auto episodes = [](const json& tally) {
-    int64_t n = 0;
-    for (const char* cond : {"undisturbed", "disturbed"})
-      for (const char* out : {"success", "death", "timeout"}) n += tally.at(cond).at(out).get<int64_t>();
-    return n;
-  };
   // Keeps a copy of the first checkpoint written after a curve point and before the next whose tallies both hold
   // episodes, as a kill would leave it.
   struct CopyMidpoint : ProgressSink {
     std::string from, to;
-    std::function<int64_t(const json&)> episodes;
+    int64_t every = 0;  // rounds between curve points
     void training(double, const std::string&) override {
       const std::string state = from + "/state.json";
       if (fs::exists(to) || !fs::exists(state)) return;
       const json st = read_json_file(state);
       const int64_t rounds = st.at("rounds").get<int64_t>();
-      if (rounds < 4 || rounds % 4 == 0 || episodes(st.at("train_outcomes")) == 0 ||
-          episodes(st.at("mean_outcomes")) == 0)
+      if (rounds < every || rounds % every == 0 || tallied_episodes(st.at("train_outcomes")) == 0 ||
+          tallied_episodes(st.at("mean_outcomes")) == 0)
         return;
       fs::copy(from, to, fs::copy_options::recursive);
       fs::copy_file(from + ".curve.jsonl", to + ".curve.jsonl");
@@ -550,14 +549,14 @@ TEST(DdtLearner, CheckpointBetweenCurvePointsKeepsTheTallies) {
   } sink;
   sink.from = ckpt;
   sink.to = killed;
-  sink.episodes = episodes;
+  sink.every = c.eval_every_rounds;
   TrainContext first = f.ctx(5, ckpt);
   first.progress = &sink;
   f.learner(c)->train(first);
   ASSERT_TRUE(fs::exists(killed + "/state.json")) << "no checkpoint between curve points with both tallies filled";
   const json st = read_json_file(killed + "/state.json");
-  EXPECT_EQ(episodes(st.at("train_outcomes")) + episodes(st.at("mean_outcomes")),
-            (st.at("rounds").get<int64_t>() % 4) * c.num_envs);  // the episodes since the last point
+  EXPECT_EQ(tallied_episodes(st.at("train_outcomes")) + tallied_episodes(st.at("mean_outcomes")),
+            (st.at("rounds").get<int64_t>() % c.eval_every_rounds) * c.num_envs);  // the episodes since the last point
 
   auto resumed = f.learner(c);
   resumed->train(f.ctx(5, killed));
