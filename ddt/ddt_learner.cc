@@ -56,6 +56,7 @@ DdtConfig ddt_preset(const std::string& budget, int64_t obs, int64_t act) {
   if (budget == "paper") {
     c.actor = net(obs, act, 128, 4, 256, 3, 6);
     c.critic = net(obs, act, 128, 4, 256, 4, 4);
+    c.actor.dropout = c.critic.dropout = 0.1;  // the authors' rate (the paper's Fig. 11 names dropout, no rate)
     return c;  // RMSprop 5e-5, batch 256, buffer 1e5 per demo, 20M steps, 1 update per step
   }
   c.optimizer = "adam";
@@ -114,6 +115,7 @@ json DdtConfig::to_json() const {
            {"attention_scores", d.tied_distance ? "tied-distance" : "dot-product"}};
     if (d.normalize_obs) j["observations"] = "box-normalised";  // absent = raw: older configs keep their hashes
     if (d.position_prior > 0) j["position_prior"] = {{"weight", d.position_prior}, {"dims", d.position_dims}};
+    if (d.dropout > 0) j["dropout"] = d.dropout;  // absent = none: older configs keep their hashes
     return j;
   };
   json critic_json = n(critic);
@@ -295,6 +297,8 @@ struct DdtLearner::State {
     critics = Critic(twin);
     critics_target = Critic(twin);
     hard_update(*critics_target, *critics);
+    // Dropout (when configured) draws its masks from the learner's generator: reproducible, checkpointed.
+    for (DemoTransformer t : {actor->trunk, critics->trunk, critics_target->trunk}) t->dropout->generator = &gen;
     log_alpha = torch::full({1}, std::log(c.init_alpha), torch::requires_grad());
     const std::vector<torch::Tensor> critic_params = critics->parameters();
     if (c.optimizer == "adam") {
@@ -995,6 +999,8 @@ void netdef_from_json(const json& a, NetDef& n) {
   n.tied_distance = a.value("attention_scores", std::string("dot-product")) == "tied-distance";
   n.normalize_obs = a.value("observations", std::string("raw")) == "box-normalised";  // bounds: in the weights
   n.shared_trunk = a.value("trunk", std::string("separate")) == "shared";
+  n.dropout = a.value("dropout", 0.0);
+  if (!(n.dropout >= 0 && n.dropout < 1)) throw InputError("its dropout is outside [0, 1)");
   n.position_prior = 0;
   n.position_dims.clear();
   if (a.contains("position_prior")) {
@@ -1030,6 +1036,8 @@ void DdtLearner::load(const std::string& dir) {
     throw InputError("DDT model '" + dir + "' has an unreadable network configuration: " + e.what());
   }
   state_ = std::make_unique<State>(config_, 0);
+  state_->actor->eval();  // a loaded model acts (imitator, render, Q probes): no dropout, as the authors evaluate
+  state_->critics->eval();
   try {
     torch::load(state_->actor, weights.string());  // a size mismatch (other obs/action dims) throws here
   } catch (const c10::Error& e) {
@@ -1176,6 +1184,8 @@ void DdtLearner::apply_options() {
       c.actor.tied_distance = c.critic.tied_distance = v == "tied-distance";
     } else if (k == "position_prior") {
       c.actor.position_prior = c.critic.position_prior = number(k, v, 0, 1e4);
+    } else if (k == "dropout") {
+      c.actor.dropout = c.critic.dropout = number(k, v, 0, 0.9);
     } else if (k == "obs_norm") {
       if (v != "raw" && v != "box") throw InputError("ddt option obs_norm=" + v + " must be raw or box");
       c.actor.normalize_obs = c.critic.normalize_obs = v == "box";
@@ -1192,7 +1202,7 @@ void DdtLearner::apply_options() {
           "architecture, attention_scores, critic_trunk, target_entropy, start_noise, obs_norm, "
           "progress_bonus_at, position_prior, timeouts, stall_explore, disturbance_starts, "
           "disturbance_start_noise, actor_probes, actor_probe_margin, actor_probe_weight, noise_correlation, n_step, "
-          "mean_rollouts, mean_rollout_n_step, eval_policy");
+          "mean_rollouts, mean_rollout_n_step, eval_policy, dropout");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
   if (c.mean_rollout_n_step > 0 && c.mean_rollouts <= 0)

@@ -30,6 +30,15 @@ torch::Tensor for_members(const torch::Tensor& x, int64_t members) {
 
 }  // namespace
 
+torch::Tensor DropoutSource::apply(const torch::Tensor& x, bool training) const {
+  if (!training || p <= 0 || generator == nullptr) return x;  // no operator, no draw: bitwise the same as none
+  return x * torch::empty_like(x).bernoulli_(1.0 - p, *generator).mul_(1.0 / (1.0 - p));
+}
+
+namespace {
+torch::Tensor drop(const DropoutPtr& d, const torch::Tensor& x, bool training) { return d ? d->apply(x, training) : x; }
+}  // namespace
+
 LinearEImpl::LinearEImpl(int64_t members, int64_t in, int64_t out) {
   // nn::Linear's initialisation: kaiming_uniform(a = sqrt 5) = U(+-1/sqrt(in)) for the weight, the same for the bias.
   const double bound = 1.0 / std::sqrt(static_cast<double>(in));
@@ -58,7 +67,8 @@ torch::Tensor LayerNormEImpl::forward(const torch::Tensor& x) {
   return torch::addcmul(bias.view(shape), torch::layer_norm(x, {d}), weight.view(shape));
 }
 
-TokenEncoderImpl::TokenEncoderImpl(int64_t in, const NetDef& def) {
+TokenEncoderImpl::TokenEncoderImpl(int64_t in, const NetDef& def, DropoutPtr drop_source)
+    : dropout(std::move(drop_source)) {
   const int64_t E = def.members;
   input = register_module("input", LinearE(E, in, def.d_model));
   for (int64_t k = 1; k < def.encoder_layers; ++k) {
@@ -71,11 +81,14 @@ TokenEncoderImpl::TokenEncoderImpl(int64_t in, const NetDef& def) {
 
 torch::Tensor TokenEncoderImpl::forward(const torch::Tensor& x) {
   torch::Tensor h = leaky(input(x));
-  for (size_t k = 0; k < ff1.size(); ++k) h = norms[k](h + ff2[k](leaky(ff1[k](h))));
+  const bool t = is_training();
+  for (size_t k = 0; k < ff1.size(); ++k)
+    h = norms[k](h + drop(dropout, ff2[k](drop(dropout, leaky(ff1[k](h)), t)), t));
   return h;
 }
 
-DemoAttentionImpl::DemoAttentionImpl(const NetDef& def) : heads(def.heads), d_head(def.d_model / def.heads) {
+DemoAttentionImpl::DemoAttentionImpl(const NetDef& def, DropoutPtr drop_source)
+    : heads(def.heads), d_head(def.d_model / def.heads), dropout(std::move(drop_source)) {
   TORCH_CHECK(def.d_model % def.heads == 0, "d_model must be a multiple of heads");
   const int64_t E = def.members, d = def.d_model;
   tied_distance = def.tied_distance;
@@ -110,10 +123,15 @@ torch::Tensor DemoAttentionImpl::forward(const torch::Tensor& c, const torch::Te
   const torch::Tensor qp = (tied_distance ? k(c) : q(c)).view({E, G, M, heads, d_head}).transpose(2, 3);
   torch::Tensor s = scores(qp, kp);  // [E, G, h, M, L]
   if (bias.defined()) s = s + bias.unsqueeze(0).unsqueeze(2);
-  const torch::Tensor w = masked_softmax(s, pad);
-  const torch::Tensor att = torch::matmul(w, vp).transpose(2, 3).reshape({E, G, M, heads * d_head});
-  torch::Tensor h = norm1(c + out(att));
-  return norm2(h + ff2(leaky(ff1(h))));
+  torch::Tensor w = masked_softmax(s, pad);
+  w = drop(dropout, w, is_training());
+  return fuse(c, torch::matmul(w, vp).transpose(2, 3).reshape({E, G, M, heads * d_head}));
+}
+
+torch::Tensor DemoAttentionImpl::fuse(const torch::Tensor& c, const torch::Tensor& att) {
+  const bool t = is_training();
+  const torch::Tensor h = norm1(c + drop(dropout, out(att), t));
+  return norm2(h + drop(dropout, ff2(drop(dropout, leaky(ff1(h)), t)), t));
 }
 
 torch::Tensor DemoAttentionImpl::forward_naive(const torch::Tensor& c, const torch::Tensor& keys,
@@ -128,13 +146,13 @@ torch::Tensor DemoAttentionImpl::forward_naive(const torch::Tensor& c, const tor
   const torch::Tensor qp = (tied_distance ? k(c) : q(c)).view({E, G, M, heads, 1, d_head});  // [E,G,M,h,1,dh]
   torch::Tensor s = scores(qp, kp);                                                          // [E,G,M,h,1,L]
   if (bias.defined()) s = s + bias.view({1, G, M, 1, 1, L});
-  const torch::Tensor w = masked_softmax(s, pad);
-  const torch::Tensor att = torch::matmul(w, vp).reshape({E, G, M, heads * d_head});
-  torch::Tensor h = norm1(c + out(att));
-  return norm2(h + ff2(leaky(ff1(h))));
+  torch::Tensor w = masked_softmax(s, pad);
+  w = drop(dropout, w, is_training());
+  return fuse(c, torch::matmul(w, vp).reshape({E, G, M, heads * d_head}));
 }
 
-DemoTransformerImpl::DemoTransformerImpl(const NetDef& d) : def(d) {
+DemoTransformerImpl::DemoTransformerImpl(const NetDef& d)
+    : def(d), dropout(std::make_shared<DropoutSource>(DropoutSource{d.dropout, nullptr})) {
   if (def.normalize_obs) {
     // Filled from the box here; a loaded model overwrites them with its own saved bounds.
     torch::Tensor center = torch::zeros({def.obs_dim}), inv = torch::ones({def.obs_dim});
@@ -150,11 +168,11 @@ DemoTransformerImpl::DemoTransformerImpl(const NetDef& d) : def(d) {
     obs_inv_half_range = register_buffer("obs_inv_half_range", inv);
   }
   if (def.position_prior > 0) position_index = torch::tensor(def.position_dims, torch::kLong);
-  state_encoder = register_module("state_encoder", TokenEncoder(def.obs_dim, def));
-  value_encoder = register_module("value_encoder", TokenEncoder(def.obs_dim + def.act_dim, def));
-  if (!def.demo_keys) query_encoder = register_module("query_encoder", TokenEncoder(def.obs_dim, def));
+  state_encoder = register_module("state_encoder", TokenEncoder(def.obs_dim, def, dropout));
+  value_encoder = register_module("value_encoder", TokenEncoder(def.obs_dim + def.act_dim, def, dropout));
+  if (!def.demo_keys) query_encoder = register_module("query_encoder", TokenEncoder(def.obs_dim, def, dropout));
   for (int64_t n = 0; n < def.attention_layers; ++n)
-    layers.push_back(register_module("attention_" + std::to_string(n), DemoAttention(def)));
+    layers.push_back(register_module("attention_" + std::to_string(n), DemoAttention(def, dropout)));
   final_norm = register_module("final_norm", LayerNormE(def.members, def.d_model));
 }
 
@@ -272,7 +290,8 @@ torch::Tensor CriticImpl::head(const torch::Tensor& features, const torch::Tenso
   std::vector<int64_t> shape = features.sizes().vec();
   shape[0] = def.members;  // a shared trunk's one member feeds every head
   torch::Tensor h = leaky(join(torch::cat({features.expand(shape), for_members(action, def.members)}, -1)));
-  h = norm(h + ff2(leaky(ff1(h))));
+  const bool t = is_training();
+  h = norm(h + drop(trunk->dropout, ff2(drop(trunk->dropout, leaky(ff1(h)), t)), t));
   return value(h).squeeze(-1);
 }
 

@@ -53,7 +53,22 @@ struct NetDef {
   /// on the demo (a deviation, `position_prior=<1/units^2>`; 0 is the paper's attention).
   double position_prior = 0;
   std::vector<int64_t> position_dims;
+  /// Dropout probability in every training forward (paper Fig. 11's "dropout"; the authors' 0.1 on the attention
+  /// weights and on every residual branch, in the update -- targets included -- and in the training rollouts). 0:
+  /// none (the quick and standard presets). Masks come from the network's DropoutSource (below).
+  double dropout = 0;
 };
+
+/// Where a network's dropout masks come from. The learner points `generator` at its own generator for training,
+/// so that a run is reproducible and resumes exactly; a network without one (loaded for evaluation, rendering or a
+/// Q probe) or in eval() mode applies no dropout, as the authors evaluate.
+struct DropoutSource {
+  double p = 0;
+  at::Generator* generator = nullptr;
+  /// x with each element zeroed with probability p and the rest scaled by 1 / (1 - p), when active.
+  torch::Tensor apply(const torch::Tensor& x, bool training) const;
+};
+using DropoutPtr = std::shared_ptr<DropoutSource>;
 
 /// E independent linear maps y_e = x_e W_e^T + b_e as one batched matmul. x: [E, ..., in] -> [E, ..., out].
 /// Weight [E, out, in] (member e's slice is laid out as torch::nn::Linear's weight); initialised as nn::Linear.
@@ -76,8 +91,9 @@ enum class AttentionMode { kGrouped, kNaive };
 
 /// Token-wise encoder (paper Fig. 11): Linear + LeakyReLU, then K - 1 blocks x = LN(x + FFN(x)). x: [E, ..., in].
 struct TokenEncoderImpl : torch::nn::Module {
-  TokenEncoderImpl(int64_t in, const NetDef& def);
+  TokenEncoderImpl(int64_t in, const NetDef& def, DropoutPtr dropout = nullptr);
   torch::Tensor forward(const torch::Tensor& x);
+  DropoutPtr dropout;
   LinearE input{nullptr};
   std::vector<LinearE> ff1, ff2;
   std::vector<LayerNormE> norms;
@@ -93,7 +109,7 @@ struct DemoMemory {
 
 /// One demo-attention layer: c = LN(c + MHA(c, K, V)); c = LN(c + FFN(c)). The fusion "c_k = c_{k-1} (+) v''".
 struct DemoAttentionImpl : torch::nn::Module {
-  explicit DemoAttentionImpl(const NetDef& def);
+  explicit DemoAttentionImpl(const NetDef& def, DropoutPtr dropout = nullptr);
   /// Projects this layer's keys and values: [E, G, L, d] -> [E, G, h, L, d_head].
   std::pair<torch::Tensor, torch::Tensor> project(const torch::Tensor& keys, const torch::Tensor& values);
   /// c: [E, G, M, d]; k, v: this layer's projections.
@@ -105,8 +121,11 @@ struct DemoAttentionImpl : torch::nn::Module {
                               const torch::Tensor& pad, const torch::Tensor& bias = {});
   /// Attention logits from projected queries [..., M, dh] and keys [..., L, dh] -> [..., M, L].
   torch::Tensor scores(const torch::Tensor& qp, const torch::Tensor& kp) const;
+  /// h = LN(c + drop(out(attention))); LN(h + drop(FFN(h))): the fusion after the attention weights.
+  torch::Tensor fuse(const torch::Tensor& c, const torch::Tensor& att);
   int64_t heads, d_head;
   bool tied_distance = false;
+  DropoutPtr dropout;
   LinearE q{nullptr}, k{nullptr}, v{nullptr}, out{nullptr}, ff1{nullptr}, ff2{nullptr};
   LayerNormE norm1{nullptr}, norm2{nullptr};
 };
@@ -132,6 +151,8 @@ struct DemoTransformerImpl : torch::nn::Module {
   /// The position prior's logit bias [G, M, L] for obs [G, M, obs] and demo positions [G, L, P].
   torch::Tensor position_bias(const torch::Tensor& obs, const torch::Tensor& demo_positions) const;
   torch::Tensor position_index;  ///< def.position_dims as a tensor, built once (not saved: it is in the config).
+  /// Shared by every layer of this trunk (and the critic's head); its generator is set by the learner.
+  DropoutPtr dropout;
 
   torch::Tensor obs_center, obs_inv_half_range;  ///< Buffers [obs] (registered only when def.normalize_obs).
   TokenEncoder state_encoder{nullptr}, value_encoder{nullptr};

@@ -123,6 +123,7 @@ TEST(DdtLearner, ResumedEqualsUninterrupted) {
     c.curriculum = true;
     c.actor.tied_distance = c.critic.tied_distance = true;
     c.critic.shared_trunk = true;
+    c.actor.dropout = c.critic.dropout = 0.1;  // its masks come from the checkpointed generator
     return c;
   };
   auto first = f.learner(cfg(300));
@@ -213,6 +214,18 @@ TEST(DdtLearner, SaveLoadRoundTripGivesTheSameActions) {
   m->load(boxed_dir);
   expect_same_actions(*n, *m, demo);
   EXPECT_NE(n->config().dump().find("box-normalised"), std::string::npos);
+  // A model trained with dropout acts without it once loaded (as the authors evaluate) and records its rate.
+  DdtConfig dropped = tiny(300);
+  dropped.actor.dropout = dropped.critic.dropout = 0.2;
+  auto t = f.learner(dropped);
+  t->train(f.ctx(5, ""));
+  const std::string dropped_dir = tmp("dropout");
+  t->save(dropped_dir);
+  auto u = f.learner(tiny(300));
+  u->load(dropped_dir);
+  expect_same_actions(*t, *u, demo);
+  EXPECT_FALSE(u->actor()->is_training());
+  EXPECT_DOUBLE_EQ(u->config()["actor"].value("dropout", 0.0), 0.2);
   // A model of the older network layout (no "network_format" field) is refused by name, not by a torch error.
   json old = read_json_file(dir + "/config.json");
   old.erase("network_format");
@@ -422,6 +435,15 @@ TEST(DdtLearner, DefaultOffOptionsChangeTrainingDeterministically) {
        [](DdtConfig& c) { c.mean_rollouts = 0.5; },
        [](const json& j) { EXPECT_DOUBLE_EQ(j.value("mean_rollouts", 0.0), 0.5); },
        {{"mean_rollouts", "1.5"}, {"mean_rollouts", "-0.1"}, {"mean_rollout_n_step", "-1"}}},
+      // Dropout in every training forward (the authors' 0.1); a network's setting, so it sits in "actor"/"critic".
+      {"dropout",
+       "single-map/no-obstacles/coords",
+       [](DdtConfig& c) { c.actor.dropout = c.critic.dropout = 0.1; },
+       [](const json& j) {
+         EXPECT_DOUBLE_EQ(j["actor"].value("dropout", 0.0), 0.1);
+         EXPECT_DOUBLE_EQ(j["critic"].value("dropout", 0.0), 0.1);
+       },
+       {{"dropout", "1"}, {"dropout", "-0.1"}, {"dropout", "much"}}},
       // n-step returns in the replay rows.
       {"n_step",
        "single-map/no-obstacles/coords",

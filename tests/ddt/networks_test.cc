@@ -154,9 +154,11 @@ TEST_P(Scores, GradientsReachEveryParameter) {
   torch::manual_seed(2);
   NetDef def = small();
   def.tied_distance = GetParam();
+  def.dropout = 0.1;  // with masks drawn (below): every parameter still gets a gradient
   Actor actor(def);
   Critic critic(def);
   auto gen = at::detail::createCPUGenerator(3);
+  actor->trunk->dropout->generator = critic->trunk->dropout->generator = &gen;
   const auto obs = torch::randn({2, 4, 10}), ds = torch::randn({2, 6, 10}), da = torch::randn({2, 6, 2});
   const PolicySample ps = actor->sample(obs, actor->trunk->encode_demo(ds, da, {}), gen);
   const auto q = critic->forward(obs, ps.action, critic->trunk->encode_demo(ds, da, {}));
@@ -169,6 +171,34 @@ TEST_P(Scores, GradientsReachEveryParameter) {
     ASSERT_TRUE(p.value().grad().defined()) << "critic " << p.key();
     EXPECT_GT(p.value().grad().abs().sum().item<float>(), 0.0f) << "critic " << p.key();
   }
+}
+
+TEST(Networks, DropoutActsOnlyInTrainingWithTheLearnersGenerator) {
+  // dropout=p: active in train mode once a generator is set, and then reproducible from that generator; without a
+  // generator or in eval mode the network is the same function as one without dropout (the evaluated policy).
+  torch::manual_seed(4);
+  NetDef def = small();
+  def.tied_distance = true;
+  def.dropout = 0.25;
+  Critic critic(def);
+  const auto obs = torch::randn({2, 4, 10}), ds = torch::randn({2, 6, 10}), da = torch::randn({2, 6, 2});
+  const auto act = torch::rand({2, 4, 2}) * 2 - 1;
+  torch::NoGradGuard no_grad;
+  const auto q = [&] { return critic->forward(obs, act, critic->trunk->encode_demo(ds, da, {})); };
+  const torch::Tensor plain = q();  // no generator yet
+  auto gen = at::detail::createCPUGenerator(11);
+  critic->trunk->dropout->generator = &gen;
+  const torch::Tensor first = q(), second = q();
+  EXPECT_GT((first - plain).abs().max().item<float>(), 1e-4);   // masks act
+  EXPECT_GT((first - second).abs().max().item<float>(), 1e-4);  // fresh masks per forward
+  auto again = at::detail::createCPUGenerator(11);
+  critic->trunk->dropout->generator = &again;
+  EXPECT_TRUE(torch::equal(q(), first));  // the same generator state gives the same masks
+  critic->eval();
+  EXPECT_TRUE(torch::equal(q(), plain));  // eval mode: no dropout
+  critic->train();
+  critic->trunk->dropout->p = 0;
+  EXPECT_TRUE(torch::equal(q(), plain));  // p = 0: no dropout, no draw
 }
 
 TEST(Networks, TanhGaussianLogProbMatchesChangeOfVariables) {
