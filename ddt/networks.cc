@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "ddt/networks.h"
 
+#include <ATen/CPUGeneratorImpl.h>
 #include <dlfcn.h>
 
 #include <cmath>
+
+#include "suites/core/rng.h"
 
 namespace osil::ddt {
 namespace {
@@ -32,7 +35,26 @@ torch::Tensor for_members(const torch::Tensor& x, int64_t members) {
 
 torch::Tensor DropoutSource::apply(const torch::Tensor& x, bool training) const {
   if (!training || p <= 0 || generator == nullptr) return x;  // no operator, no draw: bitwise the same as none
-  return x * torch::empty_like(x).bernoulli_(1.0 - p, *generator).mul_(1.0 / (1.0 - p));
+  // One 64-bit draw from the learner's generator seeds a SplitMix64 counter stream that fills the mask, 16 bits
+  // per element (p rounded to a multiple of 2^-16). torch's bernoulli_ draws each element through mt19937 one by
+  // one and made a standard update 1.5x slower; this keeps the masks a function of the checkpointed generator.
+  uint64_t seed = 0;
+  {
+    at::CPUGeneratorImpl* g = at::check_generator<at::CPUGeneratorImpl>(*generator);
+    std::lock_guard<std::mutex> lock(generator->mutex());
+    seed = g->random64();
+  }
+  const uint32_t threshold = static_cast<uint32_t>(std::lround(p * 65536.0));  // drop where bits < threshold
+  const float keep_scale = static_cast<float>(65536.0 / (65536.0 - threshold));
+  torch::Tensor mask = torch::empty(x.sizes(), torch::kFloat);
+  float* m = mask.data_ptr<float>();
+  const int64_t n = mask.numel();
+  for (int64_t i = 0; i < n; i += 4) {
+    const uint64_t bits = mix64(seed + static_cast<uint64_t>(i / 4) * 0x9E3779B97F4A7C15ull);  // SplitMix64
+    for (int64_t j = 0; j < 4 && i + j < n; ++j)
+      m[i + j] = ((bits >> (16 * j)) & 0xFFFFu) < threshold ? 0.0f : keep_scale;
+  }
+  return x * mask;
 }
 
 namespace {

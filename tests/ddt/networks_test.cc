@@ -199,6 +199,13 @@ TEST(Networks, DropoutActsOnlyInTrainingWithTheLearnersGenerator) {
   critic->train();
   critic->trunk->dropout->p = 0;
   EXPECT_TRUE(torch::equal(q(), plain));  // p = 0: no dropout, no draw
+  // The masks drop a share p and scale the rest by 1 / (1 - p), so the expectation is kept.
+  const DropoutSource d{0.1, &gen};
+  const torch::Tensor y = d.apply(torch::ones({100003}), true);
+  const double dropped = (y == 0).to(torch::kDouble).mean().item<double>();
+  EXPECT_NEAR(dropped, 0.1, 0.005);
+  EXPECT_NEAR(y.max().item<float>(), 1.0f / 0.9f, 1e-4);
+  EXPECT_NEAR(y.mean().item<float>(), 1.0f, 0.01);
 }
 
 TEST(Networks, TanhGaussianLogProbMatchesChangeOfVariables) {
