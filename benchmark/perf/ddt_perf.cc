@@ -105,7 +105,7 @@ BENCHMARK_CAPTURE(BM_DdtSacUpdate, standard, std::string("standard"), 8)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(10);
 // The standard preset with the authors' dropout (dropout=0.1): the masks' cost.
-BENCHMARK_CAPTURE(BM_DdtSacUpdate, standard_dropout_0 .1, std::string("standard"), 8, false, 0.1)
+BENCHMARK_CAPTURE(BM_DdtSacUpdate, standard_dropout, std::string("standard"), 8, false, 0.1)
     ->Arg(256)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(10);
