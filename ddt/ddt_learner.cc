@@ -3,6 +3,7 @@
 // demo); the SAC update; the training loop (rounds of episodes stepped together); checkpoints; the imitator.
 #include "ddt/ddt_learner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -805,6 +806,15 @@ void DdtLearner::train(const TrainContext& ctx) {
         }
         action = ps.action.contiguous();
         mean_action = ps.mean_action.contiguous();
+        // Mean-action episodes act as the evaluated policy does, so with dropout they need a forward without it
+        // (the policy-sample episodes keep the authors' dropout in rollouts).
+        const bool dropout = c.actor.dropout > 0 && c.mean_rollouts > 0;
+        if (dropout && std::any_of(idx.begin(), idx.end(), [&](int e) { return acts_mean[static_cast<size_t>(e)]; })) {
+          S.actor->eval();
+          mean_action =
+              S.actor->deterministic(obs_t, S.actor->trunk->encode_demo(db.states, db.actions, db.pad)).contiguous();
+          S.actor->train();
+        }
       }
       const float* act = action.data_ptr<float>();
       const auto t_env = Clock::now();

@@ -91,10 +91,14 @@ int64_t tallied_episodes(const json& tally) {
   return n;
 }
 
-std::string tmp(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("osil-ddt-" + std::to_string(::getpid())) / name;
+std::string tmp_path(const std::string& name) {
+  return (fs::temp_directory_path() / ("osil-ddt-" + std::to_string(::getpid())) / name).string();
+}
+
+std::string tmp(const std::string& name) {  // the path, emptied
+  const std::string d = tmp_path(name);
   fs::remove_all(d);
-  return d.string();
+  return d;
 }
 
 TEST(DdtLearner, SameSeedSameWeightsGoldenHash) {
@@ -537,6 +541,23 @@ TEST(DdtLearner, MeanRolloutsAreTalliedApartAndResume) {
   EXPECT_NE(params_hash(long_returns->actor()), params_hash(straight->actor()));
   EXPECT_EQ(long_returns->config().value("mean_rollout_n_step", 0), 100);
   EXPECT_FALSE(straight->config().contains("mean_rollout_n_step"));
+  // With dropout the mean-action episodes still act as the evaluated policy (no dropout): with the actor frozen
+  // (no updates) their episodes are those of a run without dropout, outcome by outcome.
+  const auto mean_tallies = [](const std::string& path) {
+    std::ifstream in(path + ".curve.jsonl");
+    std::vector<json> t;
+    for (std::string line; std::getline(in, line);) t.push_back(json::parse(line).at("train_mean"));
+    return t;
+  };
+  DdtConfig frozen = c;
+  frozen.updates_per_step = 0;
+  f.learner(frozen)->train(f.ctx(5, tmp("frozen")));
+  frozen.actor.dropout = frozen.critic.dropout = 0.5;
+  f.learner(frozen)->train(f.ctx(5, tmp("frozen-dropout")));
+  const std::vector<json> without = mean_tallies(tmp_path("frozen")), with = mean_tallies(tmp_path("frozen-dropout"));
+  ASSERT_FALSE(without.empty());
+  EXPECT_EQ(without, with);
+
   DdtLearner alone;  // without mean-action episodes it would change nothing: refused, not ignored
   EXPECT_THROW(alone.set_options({{"mean_rollout_n_step", "100"}}), InputError);
   EXPECT_NO_THROW(alone.set_options({{"mean_rollouts", "0.25"}, {"mean_rollout_n_step", "100"}}));
