@@ -151,6 +151,7 @@ json DdtConfig::to_json() const {
   if (n_step > 1) j["n_step"] = n_step;                       // absent = one-step targets
   if (mean_rollouts > 0) j["mean_rollouts"] = mean_rollouts;  // absent = every training episode samples
   if (mean_rollouts > 0 && mean_rollout_n_step > 0) j["mean_rollout_n_step"] = mean_rollout_n_step;  // absent = n_step
+  if (mean_action_q > 0) j["mean_action_q"] = mean_action_q;              // absent = SAC's actor loss
   if (eval_sample) j["eval_policy"] = "sample";                           // absent = the deterministic mean action
   if (noise_correlation > 0) j["noise_correlation"] = noise_correlation;  // absent = off (white noise)
   if (actor_probes > 0)                                                   // absent = off
@@ -459,6 +460,8 @@ void sac_update(DdtLearner::State& S, const DdtConfig& c, size_t od, size_t ad, 
     const torch::Tensor q = S.critics->head(features, ps.action).amin(0);
     const torch::Tensor actor_loss = (alpha * ps.log_prob - q).mean();
     torch::Tensor actor_total = actor_loss;
+    if (c.mean_action_q > 0)  // the evaluated (mean) action climbs the critic too
+      actor_total = actor_total - c.mean_action_q * S.critics->head(features, ps.mean_action).amin(0).mean();
     if (c.actor_probes > 0) {  // probe-action improvement: pull the mean toward a clearly better probe action
       const int64_t P = c.actor_probes, A = static_cast<int64_t>(ad);
       torch::Tensor best, better;
@@ -1194,6 +1197,8 @@ void DdtLearner::apply_options() {
       c.actor.tied_distance = c.critic.tied_distance = v == "tied-distance";
     } else if (k == "position_prior") {
       c.actor.position_prior = c.critic.position_prior = number(k, v, 0, 1e4);
+    } else if (k == "mean_action_q") {
+      c.mean_action_q = number(k, v, 0, 100);
     } else if (k == "dropout") {
       c.actor.dropout = c.critic.dropout = number(k, v, 0, 0.9);
     } else if (k == "obs_norm") {
@@ -1212,7 +1217,7 @@ void DdtLearner::apply_options() {
           "architecture, attention_scores, critic_trunk, target_entropy, start_noise, obs_norm, "
           "progress_bonus_at, position_prior, timeouts, stall_explore, disturbance_starts, "
           "disturbance_start_noise, actor_probes, actor_probe_margin, actor_probe_weight, noise_correlation, n_step, "
-          "mean_rollouts, mean_rollout_n_step, eval_policy, dropout");
+          "mean_rollouts, mean_rollout_n_step, mean_action_q, eval_policy, dropout");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
   if (c.mean_rollout_n_step > 0 && c.mean_rollouts <= 0)

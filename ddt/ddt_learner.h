@@ -87,6 +87,12 @@ struct DdtConfig {
   /// action as "then the stochastic policy", which escapes the mean's cycles, so a long n (e.g. the horizon: a
   /// Monte Carlo return) is what makes those rows price the mean action's own closed loop.
   int mean_rollout_n_step = 0;
+  /// A deterministic-policy term in the actor loss (a deviation, default 0 = SAC's loss): the loss also subtracts
+  /// this weight times min Q(s, scale tanh(mu)), so the mean action -- the evaluated policy -- climbs the critic
+  /// directly, as TD3's actor does. SAC trains only the samples mu + sigma eps; where Q has good actions on both
+  /// sides of mu (a tight turn), their pulls on mu cancel and the mean keeps an action no sample is rated for
+  /// (docs/results-vpam.md, session 14).
+  double mean_action_q = 0;
   /// What a transition stores as "terminal" (no bootstrap) for an env step that ended this way.
   bool stores_terminal(bool terminated, bool truncated) const { return terminated || (timeouts_terminal && truncated); }
   /// How the imitator acts at evaluation (an evaluation-only option; checkpoints resume across it): false = the

@@ -448,6 +448,12 @@ TEST(DdtLearner, DefaultOffOptionsChangeTrainingDeterministically) {
          EXPECT_DOUBLE_EQ(j["critic"].value("dropout", 0.0), 0.1);
        },
        {{"dropout", "1"}, {"dropout", "-0.1"}, {"dropout", "much"}}},
+      // The mean action's own Q in the actor loss.
+      {"mean_action_q",
+       "single-map/no-obstacles/coords",
+       [](DdtConfig& c) { c.mean_action_q = 1; },
+       [](const json& j) { EXPECT_DOUBLE_EQ(j.value("mean_action_q", 0.0), 1.0); },
+       {{"mean_action_q", "-1"}, {"mean_action_q", "lots"}}},
       // n-step returns in the replay rows.
       {"n_step",
        "single-map/no-obstacles/coords",
