@@ -207,29 +207,26 @@ TEST(DdtLearner, SaveLoadRoundTripGivesTheSameActions) {
   c->load(dir);
   expect_same_actions(*a, *c, demo);
   EXPECT_THROW(f.learner(tiny(300))->load(tmp("missing")), InputError);
-  // A model trained on normalised observations brings its box along: a raw-configured learner acts the same.
+  // A model trained with a network option, loaded by a learner configured without it, acts the same.
+  const auto trained_then_loaded = [&](const DdtConfig& trained_with, const std::string& name) {
+    auto trained = f.learner(trained_with);
+    trained->train(f.ctx(5, ""));
+    trained->save(tmp(name));
+    auto loaded = f.learner(tiny(300));
+    loaded->load(tmp_path(name));
+    expect_same_actions(*trained, *loaded, demo);
+    return loaded;
+  };
+  // Normalised observations: the model brings its box along.
   DdtConfig boxed = tiny(300);
   boxed.actor.normalize_obs = boxed.critic.normalize_obs = true;
-  auto n = f.learner(boxed);
-  n->train(f.ctx(5, ""));
-  const std::string boxed_dir = tmp("boxed");
-  n->save(boxed_dir);
-  auto m = f.learner(tiny(300));
-  m->load(boxed_dir);
-  expect_same_actions(*n, *m, demo);
-  EXPECT_NE(n->config().dump().find("box-normalised"), std::string::npos);
-  // A model trained with dropout acts without it once loaded (as the authors evaluate) and records its rate.
+  EXPECT_NE(trained_then_loaded(boxed, "boxed")->config().dump().find("box-normalised"), std::string::npos);
+  // Dropout: a loaded model acts without it (as the authors evaluate) and records its rate.
   DdtConfig dropped = tiny(300);
   dropped.actor.dropout = dropped.critic.dropout = 0.2;
-  auto t = f.learner(dropped);
-  t->train(f.ctx(5, ""));
-  const std::string dropped_dir = tmp("dropout");
-  t->save(dropped_dir);
-  auto u = f.learner(tiny(300));
-  u->load(dropped_dir);
-  expect_same_actions(*t, *u, demo);
-  EXPECT_FALSE(u->actor()->is_training());
-  EXPECT_DOUBLE_EQ(u->config()["actor"].value("dropout", 0.0), 0.2);
+  const auto loaded = trained_then_loaded(dropped, "dropout");
+  EXPECT_FALSE(loaded->actor()->is_training());
+  EXPECT_DOUBLE_EQ(loaded->config()["actor"].value("dropout", 0.0), 0.2);
   // A model of the older network layout (no "network_format" field) is refused by name, not by a torch error.
   json old = read_json_file(dir + "/config.json");
   old.erase("network_format");
