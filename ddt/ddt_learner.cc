@@ -1013,7 +1013,7 @@ void netdef_from_json(const json& a, NetDef& n) {
   n.normalize_obs = a.value("observations", std::string("raw")) == "box-normalised";  // bounds: in the weights
   n.shared_trunk = a.value("trunk", std::string("separate")) == "shared";
   n.dropout = a.value("dropout", 0.0);
-  if (!(n.dropout >= 0 && n.dropout < 1)) throw InputError("its dropout is outside [0, 1)");
+  if (!(n.dropout >= 0 && n.dropout <= 0.9)) throw InputError("its dropout is outside [0, 0.9]");  // as the option
   n.position_prior = 0;
   n.position_dims.clear();
   if (a.contains("position_prior")) {
