@@ -54,8 +54,9 @@ struct NetDef {
   double position_prior = 0;
   std::vector<int64_t> position_dims;
   /// Dropout probability in every training forward (paper Fig. 11's "dropout"; the authors' 0.1 on the attention
-  /// weights and on every residual branch, in the update -- targets included -- and in the training rollouts). 0:
-  /// none (the quick and standard presets). Masks come from the network's DropoutSource (below).
+  /// weights and on every residual branch, in the update -- targets included -- and in the policy-sample rollouts;
+  /// the learner's mean-action rollouts act without it, as evaluation does). 0: none (the smoke, quick and standard
+  /// presets; the paper preset has 0.1). Masks come from the network's DropoutSource (below).
   double dropout = 0;
 };
 
