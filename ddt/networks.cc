@@ -57,10 +57,6 @@ torch::Tensor DropoutSource::apply(const torch::Tensor& x, bool training) const 
   return x * mask;
 }
 
-namespace {
-torch::Tensor drop(const DropoutPtr& d, const torch::Tensor& x, bool training) { return d ? d->apply(x, training) : x; }
-}  // namespace
-
 LinearEImpl::LinearEImpl(int64_t members, int64_t in, int64_t out) {
   // nn::Linear's initialisation: kaiming_uniform(a = sqrt 5) = U(+-1/sqrt(in)) for the weight, the same for the bias.
   const double bound = 1.0 / std::sqrt(static_cast<double>(in));
@@ -105,7 +101,7 @@ torch::Tensor TokenEncoderImpl::forward(const torch::Tensor& x) {
   torch::Tensor h = leaky(input(x));
   const bool t = is_training();
   for (size_t k = 0; k < ff1.size(); ++k)
-    h = norms[k](h + drop(dropout, ff2[k](drop(dropout, leaky(ff1[k](h)), t)), t));
+    h = norms[k](h + dropout->apply(ff2[k](dropout->apply(leaky(ff1[k](h)), t)), t));
   return h;
 }
 
@@ -146,14 +142,14 @@ torch::Tensor DemoAttentionImpl::forward(const torch::Tensor& c, const torch::Te
   torch::Tensor s = scores(qp, kp);  // [E, G, h, M, L]
   if (bias.defined()) s = s + bias.unsqueeze(0).unsqueeze(2);
   torch::Tensor w = masked_softmax(s, pad);
-  w = drop(dropout, w, is_training());
+  w = dropout->apply(w, is_training());
   return fuse(c, torch::matmul(w, vp).transpose(2, 3).reshape({E, G, M, heads * d_head}));
 }
 
 torch::Tensor DemoAttentionImpl::fuse(const torch::Tensor& c, const torch::Tensor& att) {
   const bool t = is_training();
-  const torch::Tensor h = norm1(c + drop(dropout, out(att), t));
-  return norm2(h + drop(dropout, ff2(drop(dropout, leaky(ff1(h)), t)), t));
+  const torch::Tensor h = norm1(c + dropout->apply(out(att), t));
+  return norm2(h + dropout->apply(ff2(dropout->apply(leaky(ff1(h)), t)), t));
 }
 
 torch::Tensor DemoAttentionImpl::forward_naive(const torch::Tensor& c, const torch::Tensor& keys,
@@ -169,7 +165,7 @@ torch::Tensor DemoAttentionImpl::forward_naive(const torch::Tensor& c, const tor
   torch::Tensor s = scores(qp, kp);                                                          // [E,G,M,h,1,L]
   if (bias.defined()) s = s + bias.view({1, G, M, 1, 1, L});
   torch::Tensor w = masked_softmax(s, pad);
-  w = drop(dropout, w, is_training());
+  w = dropout->apply(w, is_training());
   return fuse(c, torch::matmul(w, vp).reshape({E, G, M, heads * d_head}));
 }
 
@@ -313,7 +309,7 @@ torch::Tensor CriticImpl::head(const torch::Tensor& features, const torch::Tenso
   shape[0] = def.members;  // a shared trunk's one member feeds every head
   torch::Tensor h = leaky(join(torch::cat({features.expand(shape), for_members(action, def.members)}, -1)));
   const bool t = is_training();
-  h = norm(h + drop(trunk->dropout, ff2(drop(trunk->dropout, leaky(ff1(h)), t)), t));
+  h = norm(h + trunk->dropout->apply(ff2(trunk->dropout->apply(leaky(ff1(h)), t)), t));
   return value(h).squeeze(-1);
 }
 

@@ -92,9 +92,9 @@ enum class AttentionMode { kGrouped, kNaive };
 
 /// Token-wise encoder (paper Fig. 11): Linear + LeakyReLU, then K - 1 blocks x = LN(x + FFN(x)). x: [E, ..., in].
 struct TokenEncoderImpl : torch::nn::Module {
-  TokenEncoderImpl(int64_t in, const NetDef& def, DropoutPtr dropout = nullptr);
+  TokenEncoderImpl(int64_t in, const NetDef& def, DropoutPtr dropout);
   torch::Tensor forward(const torch::Tensor& x);
-  DropoutPtr dropout;
+  DropoutPtr dropout;  ///< The trunk's (never null).
   LinearE input{nullptr};
   std::vector<LinearE> ff1, ff2;
   std::vector<LayerNormE> norms;
@@ -110,7 +110,7 @@ struct DemoMemory {
 
 /// One demo-attention layer: c = LN(c + MHA(c, K, V)); c = LN(c + FFN(c)). The fusion "c_k = c_{k-1} (+) v''".
 struct DemoAttentionImpl : torch::nn::Module {
-  explicit DemoAttentionImpl(const NetDef& def, DropoutPtr dropout = nullptr);
+  DemoAttentionImpl(const NetDef& def, DropoutPtr dropout);
   /// Projects this layer's keys and values: [E, G, L, d] -> [E, G, h, L, d_head].
   std::pair<torch::Tensor, torch::Tensor> project(const torch::Tensor& keys, const torch::Tensor& values);
   /// c: [E, G, M, d]; k, v: this layer's projections.
@@ -126,7 +126,7 @@ struct DemoAttentionImpl : torch::nn::Module {
   torch::Tensor fuse(const torch::Tensor& c, const torch::Tensor& att);
   int64_t heads, d_head;
   bool tied_distance = false;
-  DropoutPtr dropout;
+  DropoutPtr dropout;  ///< The trunk's (never null).
   LinearE q{nullptr}, k{nullptr}, v{nullptr}, out{nullptr}, ff1{nullptr}, ff2{nullptr};
   LayerNormE norm1{nullptr}, norm2{nullptr};
 };

@@ -91,6 +91,15 @@ int64_t tallied_episodes(const json& tally) {
   return n;
 }
 
+// The learning-curve points a run at `run_path` logged (run_path + ".curve.jsonl"), one JSON object each.
+std::vector<json> curve_points(const std::string& run_path) {
+  std::ifstream in(run_path + ".curve.jsonl");
+  EXPECT_TRUE(in) << "no learning curve at " << run_path;
+  std::vector<json> points;
+  for (std::string line; std::getline(in, line);) points.push_back(json::parse(line));
+  return points;
+}
+
 std::string tmp_path(const std::string& name) {
   return (fs::temp_directory_path() / ("osil-ddt-" + std::to_string(::getpid())) / name).string();
 }
@@ -482,11 +491,11 @@ TEST(DdtLearner, CurveLogsTrainingOutcomesAndObstaclesPassed) {
   c.eval_demos = 1;
   auto l = f.learner(c);
   l->train(f.ctx(5, ckpt));
-  std::ifstream in(ckpt + ".curve.jsonl");
-  ASSERT_TRUE(in) << "no learning curve";
+  const std::vector<json> points = curve_points(ckpt);
+  ASSERT_FALSE(points.empty()) << "no learning curve";
   int64_t episodes = 0, disturbed = 0, ahead = 0, passed = 0;
-  for (std::string line; std::getline(in, line);) {
-    const json t = json::parse(line).at("train");
+  for (const json& point : points) {
+    const json& t = point.at("train");
     for (const char* cond : {"undisturbed", "disturbed"})
       for (const char* out : {"success", "death", "timeout"}) {
         const int64_t n = t.at(cond).at(out).get<int64_t>();
@@ -511,11 +520,8 @@ TEST(DdtLearner, MeanRolloutsAreTalliedApartAndResume) {
   c.eval_every_rounds = 2;
   c.eval_demos = 1;
   const auto tallies = [](const std::string& path) {
-    std::ifstream in(path + ".curve.jsonl");
-    EXPECT_TRUE(in) << "no learning curve";
     std::pair<int64_t, int64_t> sampled_mean{0, 0};
-    for (std::string line; std::getline(in, line);) {
-      const json p = json::parse(line);
+    for (const json& p : curve_points(path)) {
       sampled_mean.first += tallied_episodes(p.at("train"));
       sampled_mean.second += tallied_episodes(p.at("train_mean"));
     }
@@ -547,9 +553,8 @@ TEST(DdtLearner, MeanRolloutsAreTalliedApartAndResume) {
   // With dropout the mean-action episodes still act as the evaluated policy (no dropout): with the actor frozen
   // (no updates) their episodes are those of a run without dropout, outcome by outcome.
   const auto mean_tallies = [](const std::string& path) {
-    std::ifstream in(path + ".curve.jsonl");
     std::vector<json> t;
-    for (std::string line; std::getline(in, line);) t.push_back(json::parse(line).at("train_mean"));
+    for (const json& p : curve_points(path)) t.push_back(p.at("train_mean"));
     return t;
   };
   DdtConfig frozen = c;
@@ -610,13 +615,9 @@ TEST(DdtLearner, CheckpointBetweenCurvePointsKeepsTheTallies) {
   straight->train(f.ctx(5, whole));
   EXPECT_EQ(params_hash(resumed->actor()), params_hash(straight->actor()));
   const auto curve = [](const std::string& path) {
-    std::ifstream in(path + ".curve.jsonl");
-    json points = json::array();
-    for (std::string line; std::getline(in, line);) {
-      json p = json::parse(line);
+    std::vector<json> points = curve_points(path);
+    for (json& p : points)
       for (const char* timing : {"update_s", "act_s", "env_s"}) p.erase(timing);  // wall-clock, not state
-      points.push_back(p);
-    }
     return points;
   };
   const json a = curve(killed), b = curve(whole);
