@@ -152,6 +152,7 @@ json DdtConfig::to_json() const {
   if (mean_rollouts > 0) j["mean_rollouts"] = mean_rollouts;  // absent = every training episode samples
   if (mean_rollouts > 0 && mean_rollout_n_step > 0) j["mean_rollout_n_step"] = mean_rollout_n_step;  // absent = n_step
   if (mean_action_q > 0) j["mean_action_q"] = mean_action_q;              // absent = SAC's actor loss
+  if (actor_ema > 0) j["actor_ema"] = actor_ema;                          // absent = the last actor is evaluated
   if (eval_sample) j["eval_policy"] = "sample";                           // absent = the deterministic mean action
   if (noise_correlation > 0) j["noise_correlation"] = noise_correlation;  // absent = off (white noise)
   if (actor_probes > 0)                                                   // absent = off
@@ -247,8 +248,16 @@ bool all_finite(const torch::nn::Module& m) {
 // ---------------------------------------------------------------------------------------------------------------
 // Learner state.
 
+namespace {
+/// The imitator of one actor on one demo (defined with DdtImitator, below).
+std::unique_ptr<Imitator> make_imitator(const Actor& actor, const Demo& demo, bool sample);
+}  // namespace
+
 struct DdtLearner::State {
   Actor actor{nullptr};
+  Actor actor_ema{nullptr};  ///< The average of the actor's weights (c.actor_ema > 0), in eval mode.
+  /// The policy that is scored: the average where there is one.
+  const Actor& evaluated() const { return actor_ema ? actor_ema : actor; }
   Critic critics{nullptr}, critics_target{nullptr};  ///< The twin critics as one two-member ensemble, and targets.
   torch::Tensor log_alpha;
   std::unique_ptr<torch::optim::Optimizer> actor_opt, critic_opt, alpha_opt;
@@ -312,6 +321,16 @@ struct DdtLearner::State {
     }
     alpha_opt =
         std::make_unique<torch::optim::Adam>(std::vector<torch::Tensor>{log_alpha}, torch::optim::AdamOptions(c.lr));
+    if (c.actor_ema > 0) {
+      // Built without touching the global generator's stream (its initial weights are overwritten anyway), so the
+      // live networks train exactly as in a run without the average.
+      at::Generator global = at::detail::getDefaultCPUGenerator();
+      const torch::Tensor global_state = global.get_state();
+      actor_ema = Actor(c.actor);
+      global.set_state(global_state);
+      hard_update(*actor_ema, *actor);
+      actor_ema->eval();
+    }
   }
 };
 
@@ -326,6 +345,7 @@ void DdtLearner::set_config(const DdtConfig& c) {
 }
 
 Actor DdtLearner::actor() const { return state_ ? state_->actor : Actor(nullptr); }
+Actor DdtLearner::evaluated_actor() const { return state_ ? state_->evaluated() : Actor(nullptr); }
 
 const DdtLearner::Stats& DdtLearner::stats() const {
   static const Stats empty;
@@ -481,6 +501,7 @@ void sac_update(DdtLearner::State& S, const DdtConfig& c, size_t od, size_t ad, 
     actor_total.backward();
     S.actor_opt->step();
     S.critic_opt->zero_grad();  // the actor loss left gradients in the critics' heads; they are not applied
+    if (S.actor_ema) soft_update(*S.actor_ema, *S.actor, c.actor_ema);
 
     // Temperature: target entropy -|A|.
     const torch::Tensor alpha_loss = -(S.log_alpha * (ps.log_prob.detach() + target_entropy)).mean();
@@ -568,6 +589,7 @@ void DdtLearner::train(const TrainContext& ctx) {
       torch::load(*S.alpha_opt, (fs::path(ckpt) / "alpha_opt.pt").string());
       torch::load(la, (fs::path(ckpt) / "log_alpha.pt").string());
       torch::load(gen_state, (fs::path(ckpt) / "generator.pt").string());
+      if (S.actor_ema) torch::load(S.actor_ema, (fs::path(ckpt) / "actor_ema.pt").string());
     } catch (const c10::Error& e) {
       throw InputError("checkpoint '" + ckpt + "' cannot be read (" + std::string(e.what_without_backtrace()) +
                        "); remove it to start over");
@@ -623,7 +645,7 @@ void DdtLearner::train(const TrainContext& ctx) {
   };
   const auto save_checkpoint = [&]() {
     if (ckpt.empty()) return;
-    if (!all_finite(*S.actor) || !all_finite(*S.critics))
+    if (!all_finite(*S.actor) || !all_finite(*S.critics) || (S.actor_ema && !all_finite(*S.actor_ema)))
       throw std::runtime_error("DDT: a parameter became NaN or Inf at update " + std::to_string(S.stats.updates) +
                                "; the last good checkpoint is kept in " + ckpt);
     const fs::path tmp = ckpt + ".tmp";
@@ -637,6 +659,7 @@ void DdtLearner::train(const TrainContext& ctx) {
     torch::save(*S.alpha_opt, (tmp / "alpha_opt.pt").string());
     torch::save(S.log_alpha.detach().clone(), (tmp / "log_alpha.pt").string());
     torch::save(S.gen.get_state(), (tmp / "generator.pt").string());
+    if (S.actor_ema) torch::save(S.actor_ema, (tmp / "actor_ema.pt").string());
     {
       std::ofstream out(tmp / "buffers.bin", std::ios::binary);
       for (const DemoBuffer& b : S.buffers) {
@@ -684,10 +707,9 @@ void DdtLearner::train(const TrainContext& ctx) {
   // Learning curve: deterministic success on a few seen and held-out demos, fixed episode seeds.
   const std::vector<const Demo*> held_out = ctx.dataset ? ctx.dataset->split("new_demo") : std::vector<const Demo*>{};
   const auto learning_curve_point = [&]() {
-    int seen_ok = 0, seen_n = 0, new_ok = 0, new_n = 0;
     std::unique_ptr<Env> env = ctx.make_env();
-    const auto run_one = [&](const Demo& d, uint64_t seed) {
-      auto im = imitator(d);
+    const auto run_one = [&](const Actor& actor, const Demo& d, uint64_t seed) {
+      auto im = make_imitator(actor, d, c.eval_sample);
       const float* obs = env->reset({&d, 0, -1, seed, true});  // the setting's own start noise, as in evaluation
       std::vector<float> a(ad);
       while (true) {
@@ -697,15 +719,22 @@ void DdtLearner::train(const TrainContext& ctx) {
         if (r.terminated || r.truncated) return r.info.success;
       }
     };
-    for (int i = 0; i < std::min<int>(c.eval_demos, n_demos); ++i, ++seen_n)
-      seen_ok += run_one(*demos[static_cast<size_t>(i)], derive_seed(ctx.seed, "curve", static_cast<uint64_t>(i)));
-    for (int i = 0; i < std::min<int>(c.eval_demos, static_cast<int>(held_out.size())); ++i, ++new_n)
-      new_ok +=
-          run_one(*held_out[static_cast<size_t>(i)], derive_seed(ctx.seed, "curve-new", static_cast<uint64_t>(i)));
+    // Success rates of one actor on the first eval_demos seen and held-out demos, same episodes for every actor.
+    const auto scores = [&](const Actor& actor) {
+      int seen_ok = 0, seen_n = 0, new_ok = 0, new_n = 0;
+      for (int i = 0; i < std::min<int>(c.eval_demos, n_demos); ++i, ++seen_n)
+        seen_ok += run_one(actor, *demos[static_cast<size_t>(i)],
+                           derive_seed(ctx.seed, "curve", static_cast<uint64_t>(i)));
+      for (int i = 0; i < std::min<int>(c.eval_demos, static_cast<int>(held_out.size())); ++i, ++new_n)
+        new_ok += run_one(actor, *held_out[static_cast<size_t>(i)],
+                          derive_seed(ctx.seed, "curve-new", static_cast<uint64_t>(i)));
+      return std::make_pair(seen_n ? double(seen_ok) / seen_n : 0.0, new_n ? double(new_ok) / new_n : 0.0);
+    };
+    const auto [seen_success, new_demo_success] = scores(S.evaluated());
     S.curve.push_back({{"env_steps", S.stats.env_steps},
                        {"updates", S.stats.updates},
-                       {"seen_success", seen_n ? double(seen_ok) / seen_n : 0.0},
-                       {"new_demo_success", new_n ? double(new_ok) / new_n : 0.0},
+                       {"seen_success", seen_success},
+                       {"new_demo_success", new_demo_success},
                        {"critic_loss", S.stats.last_critic_loss},
                        {"actor_loss", S.stats.last_actor_loss},
                        {"alpha", S.stats.alpha},
@@ -714,6 +743,10 @@ void DdtLearner::train(const TrainContext& ctx) {
                        {"env_s", S.stats.env_s},
                        {"train", S.train_outcomes.to_json()}});
     if (c.mean_rollouts > 0) S.curve.back()["train_mean"] = S.mean_outcomes.to_json();
+    if (S.actor_ema) {  // the live actor on the same episodes: the average's effect, paired
+      const auto [live_seen, live_new] = scores(S.actor);
+      S.curve.back()["live_actor"] = {{"seen_success", live_seen}, {"new_demo_success", live_new}};
+    }
     S.train_outcomes = {};
     S.mean_outcomes = {};
     if (!ckpt.empty()) {
@@ -970,6 +1003,10 @@ class DdtImitator : public Imitator {
   std::vector<float> attention_;
 };
 
+std::unique_ptr<Imitator> make_imitator(const Actor& actor, const Demo& demo, bool sample) {
+  return std::make_unique<DdtImitator>(actor, demo, sample);
+}
+
 }  // namespace
 
 json DdtLearner::training_summary() const {
@@ -987,13 +1024,13 @@ json DdtLearner::training_summary() const {
 
 std::unique_ptr<Imitator> DdtLearner::imitator(const Demo& demo) const {
   if (!state_) throw InputError("DDT: imitator() before train() or load()");
-  return std::make_unique<DdtImitator>(state_->actor, demo, config_.eval_sample);
+  return make_imitator(state_->evaluated(), demo, config_.eval_sample);
 }
 
 void DdtLearner::save(const std::string& dir) const {
   if (!state_) throw InputError("DDT: nothing to save before train() or load()");
   make_dirs(dir);
-  torch::save(state_->actor, (fs::path(dir) / "actor.pt.tmp").string());
+  torch::save(state_->evaluated(), (fs::path(dir) / "actor.pt.tmp").string());  // the model is what is scored
   fs::rename(fs::path(dir) / "actor.pt.tmp", fs::path(dir) / "actor.pt");
   write_json_file((fs::path(dir) / "config.json").string(), config_.to_json());
 }
@@ -1049,6 +1086,7 @@ void DdtLearner::load(const std::string& dir) {
     throw InputError("DDT model '" + dir + "' has an unreadable network configuration: " + e.what());
   }
   state_ = std::make_unique<State>(config_, 0);
+  state_->actor_ema = nullptr;  // a loaded model is the one actor in its actor.pt (a checkpoint's: the live one)
   state_->actor->eval();  // a loaded model acts (imitator, render, Q probes): no dropout, as the authors evaluate
   state_->critics->eval();
   try {
@@ -1199,6 +1237,8 @@ void DdtLearner::apply_options() {
       c.actor.position_prior = c.critic.position_prior = number(k, v, 0, 1e4);
     } else if (k == "mean_action_q") {
       c.mean_action_q = number(k, v, 0, 100);
+    } else if (k == "actor_ema") {
+      c.actor_ema = number(k, v, 0, 1);
     } else if (k == "dropout") {
       c.actor.dropout = c.critic.dropout = number(k, v, 0, 0.9);
     } else if (k == "obs_norm") {
@@ -1217,7 +1257,7 @@ void DdtLearner::apply_options() {
           "architecture, attention_scores, critic_trunk, target_entropy, start_noise, obs_norm, "
           "progress_bonus_at, position_prior, timeouts, stall_explore, disturbance_starts, "
           "disturbance_start_noise, actor_probes, actor_probe_margin, actor_probe_weight, noise_correlation, n_step, "
-          "mean_rollouts, mean_rollout_n_step, mean_action_q, eval_policy, dropout");
+          "mean_rollouts, mean_rollout_n_step, mean_action_q, actor_ema, eval_policy, dropout");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
   if (c.mean_rollout_n_step > 0 && c.mean_rollouts <= 0)

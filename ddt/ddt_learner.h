@@ -93,6 +93,13 @@ struct DdtConfig {
   /// sides of mu (a tight turn), their pulls on mu cancel and the mean keeps an action no sample is rated for
   /// (docs/results-vpam.md, session 14).
   double mean_action_q = 0;
+  /// An exponential moving average of the actor's weights as the evaluated policy (a deviation, default 0 = the
+  /// last actor): after every actor step the average moves by this rate toward the actor (as the critics' targets
+  /// move by tau), and the imitator, the saved model and the learning curve's scores use the average. Training is
+  /// untouched: rollouts (also the mean-action ones) and updates use the live actor, so a run with the average
+  /// trains bitwise as one without it, and its checkpoint's actor.pt (the live actor) scores the same run without
+  /// it. For the checkpoint-to-checkpoint swings of the held-out score (docs/results-vpam.md, session 15).
+  double actor_ema = 0;
   /// What a transition stores as "terminal" (no bootstrap) for an env step that ended this way.
   bool stores_terminal(bool terminated, bool truncated) const { return terminated || (timeouts_terminal && truncated); }
   /// How the imitator acts at evaluation (an evaluation-only option; checkpoints resume across it): false = the
@@ -133,7 +140,8 @@ class DdtLearner : public Learner {
   /// Preset override (tests, benchmarks); call before setup().
   void set_config(const DdtConfig& c);
   const DdtConfig& ddt_config() const { return config_; }
-  Actor actor() const;
+  Actor actor() const;  ///< The live actor (the one trained).
+  Actor evaluated_actor() const;  ///< The scored and saved one: the weight average with actor_ema, else actor().
   struct Stats {
     int64_t env_steps = 0, updates = 0, rounds = 0;
     double last_critic_loss = 0, last_actor_loss = 0, alpha = 0;

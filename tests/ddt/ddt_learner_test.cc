@@ -571,6 +571,71 @@ TEST(DdtLearner, MeanRolloutsAreTalliedApartAndResume) {
   EXPECT_NO_THROW(alone.set_options({{"mean_rollouts", "0.25"}, {"mean_rollout_n_step", "100"}}));
 }
 
+// actor_ema: the saved and scored actor is an average of the actor's weights, moved by the rate toward the actor
+// after each actor step; the live actor trains exactly as without it; the checkpoint keeps both; a resumed run
+// ends with the same average; the learning curve also scores the live actor on the same episodes.
+TEST(DdtLearner, ActorAverageIsScoredAndSavedAndLeavesTrainingAlone) {
+  Fixture f;
+  DdtConfig c = tiny(400);
+  c.eval_every_rounds = 2;
+  c.eval_demos = 1;
+  auto plain = f.learner(c);
+  plain->train(f.ctx(5, tmp("ema-plain")));
+  DdtConfig avg = c;
+  avg.actor_ema = 0.05;
+  const std::string ckpt = tmp("ema");
+  auto averaged = f.learner(avg);
+  averaged->train(f.ctx(5, ckpt));
+  EXPECT_EQ(params_hash(averaged->actor()), params_hash(plain->actor()));  // training untouched
+  EXPECT_NE(params_hash(averaged->evaluated_actor()), params_hash(averaged->actor()));
+  EXPECT_EQ(params_hash(plain->evaluated_actor()), params_hash(plain->actor()));
+  EXPECT_DOUBLE_EQ(averaged->config().value("actor_ema", 0.0), 0.05);
+  EXPECT_FALSE(plain->config().contains("actor_ema"));
+
+  // One more update moves the average by the rate toward the updated actor.
+  std::vector<torch::Tensor> before;
+  for (const auto& p : averaged->evaluated_actor()->parameters()) before.push_back(p.detach().clone());
+  averaged->update_once();
+  const auto live = averaged->actor()->parameters(), mean = averaged->evaluated_actor()->parameters();
+  for (size_t i = 0; i < before.size(); ++i)
+    EXPECT_TRUE(torch::allclose(mean[i], 0.95 * before[i] + 0.05 * live[i], 1e-5, 1e-6)) << "parameter " << i;
+
+  // The saved model is the average; the checkpoint's actor.pt is the live actor (run --model <ckpt> scores it).
+  const std::string model = tmp("ema-model");
+  averaged->save(model);
+  DdtLearner from_model, from_ckpt;
+  from_model.load(model);
+  from_ckpt.load(ckpt);
+  EXPECT_EQ(params_hash(from_model.actor()), params_hash(averaged->evaluated_actor()));
+  EXPECT_EQ(params_hash(from_ckpt.actor()), params_hash(plain->actor()));
+  expect_same_actions(from_model, *averaged, f.data.demos[0]);
+
+  // Curve points carry the live actor's scores beside the average's.
+  const std::vector<json> points = curve_points(ckpt);
+  ASSERT_FALSE(points.empty());
+  for (const json& p : points) {
+    ASSERT_TRUE(p.contains("live_actor"));
+    EXPECT_GE(p["live_actor"].value("seen_success", -1.0), 0.0);
+  }
+  for (const json& p : curve_points(tmp_path("ema-plain"))) EXPECT_FALSE(p.contains("live_actor"));
+
+  // Resume: the checkpoint carries the average.
+  const std::string part = tmp("ema-resume");
+  DdtConfig first = avg;
+  first.env_steps = 150;
+  f.learner(first)->train(f.ctx(5, part));
+  auto resumed = f.learner(avg);
+  resumed->train(f.ctx(5, part));
+  auto straight = f.learner(avg);
+  straight->train(f.ctx(5, ""));
+  EXPECT_EQ(params_hash(resumed->evaluated_actor()), params_hash(straight->evaluated_actor()));
+
+  for (const char* bad : {"-0.1", "1.5", "slow"}) {
+    DdtLearner l;
+    EXPECT_THROW(l.set_options({{"actor_ema", bad}}), InputError) << bad;
+  }
+}
+
 // A run killed between two learning-curve points resumes from a checkpoint whose outcome tallies (the point in
 // progress, policy-sample and mean-action episodes) are not empty: the resumed curve equals the uninterrupted one.
 TEST(DdtLearner, CheckpointBetweenCurvePointsKeepsTheTallies) {
