@@ -723,8 +723,8 @@ void DdtLearner::train(const TrainContext& ctx) {
     const auto scores = [&](const Actor& actor) {
       int seen_ok = 0, seen_n = 0, new_ok = 0, new_n = 0;
       for (int i = 0; i < std::min<int>(c.eval_demos, n_demos); ++i, ++seen_n)
-        seen_ok += run_one(actor, *demos[static_cast<size_t>(i)],
-                           derive_seed(ctx.seed, "curve", static_cast<uint64_t>(i)));
+        seen_ok +=
+            run_one(actor, *demos[static_cast<size_t>(i)], derive_seed(ctx.seed, "curve", static_cast<uint64_t>(i)));
       for (int i = 0; i < std::min<int>(c.eval_demos, static_cast<int>(held_out.size())); ++i, ++new_n)
         new_ok += run_one(actor, *held_out[static_cast<size_t>(i)],
                           derive_seed(ctx.seed, "curve-new", static_cast<uint64_t>(i)));
@@ -1087,7 +1087,7 @@ void DdtLearner::load(const std::string& dir) {
   }
   state_ = std::make_unique<State>(config_, 0);
   state_->actor_ema = nullptr;  // a loaded model is the one actor in its actor.pt (a checkpoint's: the live one)
-  state_->actor->eval();  // a loaded model acts (imitator, render, Q probes): no dropout, as the authors evaluate
+  state_->actor->eval();        // a loaded model acts (imitator, render, Q probes): no dropout, as the authors evaluate
   state_->critics->eval();
   try {
     torch::load(state_->actor, weights.string());  // a size mismatch (other obs/action dims) throws here

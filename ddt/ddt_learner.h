@@ -140,7 +140,7 @@ class DdtLearner : public Learner {
   /// Preset override (tests, benchmarks); call before setup().
   void set_config(const DdtConfig& c);
   const DdtConfig& ddt_config() const { return config_; }
-  Actor actor() const;  ///< The live actor (the one trained).
+  Actor actor() const;            ///< The live actor (the one trained).
   Actor evaluated_actor() const;  ///< The scored and saved one: the weight average with actor_ema, else actor().
   struct Stats {
     int64_t env_steps = 0, updates = 0, rounds = 0;
