@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "ddt/curriculum.h"
 #include "ddt/fast_actor.h"
 #include "ddt/n_step.h"
 #include "suites/core/error.h"
@@ -269,13 +270,6 @@ struct DdtLearner::State {
   std::vector<DemoTransitions> demo_rows;
   /// The curriculum's record: per demo, its last (up to) 100 training episodes, 1 = failed (the authors' window).
   std::vector<std::vector<uint8_t>> outcomes;
-  double failure_rate(size_t demo) const {
-    const std::vector<uint8_t>& o = outcomes[demo];
-    if (o.empty()) return 1.0;  // untried demos first, as the authors initialise to 1
-    double failures = 0;
-    for (uint8_t f : o) failures += f;
-    return failures / static_cast<double>(o.size());
-  }
   json curve = json::array();
   /// Training episodes since the last learning-curve point, by condition and outcome, and the obstacles (the env's
   /// disturbance_steps) they met and passed: tells exploration (a detour never tried) from learning (tried, not
@@ -781,11 +775,8 @@ void DdtLearner::train(const TrainContext& ctx) {
       int di = static_cast<int>(S.rng.index(static_cast<uint64_t>(n_demos)));
       if (c.curriculum && !S.rng.bernoulli(0.1)) {  // the authors' sampler: proportional to failure rate
         std::vector<double> rate(static_cast<size_t>(n_demos));
-        double total = 0;
-        for (size_t i = 0; i < rate.size(); ++i) total += rate[i] = S.failure_rate(i) + 1e-6;
-        double u = S.rng.uniform() * total;
-        for (di = 0; di + 1 < n_demos && (u -= rate[static_cast<size_t>(di)]) > 0; ++di) {
-        }
+        for (size_t i = 0; i < rate.size(); ++i) rate[i] = failure_rate(S.outcomes[i]);
+        di = pick_by_failure_rate(rate, S.rng.uniform());
       }
       demo_of[static_cast<size_t>(e)] = di;
       const Demo& d = *demos[static_cast<size_t>(di)];
