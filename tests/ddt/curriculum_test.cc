@@ -41,7 +41,7 @@ TEST(Curriculum, ARecordWithoutFailuresIsUniform) {
 TEST(Curriculum, TheEndsOfTheDrawStayInRange) {
   EXPECT_EQ(pick_by_failure_rate({0.5, 0.5, 0.5}, 0.0), 0);
   EXPECT_EQ(pick_by_failure_rate({0.5, 0.5, 0.5}, 0.999999999), 2);
-  EXPECT_EQ(pick_by_failure_rate({0.5, 0.5, 0.0}, 0.9999), 1);         // the last demo keeps only its 1e-6 floor
+  EXPECT_EQ(pick_by_failure_rate({0.5, 0.5, 0.0}, 0.9999), 1);  // the last demo keeps only its 1e-6 floor
   EXPECT_EQ(pick_by_failure_rate({0.0}, 0.7), 0);
 }
 
