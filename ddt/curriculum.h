@@ -22,13 +22,13 @@ inline double failure_rate(const std::vector<uint8_t>& last_outcomes) {
 /// never fail keep a small chance and an all-zero record degrades to uniform). u is a uniform draw in [0, 1); the
 /// caller draws it (and, with probability 0.1, a uniform demo instead), so the learner's random stream stays its own.
 inline int pick_by_failure_rate(const std::vector<double>& failure_rates, double u) {
+  const auto weight = [&](size_t i) { return failure_rates[i] + 1e-6; };
   const int n = static_cast<int>(failure_rates.size());
-  std::vector<double> weight(failure_rates.size());
   double total = 0;
-  for (size_t i = 0; i < weight.size(); ++i) total += weight[i] = failure_rates[i] + 1e-6;
+  for (size_t i = 0; i < failure_rates.size(); ++i) total += weight(i);
   double left = u * total;
   int demo = 0;
-  for (; demo + 1 < n && (left -= weight[static_cast<size_t>(demo)]) > 0; ++demo) {
+  for (; demo + 1 < n && (left -= weight(static_cast<size_t>(demo))) > 0; ++demo) {
   }
   return demo;
 }
