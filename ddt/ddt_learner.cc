@@ -1117,6 +1117,19 @@ bool DdtLearner::q_values(const Demo& demo, const float* obs, const std::vector<
   return true;
 }
 
+std::vector<std::pair<std::string, std::string>> ddt_recipe(const std::string& name) {
+  // Sessions 11-16 on single-map/obstacles/coords (docs/results-vpam.md): the position prior, 5-step returns, a
+  // quarter of the episodes acting with the evaluated mean action and learning its Monte Carlo returns, and the
+  // authors' failure-rate task sampler.
+  if (name == "obstacles")
+    return {{"position_prior", "1"},
+            {"n_step", "5"},
+            {"mean_rollouts", "0.25"},
+            {"mean_rollout_n_step", "100"},
+            {"curriculum", "1"}};
+  throw InputError("unknown ddt recipe '" + name + "'; expected: obstacles");
+}
+
 void DdtLearner::set_budget(const Budget& budget) {
   if (!config_fixed_) config_ = ddt_preset(budget.name, config_.actor.obs_dim, config_.actor.act_dim);
   apply_options();
@@ -1135,7 +1148,18 @@ void DdtLearner::apply_options() {
     return parse_integer_in("ddt option " + k, v, lo, hi);
   };
   DdtConfig& c = config_;
-  for (const auto& [k, v] : options_) {
+  // A recipe stands for its options, in its place: options after it override it, and the resolved config (what the
+  // run file records and its cell id hashes) is the one its options give one by one.
+  std::vector<std::pair<std::string, std::string>> expanded;
+  for (const auto& option : options_) {
+    if (option.first != "recipe") {
+      expanded.push_back(option);
+      continue;
+    }
+    const auto recipe = ddt_recipe(option.second);
+    expanded.insert(expanded.end(), recipe.begin(), recipe.end());
+  }
+  for (const auto& [k, v] : expanded) {
     if (k == "env_steps")
       c.env_steps = integer(k, v, 1, 1e10);
     else if (k == "updates_per_step")
@@ -1248,7 +1272,7 @@ void DdtLearner::apply_options() {
           "architecture, attention_scores, critic_trunk, target_entropy, start_noise, obs_norm, "
           "progress_bonus_at, position_prior, timeouts, stall_explore, disturbance_starts, "
           "disturbance_start_noise, actor_probes, actor_probe_margin, actor_probe_weight, noise_correlation, n_step, "
-          "mean_rollouts, mean_rollout_n_step, mean_action_q, actor_ema, eval_policy, dropout");
+          "mean_rollouts, mean_rollout_n_step, mean_action_q, actor_ema, eval_policy, dropout, recipe");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
   if (c.mean_rollout_n_step > 0 && c.mean_rollouts <= 0)

@@ -571,6 +571,32 @@ TEST(DdtLearner, MeanRolloutsAreTalliedApartAndResume) {
   EXPECT_NO_THROW(alone.set_options({{"mean_rollouts", "0.25"}, {"mean_rollout_n_step", "100"}}));
 }
 
+// recipe=obstacles resolves to the config its five options give one by one (so the cell id, which hashes the
+// resolved config, is the same), options after it override it, and an unknown recipe is refused.
+TEST(DdtLearner, RecipeEqualsItsOptionsAndLaterOptionsOverrideIt) {
+  const auto resolved = [](const std::vector<std::pair<std::string, std::string>>& options) {
+    DdtLearner l;
+    l.set_budget(Budget{"standard"});
+    l.set_options(options);
+    return l.config();
+  };
+  const json by_recipe = resolved({{"recipe", "obstacles"}});
+  EXPECT_EQ(by_recipe, resolved({{"position_prior", "1"},
+                                 {"n_step", "5"},
+                                 {"mean_rollouts", "0.25"},
+                                 {"mean_rollout_n_step", "100"},
+                                 {"curriculum", "1"}}));
+  EXPECT_NE(by_recipe, resolved({}));
+  EXPECT_EQ(by_recipe["n_step"], 5);
+  EXPECT_EQ(by_recipe["curriculum"], "failure-rate");
+  const json overridden = resolved({{"recipe", "obstacles"}, {"n_step", "3"}});
+  EXPECT_EQ(overridden["n_step"], 3);
+  EXPECT_EQ(overridden["mean_rollouts"], 0.25);
+  EXPECT_EQ(resolved({{"n_step", "3"}, {"recipe", "obstacles"}})["n_step"], 5);  // in its place, not first
+  DdtLearner bad;
+  EXPECT_THROW(bad.set_options({{"recipe", "mazes"}}), InputError);
+}
+
 // actor_ema: the saved and scored actor is an average of the actor's weights, moved by the rate toward the actor
 // after each actor step; the live actor trains exactly as without it; the checkpoint keeps both; a resumed run
 // ends with the same average; the learning curve also scores the live actor on the same episodes.
