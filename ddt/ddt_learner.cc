@@ -1118,15 +1118,11 @@ bool DdtLearner::q_values(const Demo& demo, const float* obs, const std::vector<
 }
 
 std::vector<std::pair<std::string, std::string>> ddt_recipe(const std::string& name) {
-  // Sessions 11-16 on single-map/obstacles/coords (docs/results-vpam.md): the position prior, 5-step returns, a
-  // quarter of the episodes acting with the evaluated mean action and learning its Monte Carlo returns, and the
-  // authors' failure-rate task sampler.
+  // The best three-seed configuration of single-map/obstacles/coords (sessions 11-13, docs/results-vpam.md): the
+  // position prior, 5-step returns, and a quarter of the episodes acting with the evaluated mean action and learning
+  // its Monte Carlo returns. The authors' failure-rate sampler is not in it: no gain over three seeds (session 17).
   if (name == "obstacles")
-    return {{"position_prior", "1"},
-            {"n_step", "5"},
-            {"mean_rollouts", "0.25"},
-            {"mean_rollout_n_step", "100"},
-            {"curriculum", "1"}};
+    return {{"position_prior", "1"}, {"n_step", "5"}, {"mean_rollouts", "0.25"}, {"mean_rollout_n_step", "100"}};
   throw InputError("unknown ddt recipe '" + name + "'; expected: obstacles");
 }
 

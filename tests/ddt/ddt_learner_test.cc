@@ -571,7 +571,7 @@ TEST(DdtLearner, MeanRolloutsAreTalliedApartAndResume) {
   EXPECT_NO_THROW(alone.set_options({{"mean_rollouts", "0.25"}, {"mean_rollout_n_step", "100"}}));
 }
 
-// recipe=obstacles resolves to the config its five options give one by one (so the cell id, which hashes the
+// recipe=obstacles resolves to the config its four options give one by one (so the cell id, which hashes the
 // resolved config, is the same), options after it override it, and an unknown recipe is refused.
 TEST(DdtLearner, RecipeEqualsItsOptionsAndLaterOptionsOverrideIt) {
   const auto resolved = [](const std::vector<std::pair<std::string, std::string>>& options) {
@@ -581,14 +581,13 @@ TEST(DdtLearner, RecipeEqualsItsOptionsAndLaterOptionsOverrideIt) {
     return l.config();
   };
   const json by_recipe = resolved({{"recipe", "obstacles"}});
-  EXPECT_EQ(by_recipe, resolved({{"position_prior", "1"},
-                                 {"n_step", "5"},
-                                 {"mean_rollouts", "0.25"},
-                                 {"mean_rollout_n_step", "100"},
-                                 {"curriculum", "1"}}));
+  EXPECT_EQ(
+      by_recipe,
+      resolved({{"position_prior", "1"}, {"n_step", "5"}, {"mean_rollouts", "0.25"}, {"mean_rollout_n_step", "100"}}));
   EXPECT_NE(by_recipe, resolved({}));
   EXPECT_EQ(by_recipe["n_step"], 5);
-  EXPECT_EQ(by_recipe["curriculum"], "failure-rate");
+  EXPECT_EQ(by_recipe["mean_rollout_n_step"], 100);
+  EXPECT_EQ(resolved({{"recipe", "obstacles"}, {"curriculum", "1"}})["curriculum"], "failure-rate");
   const json overridden = resolved({{"recipe", "obstacles"}, {"n_step", "3"}});
   EXPECT_EQ(overridden["n_step"], 3);
   EXPECT_EQ(overridden["mean_rollouts"], 0.25);
