@@ -237,6 +237,12 @@ int run(const RunRequest& req, std::string* table_out) {
   std::vector<Cell> cells;
   for (size_t i = 0; i < all_cells.size(); ++i)
     if (static_cast<int>(i % static_cast<size_t>(req.shard_count)) == req.shard_index) cells.push_back(all_cells[i]);
+  // More shards than cells (--jobs 2 with one seed): this one has nothing to run and no table to add; the shards
+  // with cells (or --jobs' parent) write the leaderboard. Building one here could find no run file yet and fail.
+  if (cells.empty()) {
+    if (table_out) table_out->clear();
+    return 0;
+  }
 
   // Skip cells whose run file exists with the same cell id.
   std::vector<Cell> todo;

@@ -51,6 +51,24 @@ TEST(Runner, WritesValidRunFilesAndALeaderboard) {
   EXPECT_NE(table.find("single-map/obstacles/coords"), std::string::npos);
 }
 
+// A shard with no cells of its own (more shards than cells) succeeds without waiting for, or tabulating, the others:
+// it used to fail building a leaderboard before the other shard had written its run file.
+TEST(Runner, AShardWithoutCellsSucceedsBeforeTheOthersWrite) {
+  const std::string out = fresh_dir("empty-shard");
+  RunRequest r = smoke_request(out);
+  r.seeds = 1;
+  r.shard_index = 1;
+  r.shard_count = 2;
+  std::string table = "stale";
+  EXPECT_EQ(run(r, &table), 0);
+  EXPECT_EQ(table, "");
+  EXPECT_FALSE(fs::exists(out + "/leaderboard.json"));
+  r.shard_index = 0;  // the shard that has the cell runs it and writes the leaderboard
+  EXPECT_EQ(run(r, &table), 0);
+  EXPECT_TRUE(fs::exists(plan(r)[0].path));
+  EXPECT_TRUE(fs::exists(out + "/leaderboard.json"));
+}
+
 TEST(Runner, FinishedCellsAreSkippedOnARerun) {
   const std::string out = fresh_dir("resume");
   ASSERT_EQ(run(smoke_request(out)), 0);
