@@ -12,6 +12,7 @@
 #include "benchmark/learner.h"
 #include "benchmark/render.h"
 #include "benchmark/runner.h"
+#include "metrics/compare.h"
 #include "metrics/leaderboard.h"
 #include "suites/core/error.h"
 
@@ -192,6 +193,15 @@ int main(int argc, char** argv) {
   lb->add_option("--reps", reps, "Bootstrap repetitions")->capture_default_str()->check(CLI::Range(0, 10000000));
   lb->add_option("--bootstrap-seed", bootstrap_seed, "Bootstrap seed")->capture_default_str();
 
+  std::string compare_baseline, compare_candidate;
+  auto* compare = app.add_subcommand(
+      "compare", "Paired comparison of two sets of runs on the same episodes: candidate minus baseline, per seed");
+  compare->add_option("baseline", compare_baseline, "Run file or folder: the baseline")->required();
+  compare->add_option("candidate", compare_candidate, "Run file or folder: the candidate")->required();
+  compare->add_option("--format", format, "text, md or json")->capture_default_str();
+  compare->add_option("--reps", reps, "Bootstrap repetitions")->capture_default_str()->check(CLI::Range(0, 10000000));
+  compare->add_option("--bootstrap-seed", bootstrap_seed, "Bootstrap seed")->capture_default_str();
+
   auto* render = app.add_subcommand("render", "Draw a demo, its episode's obstacles, rays and a learner's rollout");
   render->add_option("--suite", suite_name, "Suite")->capture_default_str();
   render->add_option("--setting", setting, "Setting")->required();
@@ -295,6 +305,15 @@ int main(int argc, char** argv) {
       def.seed = bootstrap_seed;
       const json board = metrics::build_leaderboard(loaded, def);
       std::cout << metrics::format_leaderboard(board, format);
+      return 0;
+    }
+    if (compare->parsed()) {
+      metrics::BootstrapDef def;
+      def.reps = reps;
+      def.seed = bootstrap_seed;
+      const json c =
+          metrics::compare_runs(metrics::load_runs({compare_baseline}), metrics::load_runs({compare_candidate}), def);
+      std::cout << metrics::format_comparison(c, format);
       return 0;
     }
     if (render->parsed()) {

@@ -119,6 +119,40 @@ TEST(Cli, LeaderboardFormats) {
   EXPECT_EQ(r.code, 2);
 }
 
+TEST(Cli, CompareTwoLearnersOnTheSameEpisodes) {
+  const std::string replay = tmp("cmp-replay"), match = tmp("cmp-match");
+  for (const auto& [learner, out] : {std::pair{"replay", replay}, {"match", match}}) {
+    fs::remove_all(out);
+    ASSERT_EQ(cli(std::string("run --learner ") + learner +
+                  " --setting multi-map/obstacles/coords --budget smoke --seeds 2 --quiet --out " + out)
+                  .code,
+              0);
+  }
+  Result r = cli("compare " + replay + " " + match + " --reps 200");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("Candidate (match) minus baseline (replay)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("new_map"), std::string::npos) << r.output;
+  r = cli("compare " + replay + " " + replay + " --format json --reps 200");  // a run against itself: no difference
+  EXPECT_EQ(r.code, 0) << r.output;
+  const osil::json c = osil::json::parse(r.output);
+  ASSERT_FALSE(c["entries"].empty());
+  for (const osil::json& e : c["entries"]) {
+    EXPECT_EQ(e["difference"]["mean"].get<double>(), 0.0);
+    EXPECT_EQ(e["won"].get<int>() + e["lost"].get<int>(), 0);
+  }
+  // A folder holding both learners cannot be paired seed by seed.
+  const std::string both = tmp("cmp-both");
+  fs::remove_all(both);
+  fs::create_directories(both);
+  fs::copy(replay, both + "/a", fs::copy_options::recursive);
+  fs::copy(match, both + "/b", fs::copy_options::recursive);
+  r = cli("compare " + both + " " + match);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_EQ(lines(r.output), 1) << r.output;
+  EXPECT_NE(r.output.find("two runs of"), std::string::npos) << r.output;
+  EXPECT_EQ(cli("compare /nonexistent " + match).code, 2);
+}
+
 TEST(Cli, RenderWritesSvgAndPng) {
   for (const char* ext : {"svg", "png"}) {
     const std::string f = tmp(std::string("fig.") + ext);
