@@ -224,7 +224,8 @@ json compare_runs(const LoadedRuns& baseline, const LoadedRuns& candidate, const
       }
     }
   const auto [labels_a, labels_b] = side_labels(learners_a, learners_b);
-  return {{"kind", "osil-bench-comparison"},
+  return {{"schema_version", kComparisonSchemaVersion},
+          {"kind", "osil-bench-comparison"},
           {"baseline", {{"runs", baseline.paths}, {"learners", labels_a}}},
           {"candidate", {{"runs", candidate.paths}, {"learners", labels_b}}},
           {"pairs", pairs},

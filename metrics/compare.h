@@ -13,6 +13,8 @@
 
 namespace osil::metrics {
 
+inline constexpr int kComparisonSchemaVersion = 1;
+
 /// Pairs the runs of `baseline` and `candidate` by (suite, setting, seed) and compares their success rates per
 /// split and condition (all / disturbed / undisturbed): per seed, the candidate's success minus the baseline's on the
 /// same episodes, with the episodes the candidate wins (succeeds where the baseline fails) and loses; over seeds, the

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "metrics/schema.h"
 #include "metrics/scores.h"
 #include "suites/core/error.h"
 
@@ -87,6 +88,11 @@ TEST(Compare, PairsEpisodesBySeedAndCountsWinsAndLosses) {
   EXPECT_NE(text.find("2 / 1 of 8"), std::string::npos) << text;
   EXPECT_NE(format_comparison(c, "md").find("| vpam"), std::string::npos);
   EXPECT_THROW(format_comparison(c, "csv"), InputError);
+  const json schema = read_json_file(std::string(OSIL_SOURCE_DIR_FOR_TESTS) + "/docs/schema/comparison.schema.json");
+  EXPECT_EQ(validate_schema(c, schema), std::vector<std::string>{});
+  json broken = c;
+  broken["entries"][0]["difference"].erase("ci_low");
+  EXPECT_EQ(validate_schema(broken, schema).size(), 1u);
 }
 
 TEST(Compare, AUniformWinHasADegenerateIntervalAndTheSameSeedGivesTheSameInterval) {
