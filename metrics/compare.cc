@@ -251,7 +251,8 @@ std::string format_comparison(const json& c, const std::string& format) {
     std::string per_seed;
     for (const json& p : e["per_seed"]) per_seed += (per_seed.empty() ? "" : " ") + fmt(p["difference"], 2, true);
     t.push_back({e["suite"], e["setting"], e["split"], e["condition"], std::to_string(e["n_seeds"].get<int>()),
-                 fmt(e["baseline"], 3), fmt(e["candidate"], 3), fmt(d["mean"], 3, true) + " ± " + fmt(d["se"], 3),
+                 fmt(e["baseline"], 3), fmt(e["candidate"], 3),
+                 fmt(d["mean"], 3, true) + (e["n_seeds"].get<int>() > 1 ? " ± " + fmt(d["se"], 3) : " (1 seed)"),
                  "[" + fmt(d["ci_low"], 3, true) + ", " + fmt(d["ci_high"], 3, true) + "]", per_seed,
                  std::to_string(e["won"].get<int>()) + " / " + std::to_string(e["lost"].get<int>()) + " of " +
                      std::to_string(e["episodes"].get<int>())});
@@ -272,7 +273,7 @@ std::string format_comparison(const json& c, const std::string& format) {
   };
   out << "Candidate (" << join_names(c["candidate"]["learners"]) << ") minus baseline ("
       << join_names(c["baseline"]["learners"]) << "), success rate on the same episodes, " << c["pairs"].get<int>()
-      << " paired runs.\ndifference: mean over seeds ± paired standard error; CI: "
+      << " paired runs.\ndifference: mean over seeds ± paired standard error (none for one seed); CI: "
       << fmt(c["bootstrap"]["confidence"].get<double>() * 100, 0) << "% two-level bootstrap (seeds, then episodes; "
       << c["bootstrap"]["reps"].get<int>()
       << " reps); won / lost: episodes only the candidate / only the baseline succeeds in.\n\n";
