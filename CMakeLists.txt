@@ -48,7 +48,7 @@ target_link_libraries(osil_mujoco PUBLIC osil_core ${MUJOCO_LIBRARY})
 target_compile_definitions(osil_mujoco PRIVATE OSIL_MUJOCO_ASSETS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/suites/mujoco/assets")
 
 add_library(osil_metrics STATIC metrics/stats.cc metrics/scores.cc metrics/leaderboard.cc metrics/compare.cc
-            metrics/schema.cc)
+            metrics/schema.cc metrics/table.cc)
 target_link_libraries(osil_metrics PUBLIC osil_core)
 
 # benchmark: the learner API and registry, the protocol runner, rendering.

@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "metrics/scores.h"
+#include "metrics/table.h"
 #include "suites/core/demo.h"
 #include "suites/core/error.h"
 #include "suites/core/rng.h"
@@ -257,14 +258,6 @@ std::string format_comparison(const json& c, const std::string& format) {
                  std::to_string(e["won"].get<int>()) + " / " + std::to_string(e["lost"].get<int>()) + " of " +
                      std::to_string(e["episodes"].get<int>())});
   }
-  std::vector<size_t> w(t[0].size(), 0);
-  const auto width = [](const std::string& s) {
-    size_t n = 0;  // code points, not bytes ("±")
-    for (unsigned char ch : s) n += (ch & 0xC0) != 0x80;
-    return n;
-  };
-  for (const auto& r : t)
-    for (size_t i = 0; i < r.size(); ++i) w[i] = std::max(w[i], width(r[i]));
   std::ostringstream out;
   const auto join_names = [](const json& a) {
     std::string s;
@@ -277,23 +270,7 @@ std::string format_comparison(const json& c, const std::string& format) {
       << fmt(c["bootstrap"]["confidence"].get<double>() * 100, 0) << "% two-level bootstrap (seeds, then episodes; "
       << c["bootstrap"]["reps"].get<int>()
       << " reps); won / lost: episodes only the candidate / only the baseline succeeds in.\n\n";
-  for (size_t ri = 0; ri < t.size(); ++ri) {
-    if (md) out << "|";
-    for (size_t i = 0; i < t[ri].size(); ++i)
-      out << (md ? " " : (i ? "  " : "")) << t[ri][i] << std::string(w[i] - width(t[ri][i]), ' ') << (md ? " |" : "");
-    out << "\n";
-    if (ri == 0) {
-      if (md) {
-        out << "|";
-        for (size_t i = 0; i < w.size(); ++i) out << std::string(w[i] + 2, '-') << "|";
-      } else {
-        size_t total = 0;
-        for (size_t i = 0; i < w.size(); ++i) total += w[i] + (i ? 2 : 0);
-        out << std::string(total, '-');
-      }
-      out << "\n";
-    }
-  }
+  out << format_table(t, md);
   if (!c["unmatched"].empty()) {
     out << "\nNot compared: " << c["unmatched"].size() << "\n";
     for (const json& u : c["unmatched"])

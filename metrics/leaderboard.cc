@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "metrics/table.h"
 #include "suites/core/demo.h"
 #include "suites/core/error.h"
 
@@ -262,36 +263,7 @@ std::string format_leaderboard(const json& lb, const std::string& format) {
     for (const std::string& c : cols) row.push_back(cell(by_split.count(c) ? by_split.at(c) : nullptr));
     table.push_back(row);
   }
-  const auto print = [&](const std::vector<std::vector<std::string>>& t) {
-    std::vector<size_t> w(t[0].size(), 0);
-    for (const auto& r : t)
-      for (size_t i = 0; i < r.size(); ++i) {
-        size_t len = 0;  // count code points, not bytes ("±")
-        for (unsigned char ch : r[i]) len += (ch & 0xC0) != 0x80;
-        w[i] = std::max(w[i], len);
-      }
-    for (size_t ri = 0; ri < t.size(); ++ri) {
-      const auto& r = t[ri];
-      if (md) out << "|";
-      for (size_t i = 0; i < r.size(); ++i) {
-        size_t len = 0;
-        for (unsigned char ch : r[i]) len += (ch & 0xC0) != 0x80;
-        out << (md ? " " : (i ? "  " : "")) << r[i] << std::string(w[i] - len, ' ') << (md ? " |" : "");
-      }
-      out << "\n";
-      if (ri == 0) {
-        if (md) {
-          out << "|";
-          for (size_t i = 0; i < r.size(); ++i) out << std::string(w[i] + 2, '-') << "|";
-        } else {
-          size_t total = 0;
-          for (size_t i = 0; i < w.size(); ++i) total += w[i] + (i ? 2 : 0);
-          out << std::string(total, '-');
-        }
-        out << "\n";
-      }
-    }
-  };
+  const auto print = [&](const std::vector<std::vector<std::string>>& t) { out << format_table(t, md); };
   out << (md ? "" : "") << "Success rate, mean ± standard error over seeds (n seeds):\n\n";
   print(table);
 

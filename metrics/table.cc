@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: MIT
+#include "metrics/table.h"
+
+#include <algorithm>
+#include <sstream>
+
+namespace osil::metrics {
+namespace {
+
+size_t width(const std::string& s) {
+  size_t n = 0;  // code points, not bytes
+  for (unsigned char ch : s) n += (ch & 0xC0) != 0x80;
+  return n;
+}
+
+}  // namespace
+
+std::string format_table(const std::vector<std::vector<std::string>>& t, bool md) {
+  if (t.empty()) return "";
+  std::vector<size_t> w(t[0].size(), 0);
+  for (const auto& r : t)
+    for (size_t i = 0; i < r.size() && i < w.size(); ++i) w[i] = std::max(w[i], width(r[i]));
+  std::ostringstream out;
+  for (size_t ri = 0; ri < t.size(); ++ri) {
+    const auto& r = t[ri];
+    if (md) out << "|";
+    for (size_t i = 0; i < r.size(); ++i)
+      out << (md ? " " : (i ? "  " : "")) << r[i] << std::string(w[i] - width(r[i]), ' ') << (md ? " |" : "");
+    out << "\n";
+    if (ri == 0) {
+      if (md) {
+        out << "|";
+        for (size_t i = 0; i < r.size(); ++i) out << std::string(w[i] + 2, '-') << "|";
+      } else {
+        size_t total = 0;
+        for (size_t i = 0; i < w.size(); ++i) total += w[i] + (i ? 2 : 0);
+        out << std::string(total, '-');
+      }
+      out << "\n";
+    }
+  }
+  return out.str();
+}
+
+}  // namespace osil::metrics

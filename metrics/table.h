@@ -1,0 +1,14 @@
+// SPDX-License-Identifier: MIT
+// Plain-text and Markdown tables for the leaderboard and comparison printouts.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace osil::metrics {
+
+/// rows[0] is the header. Text: columns padded to their widest cell (in code points, so "±" counts once), two spaces
+/// apart, a rule of dashes under the header. Markdown: a pipe table.
+std::string format_table(const std::vector<std::vector<std::string>>& rows, bool markdown);
+
+}  // namespace osil::metrics
