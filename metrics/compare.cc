@@ -127,28 +127,31 @@ json compare_runs(const LoadedRuns& baseline, const LoadedRuns& candidate, const
       throw InputError(where("they did not play the same episodes (" + std::to_string(ea.size()) + " and " +
                              std::to_string(eb.size()) + "); compare needs runs on the same dataset and protocol"));
     std::map<std::string, std::map<std::string, SeedPairs>> by_split;
+    std::vector<std::pair<const EpisodeRecord*, int8_t>> twins;  // baseline episode, candidate - baseline success
+    bool same_conditions = true;
     for (const EpisodeRecord& e : ea) {
       const auto m = by_seed.find({e.split, e.seed});
       if (m == by_seed.end() || m->second->demo != e.demo || m->second->episode != e.episode)
         throw InputError(where("episode " + std::to_string(e.episode) + " of demo " + std::to_string(e.demo) + " (" +
                                e.split + ") has no twin; compare needs runs on the same dataset and protocol"));
       const EpisodeRecord& f = *m->second;
-      // Disturbances are drawn from the episode seed at reset, so twins must agree on them.
-      if (f.disturbances != e.disturbances)
-        throw InputError(where("episode " + std::to_string(e.episode) + " of demo " + std::to_string(e.demo) + " (" +
-                               e.split + ") placed " + std::to_string(e.disturbances) + " and " +
-                               std::to_string(f.disturbances) + " disturbances; not the same episodes"));
       const int8_t d = static_cast<int8_t>(int(f.success) - int(e.success));
-      for (const char* cond : {"all", e.disturbances > 0 ? "disturbed" : "undisturbed"}) {
-        SeedPairs& p = by_split[e.split][cond];
+      twins.push_back({&e, d});
+      same_conditions &= (f.disturbances > 0) == (e.disturbances > 0);
+    }
+    // VPAM places its obstacles at reset from the episode seed, so twins share their condition; a MuJoCo disturbance
+    // can depend on what the agent did (a drop after a lift), and then the conditions are not paired: only "all".
+    for (const auto& [e, d] : twins)
+      for (const char* cond : {"all", e->disturbances > 0 ? "disturbed" : "undisturbed"}) {
+        if (!same_conditions && std::string(cond) != "all") continue;
+        SeedPairs& p = by_split[e->split][cond];
         p.seed = std::get<2>(key);
-        p.baseline += e.success;
-        p.candidate += f.success;
+        p.baseline += e->success;
+        p.candidate += e->success + d;
         p.diffs.push_back(d);
         p.won += d > 0;
         p.lost += d < 0;
       }
-    }
     for (auto& [split, conds] : by_split)
       for (auto& [cond, p] : conds) {
         p.baseline /= static_cast<double>(p.diffs.size());

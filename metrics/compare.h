@@ -22,7 +22,8 @@ inline constexpr int kComparisonSchemaVersion = 1;
 /// replacement, then each drawn seed's episode pairs). Throws InputError when a side holds two runs of one (suite,
 /// setting, seed) (pass folders of one configuration each), when paired runs did not play the same episodes
 /// (another dataset or protocol), or when no pair is found. Runs on one side only, or not "ok", are listed in
-/// "unmatched".
+/// "unmatched". A run pair whose twins disagree on being disturbed (a disturbance that depends on the agent, as
+/// MuJoCo's drop after a lift) enters the "all" condition only.
 json compare_runs(const LoadedRuns& baseline, const LoadedRuns& candidate, const BootstrapDef& bootstrap);
 
 /// "text" (terminal), "md" (Markdown) or "json".

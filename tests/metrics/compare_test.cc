@@ -128,8 +128,16 @@ TEST(Compare, RefusesAmbiguousOrUnpairedRunsAndListsUnmatchedOnes) {
   EXPECT_THROW(compare_runs(runs_of({base}), runs_of({other}), BootstrapDef{}), InputError);
   json fewer = run_with("y", 0, {1}, {0});
   EXPECT_THROW(compare_runs(runs_of({base}), runs_of({fewer}), BootstrapDef{}), InputError);
-  // Twins that placed different disturbances are not the same episodes.
-  EXPECT_THROW(compare_runs(runs_of({base}), runs_of({run_with("y", 0, {1, 0}, {1, 1})}), BootstrapDef{}), InputError);
+  // Twins whose disturbance differs (a MuJoCo drop fires only after a lift): compared over all episodes only, since
+  // the conditions then depend on the agent.
+  {
+    BootstrapDef few;
+    few.reps = 10;
+    const json c = compare_runs(runs_of({base}), runs_of({run_with("y", 0, {1, 1}, {1, 1})}), few);
+    ASSERT_EQ(c["entries"].size(), 1u);
+    EXPECT_EQ(c["entries"][0]["condition"], "all");
+    EXPECT_EQ(c["entries"][0]["won"], 1);
+  }
   // No common (suite, setting, seed).
   EXPECT_THROW(compare_runs(runs_of({base}), runs_of({run_with("y", 1, {1, 0}, dist)}), BootstrapDef{}), InputError);
   // A seed on one side only, and a failed run, are listed, not compared.
