@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "metrics/compare.h"
 
-#include <algorithm>
-#include <cstdio>
 #include <map>
 #include <set>
 #include <sstream>
@@ -18,12 +16,6 @@ namespace osil::metrics {
 namespace {
 
 using CellKey = std::tuple<std::string, std::string, uint64_t>;  // suite, setting, seed
-
-std::string fmt(double x, int digits = 2, bool sign = false) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, sign ? "%+.*f" : "%.*f", digits, x);
-  return buf;
-}
 
 std::string describe(const CellKey& k) {
   return std::get<0>(k) + " " + std::get<1>(k) + " seed " + std::to_string(std::get<2>(k));
@@ -253,11 +245,11 @@ std::string format_comparison(const json& c, const std::string& format) {
   for (const json& e : c["entries"]) {
     const json& d = e["difference"];
     std::string per_seed;
-    for (const json& p : e["per_seed"]) per_seed += (per_seed.empty() ? "" : " ") + fmt(p["difference"], 2, true);
+    for (const json& p : e["per_seed"]) per_seed += (per_seed.empty() ? "" : " ") + fixed(p["difference"], 2, true);
     t.push_back({e["suite"], e["setting"], e["split"], e["condition"], std::to_string(e["n_seeds"].get<int>()),
-                 fmt(e["baseline"], 3), fmt(e["candidate"], 3),
-                 fmt(d["mean"], 3, true) + (e["n_seeds"].get<int>() > 1 ? " ± " + fmt(d["se"], 3) : " (1 seed)"),
-                 "[" + fmt(d["ci_low"], 3, true) + ", " + fmt(d["ci_high"], 3, true) + "]", per_seed,
+                 fixed(e["baseline"], 3), fixed(e["candidate"], 3),
+                 fixed(d["mean"], 3, true) + (e["n_seeds"].get<int>() > 1 ? " ± " + fixed(d["se"], 3) : " (1 seed)"),
+                 "[" + fixed(d["ci_low"], 3, true) + ", " + fixed(d["ci_high"], 3, true) + "]", per_seed,
                  std::to_string(e["won"].get<int>()) + " / " + std::to_string(e["lost"].get<int>()) + " of " +
                      std::to_string(e["episodes"].get<int>())});
   }
@@ -270,7 +262,7 @@ std::string format_comparison(const json& c, const std::string& format) {
   out << "Candidate (" << join_names(c["candidate"]["learners"]) << ") minus baseline ("
       << join_names(c["baseline"]["learners"]) << "), success rate on the same episodes, " << c["pairs"].get<int>()
       << " paired runs.\ndifference: mean over seeds ± paired standard error (none for one seed); CI: "
-      << fmt(c["bootstrap"]["confidence"].get<double>() * 100, 0) << "% two-level bootstrap (seeds, then episodes; "
+      << fixed(c["bootstrap"]["confidence"].get<double>() * 100, 0) << "% two-level bootstrap (seeds, then episodes; "
       << c["bootstrap"]["reps"].get<int>()
       << " reps); won / lost: episodes only the candidate / only the baseline succeeds in.\n\n";
   out << format_table(t, md);

@@ -3,7 +3,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <map>
@@ -19,12 +18,6 @@ namespace {
 
 [[noreturn]] void bad(const std::string& source, const std::string& what) {
   throw InputError("run file '" + source + "': " + what);
-}
-
-std::string fmt(double x, int digits = 2) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, x);
-  return buf;
 }
 
 std::string utc_now() {
@@ -250,7 +243,7 @@ std::string format_leaderboard(const json& lb, const std::string& format) {
   const auto cell = [&](const json* e) -> std::string {
     if (!e) return "-";
     const json& s = (*e)["success"];
-    return fmt(s["mean"].get<double>()) + " ± " + fmt(s["se"].get<double>()) +
+    return fixed(s["mean"].get<double>()) + " ± " + fixed(s["se"].get<double>()) +
            " (n=" + std::to_string((*e)["n_seeds"].get<int>()) + ")";
   };
   std::ostringstream out;
@@ -264,7 +257,7 @@ std::string format_leaderboard(const json& lb, const std::string& format) {
     table.push_back(row);
   }
   const auto print = [&](const std::vector<std::vector<std::string>>& t) { out << format_table(t, md); };
-  out << (md ? "" : "") << "Success rate, mean ± standard error over seeds (n seeds):\n\n";
+  out << "Success rate, mean ± standard error over seeds (n seeds):\n\n";
   print(table);
 
   // Disturbance conditions, only where some episode was disturbed.
@@ -289,14 +282,14 @@ std::string format_leaderboard(const json& lb, const std::string& format) {
   }
   if (!lb["aggregates"].empty()) {
     out << "\nAggregate over all settings and splits: IQM ["
-        << fmt(lb["bootstrap"]["confidence"].get<double>() * 100, 0) << "% stratified-bootstrap CI, "
+        << fixed(lb["bootstrap"]["confidence"].get<double>() * 100, 0) << "% stratified-bootstrap CI, "
         << lb["bootstrap"]["reps"].get<int>() << " reps, seed " << lb["bootstrap"]["seed"].get<uint64_t>() << "]:\n\n";
     std::vector<std::vector<std::string>> at = {{"suite", "learner", "tasks", "runs", "mean", "IQM", "95% CI"}};
     for (const json& a : lb["aggregates"])
       at.push_back({a["suite"], a["learner"], std::to_string(a["tasks"].get<int>()),
-                    std::to_string(a["runs"].get<int>()), fmt(a["mean"].get<double>(), 3),
-                    fmt(a["iqm"].get<double>(), 3),
-                    "[" + fmt(a["ci_low"].get<double>(), 3) + ", " + fmt(a["ci_high"].get<double>(), 3) + "]"});
+                    std::to_string(a["runs"].get<int>()), fixed(a["mean"].get<double>(), 3),
+                    fixed(a["iqm"].get<double>(), 3),
+                    "[" + fixed(a["ci_low"].get<double>(), 3) + ", " + fixed(a["ci_high"].get<double>(), 3) + "]"});
     print(at);
   }
   if (!lb["missing"].empty()) {

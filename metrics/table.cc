@@ -2,6 +2,7 @@
 #include "metrics/table.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <sstream>
 
 namespace osil::metrics {
@@ -40,6 +41,12 @@ std::string format_table(const std::vector<std::vector<std::string>>& t, bool md
     }
   }
   return out.str();
+}
+
+std::string fixed(double x, int digits, bool sign) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, sign ? "%+.*f" : "%.*f", digits, x);
+  return buf;
 }
 
 }  // namespace osil::metrics

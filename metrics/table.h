@@ -11,4 +11,7 @@ namespace osil::metrics {
 /// apart, a rule of dashes under the header. Markdown: a pipe table.
 std::string format_table(const std::vector<std::vector<std::string>>& rows, bool markdown);
 
+/// x with `digits` decimals ("%.*f"); with `sign`, a leading + on non-negative values (differences).
+std::string fixed(double x, int digits = 2, bool sign = false);
+
 }  // namespace osil::metrics
