@@ -48,12 +48,13 @@ target_link_libraries(osil_mujoco PUBLIC osil_core ${MUJOCO_LIBRARY})
 target_compile_definitions(osil_mujoco PRIVATE OSIL_MUJOCO_ASSETS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/suites/mujoco/assets")
 
 add_library(osil_metrics STATIC metrics/stats.cc metrics/scores.cc metrics/leaderboard.cc metrics/compare.cc
-            metrics/schema.cc metrics/table.cc)
+            metrics/curves.cc metrics/schema.cc metrics/table.cc)
 target_link_libraries(osil_metrics PUBLIC osil_core)
 
 # benchmark: the learner API and registry, the protocol runner, rendering.
 add_library(osil_runner STATIC benchmark/learner.cc benchmark/runner.cc benchmark/provenance.cc
-                               benchmark/render.cc benchmark/render_mujoco.cc benchmark/plugin.cc)
+                               benchmark/render.cc benchmark/render_mujoco.cc benchmark/render_curves.cc
+                               benchmark/plugin.cc)
 target_link_libraries(osil_runner PUBLIC osil_core osil_metrics osil_vpam osil_mujoco PkgConfig::CAIRO
                       ${CMAKE_DL_LIBS})
 target_compile_definitions(osil_runner PRIVATE OSIL_VERSION="${PROJECT_VERSION}"

@@ -35,4 +35,8 @@ std::string render_vpam(const Suite& suite, const RenderRequest& request);
 /// render_mujoco.cc; no offscreen GL on these machines).
 std::string render_mujoco(const Suite& suite, const RenderRequest& request);
 
+/// Learning curves (metrics::build_curves' document) as one panel per metric (benchmark/render_curves.cc); `out` is
+/// .svg or .png, written atomically.
+void draw_curves(const json& curves, const std::string& out);
+
 }  // namespace osil

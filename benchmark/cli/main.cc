@@ -13,6 +13,7 @@
 #include "benchmark/render.h"
 #include "benchmark/runner.h"
 #include "metrics/compare.h"
+#include "metrics/curves.h"
 #include "metrics/leaderboard.h"
 #include "suites/core/error.h"
 
@@ -202,6 +203,21 @@ int main(int argc, char** argv) {
   compare->add_option("--reps", reps, "Bootstrap repetitions")->capture_default_str()->check(CLI::Range(0, 10000000));
   compare->add_option("--bootstrap-seed", bootstrap_seed, "Bootstrap seed")->capture_default_str();
 
+  std::vector<std::string> curve_inputs;
+  metrics::CurveDef curve_def;
+  std::string curve_metrics = "seen_success,new_demo_success", curves_out;
+  auto* curves = app.add_subcommand(
+      "curves", "Learning curves of trained runs (held-out success while training), per configuration over seeds");
+  curves->add_option("inputs", curve_inputs, "Run folders or .curve.jsonl files, each optionally LABEL=PATH")
+      ->required();
+  curves->add_option("--x", curve_def.x, "x axis: env_steps or updates")->capture_default_str();
+  curves->add_option("--metric", curve_metrics, "Comma-separated curve keys")->capture_default_str();
+  curves->add_option("--grid", curve_def.grid, "Points of the common grid")->capture_default_str();
+  curves->add_option("--smooth", curve_def.smooth, "Trailing moving average over this many logged points")
+      ->capture_default_str();
+  curves->add_option("--out", curves_out, "Also draw the curves into this .svg or .png");
+  curves->add_option("--format", format, "text, md or json")->capture_default_str();
+
   auto* render = app.add_subcommand("render", "Draw a demo, its episode's obstacles, rays and a learner's rollout");
   render->add_option("--suite", suite_name, "Suite")->capture_default_str();
   render->add_option("--setting", setting, "Setting")->required();
@@ -314,6 +330,32 @@ int main(int argc, char** argv) {
       const json c =
           metrics::compare_runs(metrics::load_runs({compare_baseline}), metrics::load_runs({compare_candidate}), def);
       std::cout << metrics::format_comparison(c, format);
+      return 0;
+    }
+    if (curves->parsed()) {
+      std::vector<metrics::CurveInput> in;
+      for (const std::string& a : curve_inputs) {
+        // LABEL=PATH, unless the whole argument is an existing path (a folder may contain '=').
+        const size_t eq = a.find('=');
+        if (eq != std::string::npos && eq > 0 && !std::filesystem::exists(a))
+          in.push_back({a.substr(0, eq), a.substr(eq + 1)});
+        else
+          in.push_back({"", a});
+      }
+      curve_def.metrics.clear();
+      for (size_t b = 0; b <= curve_metrics.size();) {
+        const size_t e = std::min(curve_metrics.find(',', b), curve_metrics.size());
+        if (e > b) curve_def.metrics.push_back(curve_metrics.substr(b, e - b));
+        b = e + 1;
+      }
+      const json c = metrics::build_curves(in, curve_def);
+      const std::string table = metrics::format_curves(c, format);  // validates --format before drawing
+      if (!curves_out.empty()) {
+        const std::filesystem::path parent = std::filesystem::path(curves_out).parent_path();
+        if (!parent.empty()) make_dirs(parent.string());
+        draw_curves(c, curves_out);
+      }
+      std::cout << table;
       return 0;
     }
     if (render->parsed()) {

@@ -46,16 +46,16 @@ TEST(Cli, ListShowsSuitesSettingsAndLearners) {
 }
 
 TEST(Cli, UnknownNamesGiveOneLineAndExitTwo) {
-  for (const char* args :
-       {"run --suite nosuch --learner match", "run --learner nosuch --budget smoke",
-        "run --learner match --setting single-map/foo/coords", "run --learner match --seeds 0",
-        "run --learner match --budget enormous", "demos --setting x --out /tmp/x.json",
-        "render --setting single-map/obstacles/coords --demo 100000 --budget smoke --out /tmp/x.svg",
-        "leaderboard /nonexistent", "frobnicate", "run --learner match --budget smoke --learner-option lr=1",
-        "run --learner ddt --budget smoke --learner-option nosuch=1",
-        "run --learner ddt --budget smoke --learner-option lr=abc",
-        "run --learner ddt --budget smoke --learner-option lr", "run --learner match --jobs 0",
-        "run --learner match --shard 3/2"}) {
+  for (const char* args : {"run --suite nosuch --learner match", "run --learner nosuch --budget smoke",
+                           "run --learner match --setting single-map/foo/coords", "run --learner match --seeds 0",
+                           "run --learner match --budget enormous", "demos --setting x --out /tmp/x.json",
+                           "render --setting single-map/obstacles/coords --demo 100000 --budget smoke --out /tmp/x.svg",
+                           "leaderboard /nonexistent", "curves /nonexistent", "frobnicate",
+                           "run --learner match --budget smoke --learner-option lr=1",
+                           "run --learner ddt --budget smoke --learner-option nosuch=1",
+                           "run --learner ddt --budget smoke --learner-option lr=abc",
+                           "run --learner ddt --budget smoke --learner-option lr", "run --learner match --jobs 0",
+                           "run --learner match --shard 3/2"}) {
     const Result r = cli(args);
     EXPECT_EQ(r.code, 2) << args << ": " << r.output;
     EXPECT_EQ(lines(r.output), 1) << args << ": " << r.output;
@@ -189,6 +189,24 @@ TEST(Cli, DdtTrainsAndScoresAtSmokeSize) {
   EXPECT_GT(run["timing"]["env_steps"].get<long>(), 0);
   EXPECT_GT(run["timing"]["eval_env_steps"].get<long>(), 0);
   EXPECT_EQ(run["timing"]["training"]["updates"], run["timing"]["updates"]);
+  // Its learning curve, as a table and a figure; bad flags write nothing.
+  const Result table = cli("curves smoke=" + out + " --x updates --grid 5");
+  EXPECT_EQ(table.code, 0) << table.output;
+  EXPECT_NE(table.output.find("smoke"), std::string::npos) << table.output;
+  EXPECT_NE(table.output.find("new_demo_success"), std::string::npos) << table.output;
+  const std::string fig = tmp("curves.svg");
+  fs::remove(fig);
+  EXPECT_EQ(cli("curves " + out + " --format md --out " + fig).code, 0);
+  EXPECT_GT(fs::file_size(fig), 1000u);
+  for (const std::string& bad :
+       {std::string(" --format xml --out ") + tmp("c2.svg"), std::string(" --out ") + tmp("c2.gif"),
+        std::string(" --metric nosuch --out ") + tmp("c2.svg")}) {
+    const Result r = cli("curves " + out + bad);
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.output;
+    EXPECT_EQ(lines(r.output), 1) << r.output;
+  }
+  EXPECT_FALSE(fs::exists(tmp("c2.svg")));
+  EXPECT_FALSE(fs::exists(tmp("c2.gif")));
   const Result img =
       cli("render --setting single-map/obstacles/coords --budget smoke --demo 1 --learner ddt --attention --model " +
           cell + ".model --out " + tmp("att.svg"));
