@@ -128,7 +128,7 @@ class LearnerRegistry {
       name, description, [] { return std::unique_ptr<::osil::Learner>(new Class()); })
 
 /// Bumped whenever a class above changes layout; plugins built against another version are refused.
-inline constexpr int kPluginAbiVersion = 2;  // 2: Learner::evaluation_actions
+inline constexpr int kPluginAbiVersion = 3;  // 2: Learner::evaluation_actions; 3: Suite::prefix_demo
 
 /// Loads a plugin shared library and runs its registration; throws InputError naming the file on failure.
 void load_plugin(const std::string& path);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 
@@ -158,6 +159,8 @@ json DdtConfig::to_json() const {
   if (noise_correlation > 0) j["noise_correlation"] = noise_correlation;  // absent = off (white noise)
   if (actor_probes > 0)                                                   // absent = off
     j["actor_probes"] = {{"count", actor_probes}, {"margin", actor_probe_margin}, {"weight", actor_probe_weight}};
+  if (prefix_tasks > 0)  // absent = off
+    j["prefix_tasks"] = {{"per_demo", prefix_tasks}, {"min_length", prefix_min_length}};
   if (disturbance_starts > 0)  // absent = off
     j["disturbance_starts"] = {{"share", disturbance_starts}, {"steps_before", 1}, {"noise", disturbance_start_noise}};
   return j;
@@ -522,12 +525,29 @@ void sac_update(DdtLearner::State& S, const DdtConfig& c, size_t od, size_t ad, 
 void DdtLearner::train(const TrainContext& ctx) {
   const DdtConfig& c = config_;
   const size_t od = spaces_.observation.dim(), ad = spaces_.action.dim();
-  const std::vector<const Demo*>& demos = ctx.seen;
+  const std::vector<const Demo*>& demos = ctx.seen;  // the training demos: the learning curve scores these
   if (demos.empty()) throw InputError("DDT needs at least one training demo");
+  // The training tasks: the demos, then (c.prefix_tasks) prefixes of them as tasks of their own.
+  std::vector<const Demo*> tasks = demos;
+  std::deque<Demo> prefixes;  // stable addresses
+  if (c.prefix_tasks > 0) {
+    if (!ctx.suite) throw InputError("ddt option prefix_tasks needs the suite (Suite::prefix_demo)");
+    Rng cut(derive_seed(ctx.seed, "prefix-tasks"));  // its own stream: the run's other draws stay as they are
+    for (const Demo* d : demos)
+      for (int k = 0; k < c.prefix_tasks && d->length > c.prefix_min_length; ++k) {
+        const int length =
+            c.prefix_min_length + static_cast<int>(cut.index(static_cast<uint64_t>(d->length - c.prefix_min_length)));
+        prefixes.emplace_back();
+        if (!ctx.suite->prefix_demo(*d, length, &prefixes.back()))
+          throw InputError("ddt option prefix_tasks: suite '" + ctx.suite->name() +
+                           "' has no prefix tasks (its goals are not where a demo ends)");
+        tasks.push_back(&prefixes.back());
+      }
+  }
   state_ = std::make_unique<State>(c, ctx.seed);
   critics_loaded_ = true;
   State& S = *state_;
-  const int n_demos = static_cast<int>(demos.size());
+  const int n_demos = static_cast<int>(tasks.size());  // buffers, demo rows and the curriculum are per task
   std::unique_ptr<Env> probe = ctx.make_env();
   const size_t sim_dim = probe->sim_dim();
 
@@ -538,7 +558,7 @@ void DdtLearner::train(const TrainContext& ctx) {
   S.outcomes.assign(static_cast<size_t>(n_demos), {});
   std::vector<double> sim(sim_dim);
   for (int i = 0; i < n_demos; ++i) {
-    const Demo& d = *demos[static_cast<size_t>(i)];
+    const Demo& d = *tasks[static_cast<size_t>(i)];
     S.buffers[static_cast<size_t>(i)].init(cap, od, ad);
     DemoTransitions& dt = S.demo_rows[static_cast<size_t>(i)];
     dt.rows.init(d.length, od, ad);
@@ -716,7 +736,7 @@ void DdtLearner::train(const TrainContext& ctx) {
     // Success rates of one actor on the first eval_demos seen and held-out demos, same episodes for every actor.
     const auto scores = [&](const Actor& actor) {
       int seen_ok = 0, seen_n = 0, new_ok = 0, new_n = 0;
-      for (int i = 0; i < std::min<int>(c.eval_demos, n_demos); ++i, ++seen_n)
+      for (int i = 0; i < std::min<int>(c.eval_demos, static_cast<int>(demos.size())); ++i, ++seen_n)
         seen_ok +=
             run_one(actor, *demos[static_cast<size_t>(i)], derive_seed(ctx.seed, "curve", static_cast<uint64_t>(i)));
       for (int i = 0; i < std::min<int>(c.eval_demos, static_cast<int>(held_out.size())); ++i, ++new_n)
@@ -779,7 +799,7 @@ void DdtLearner::train(const TrainContext& ctx) {
         di = pick_by_failure_rate(rate, S.rng.uniform());
       }
       demo_of[static_cast<size_t>(e)] = di;
-      const Demo& d = *demos[static_cast<size_t>(di)];
+      const Demo& d = *tasks[static_cast<size_t>(di)];
       EpisodeSpec spec{&d, static_cast<int>(S.rng.index(static_cast<uint64_t>(d.length))), c.start_noise, S.rng.next(),
                        true};
       if (c.disturbance_starts > 0 && S.rng.bernoulli(c.disturbance_starts)) {  // no draw when off: same stream
@@ -849,7 +869,7 @@ void DdtLearner::train(const TrainContext& ctx) {
       for (int64_t j = 0; j < A; ++j) {
         const int e = idx[static_cast<size_t>(j)];
         Env& env = *envs[static_cast<size_t>(e)];
-        const Demo& d = *demos[static_cast<size_t>(demo_of[static_cast<size_t>(e)])];
+        const Demo& d = *tasks[static_cast<size_t>(demo_of[static_cast<size_t>(e)])];
         env.sim_state(sim.data());
         const size_t es = static_cast<size_t>(e);
         // The noise is drawn for every episode either way, so the other episodes' streams do not depend on the choice.
@@ -1207,6 +1227,10 @@ void DdtLearner::apply_options() {
       c.mean_rollouts = number(k, v, 0, 1);
     } else if (k == "mean_rollout_n_step") {
       c.mean_rollout_n_step = static_cast<int>(integer(k, v, 0, 100000));
+    } else if (k == "prefix_tasks") {
+      c.prefix_tasks = static_cast<int>(integer(k, v, 0, 100));
+    } else if (k == "prefix_min_length") {
+      c.prefix_min_length = static_cast<int>(integer(k, v, 1, 100000));
     } else if (k == "actor_probes") {
       c.actor_probes = static_cast<int>(integer(k, v, 0, 1024));
     } else if (k == "actor_probe_margin") {
@@ -1268,7 +1292,8 @@ void DdtLearner::apply_options() {
           "architecture, attention_scores, critic_trunk, target_entropy, start_noise, obs_norm, "
           "progress_bonus_at, position_prior, timeouts, stall_explore, disturbance_starts, "
           "disturbance_start_noise, actor_probes, actor_probe_margin, actor_probe_weight, noise_correlation, n_step, "
-          "mean_rollouts, mean_rollout_n_step, mean_action_q, actor_ema, eval_policy, dropout, recipe");
+          "mean_rollouts, mean_rollout_n_step, mean_action_q, actor_ema, eval_policy, dropout, prefix_tasks, "
+          "prefix_min_length, recipe");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
   if (c.mean_rollout_n_step > 0 && c.mean_rollouts <= 0)

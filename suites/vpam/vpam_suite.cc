@@ -163,6 +163,24 @@ std::unique_ptr<Env> VpamSuite::make_env(const std::string& setting, const Datas
   return std::make_unique<VpamEnv>(parse_setting(setting), maps_from_json(d.worlds, d.setting));
 }
 
+bool VpamSuite::prefix_demo(const Demo& demo, int length, Demo* out) const {
+  if (length < 1 || length > demo.length)
+    throw InputError("vpam: a prefix of " + std::to_string(length) + " steps of a " + std::to_string(demo.length) +
+                     "-step demo");
+  const size_t T = static_cast<size_t>(length), od = demo.states.size() / static_cast<size_t>(demo.length),
+               ad = demo.actions.size() / static_cast<size_t>(demo.length);
+  *out = demo;
+  out->length = length;
+  out->states.resize(T * od);
+  out->actions.resize(T * ad);
+  out->sim_states.resize(T * 2);
+  if (!out->full_states.empty())
+    out->full_states.resize(T * (demo.full_states.size() / static_cast<size_t>(demo.length)));
+  // A demo is a recorded episode: the state its step length-1 leads to is its step length's.
+  if (length < demo.length) out->variant.params = {demo.sim_states[2 * T], demo.sim_states[2 * T + 1]};
+  return true;
+}
+
 OSIL_REGISTER_SUITE(VpamSuite, "vpam");
 
 }  // namespace osil::vpam

@@ -460,6 +460,18 @@ TEST(DdtLearner, DefaultOffOptionsChangeTrainingDeterministically) {
        [](DdtConfig& c) { c.mean_action_q = 1; },
        [](const json& j) { EXPECT_DOUBLE_EQ(j.value("mean_action_q", 0.0), 1.0); },
        {{"mean_action_q", "-1"}, {"mean_action_q", "lots"}}},
+      // Prefixes of the training demos as extra training tasks.
+      {"prefix_tasks",
+       "single-map/no-obstacles/coords",
+       [](DdtConfig& c) {
+         c.prefix_tasks = 2;
+         c.prefix_min_length = 3;
+       },
+       [](const json& j) {
+         EXPECT_EQ(j["prefix_tasks"].value("per_demo", 0), 2);
+         EXPECT_EQ(j["prefix_tasks"].value("min_length", 0), 3);
+       },
+       {{"prefix_tasks", "-1"}, {"prefix_tasks", "some"}, {"prefix_min_length", "0"}}},
       // n-step returns in the replay rows.
       {"n_step",
        "single-map/no-obstacles/coords",
