@@ -23,12 +23,6 @@ constexpr double kPalette[10][3] = {{0.12, 0.47, 0.71}, {1.00, 0.50, 0.05}, {0.1
                                     {0.58, 0.40, 0.74}, {0.55, 0.34, 0.29}, {0.89, 0.47, 0.76}, {0.50, 0.50, 0.50},
                                     {0.74, 0.74, 0.13}, {0.09, 0.75, 0.81}};
 
-std::string count_label(double v) {
-  if (v >= 1e6) return metrics::fixed(v / 1e6, std::fmod(v, 1e6) == 0 ? 0 : 1) + "M";
-  if (v >= 1e3) return metrics::fixed(v / 1e3, std::fmod(v, 1e3) == 0 ? 0 : 1) + "k";
-  return metrics::fixed(v, 0);
-}
-
 // A tick step of 1, 2 or 5 times a power of ten giving about `n` intervals over [0, hi].
 double tick_step(double hi, int n) {
   const double raw = hi / n, p = std::pow(10.0, std::floor(std::log10(raw)));
@@ -87,7 +81,7 @@ void draw_curves(const json& curves, const std::string& out) {
       cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
       cairo_move_to(cr, px(x), oy), cairo_line_to(cr, px(x), oy + kPlotH), cairo_stroke(cr);
       cairo_set_source_rgb(cr, 0, 0, 0);
-      text_at(cr, px(x), oy + kPlotH + 15, count_label(x), 0.5);
+      text_at(cr, px(x), oy + kPlotH + 15, metrics::compact_count(x), 0.5);
     }
     cairo_set_source_rgb(cr, 0, 0, 0);
     cairo_rectangle(cr, ox, oy, kPlotW, kPlotH), cairo_stroke(cr);

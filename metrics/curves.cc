@@ -127,13 +127,6 @@ std::map<std::string, std::vector<std::string>> find_curves(const std::string& i
   return by_cell;
 }
 
-std::string count(double v) {
-  const double a = std::fabs(v);
-  if (a >= 1e6) return fixed(v / 1e6, a >= 1e7 ? 0 : 1) + "M";
-  if (a >= 1e3) return fixed(v / 1e3, a >= 1e4 ? 0 : 1) + "k";
-  return fixed(v, 0);
-}
-
 }  // namespace
 
 json build_curves(const std::vector<CurveInput>& inputs, const CurveDef& def) {
@@ -212,7 +205,8 @@ std::string format_curves(const json& c, const std::string& format) {
     for (const json& m : c["metrics"]) {
       const std::vector<double> mean = g["mean"][m.get<std::string>()].get<std::vector<double>>();
       std::vector<std::string> row = {g["label"].get<std::string>(), m.get<std::string>(),
-                                      std::to_string(g["runs"].size()), count(grid.front()) + "–" + count(grid.back())};
+                                      std::to_string(g["runs"].size()),
+                                      compact_count(grid.front()) + "–" + compact_count(grid.back())};
       for (double f : {0.25, 0.5, 0.75, 1.0})
         row.push_back(fixed(mean[static_cast<size_t>(std::lround(f * static_cast<double>(mean.size() - 1)))]));
       row.push_back(fixed(g["last"][m.get<std::string>()]["mean"].get<double>()));

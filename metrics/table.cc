@@ -2,6 +2,7 @@
 #include "metrics/table.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -47,6 +48,14 @@ std::string fixed(double x, int digits, bool sign) {
   char buf[32];
   std::snprintf(buf, sizeof buf, sign ? "%+.*f" : "%.*f", digits, x);
   return buf;
+}
+
+std::string compact_count(double x) {
+  const double a = std::fabs(x);
+  // One decimal below 10 units of k or M, unless whole: 2.5k, 1.6M, 2M, 200k.
+  if (a >= 1e6) return fixed(x / 1e6, a >= 1e7 || std::fmod(a, 1e6) == 0 ? 0 : 1) + "M";
+  if (a >= 1e3) return fixed(x / 1e3, a >= 1e4 || std::fmod(a, 1e3) == 0 ? 0 : 1) + "k";
+  return fixed(x, 0);
 }
 
 }  // namespace osil::metrics

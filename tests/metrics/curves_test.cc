@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "metrics/schema.h"
+#include "metrics/table.h"
 #include "suites/core/error.h"
 
 namespace osil::metrics {
@@ -74,6 +75,9 @@ TEST(Curves, AveragesRunsOnTheRangeAllCoverAndKeepsEachRunsLastPoint) {
   const std::string table = format_curves(build_curves({{"mine", d.string()}}, def), "text");
   EXPECT_NE(table.find("20–80"), std::string::npos) << table;
   EXPECT_NE(table.find("0.35  0.50  0.65  0.80  0.90"), std::string::npos) << table;
+  for (const auto& [x, text] : std::vector<std::pair<double, std::string>>{
+           {20, "20"}, {2500, "2.5k"}, {200029, "200k"}, {1.6e6, "1.6M"}, {2e6, "2M"}})
+    EXPECT_EQ(compact_count(x), text);
 }
 
 TEST(Curves, GroupsByCellSmoothsTrailingAndReadsUpdates) {
