@@ -153,9 +153,10 @@ json DdtConfig::to_json() const {
   if (n_step > 1) j["n_step"] = n_step;                       // absent = one-step targets
   if (mean_rollouts > 0) j["mean_rollouts"] = mean_rollouts;  // absent = every training episode samples
   if (mean_rollouts > 0 && mean_rollout_n_step > 0) j["mean_rollout_n_step"] = mean_rollout_n_step;  // absent = n_step
-  if (mean_action_q > 0) j["mean_action_q"] = mean_action_q;              // absent = SAC's actor loss
-  if (actor_ema > 0) j["actor_ema"] = actor_ema;                          // absent = the last actor is evaluated
-  if (eval_sample) j["eval_policy"] = "sample";                           // absent = the deterministic mean action
+  if (mean_action_q > 0) j["mean_action_q"] = mean_action_q;  // absent = SAC's actor loss
+  if (actor_ema > 0) j["actor_ema"] = actor_ema;              // absent = the last actor is evaluated
+  if (eval_sample) j["eval_policy"] = "sample";               // absent = the deterministic mean action
+  if (eval_q_select) j["eval_policy"] = {{"name", "q-select"}, {"margin", q_select_margin}};
   if (noise_correlation > 0) j["noise_correlation"] = noise_correlation;  // absent = off (white noise)
   if (actor_probes > 0)                                                   // absent = off
     j["actor_probes"] = {{"count", actor_probes}, {"margin", actor_probe_margin}, {"weight", actor_probe_weight}};
@@ -1014,6 +1015,54 @@ class DdtImitator : public Imitator {
   std::vector<float> attention_;
 };
 
+// eval_policy=q-select: the mean action, or the best probe move where the critics rate it clearly higher.
+class QSelectImitator : public Imitator {
+ public:
+  QSelectImitator(Actor actor, Critic critics, const Demo& demo, double margin)
+      : base_(actor, demo, false), critics_(std::move(critics)), margin_(margin) {
+    torch::NoGradGuard no_grad;
+    const int64_t od = critics_->def.obs_dim, ad = critics_->def.act_dim;
+    TORCH_CHECK(ad == 2, "q-select probes planar moves (2 action dims)");
+    const auto f = torch::kFloat32;
+    const torch::Tensor ds = torch::from_blob(const_cast<float*>(demo.states.data()), {1, demo.length, od}, f).clone();
+    const torch::Tensor da = torch::from_blob(const_cast<float*>(demo.actions.data()), {1, demo.length, ad}, f).clone();
+    memory_ = critics_->trunk->encode_demo(ds, da, torch::Tensor());
+    // Row 0: the mean action (filled per step); rows 1..32: 16 directions x 0.5 and 1 world unit.
+    candidates_.assign(33 * 2, 0.0f);
+    for (int k = 0; k < 32; ++k) {
+      const double angle = 2 * M_PI * (k % 16) / 16.0, length = k < 16 ? 0.5 : 1.0;
+      candidates_[static_cast<size_t>(2 + 2 * k)] = static_cast<float>(length * std::cos(angle));
+      candidates_[static_cast<size_t>(3 + 2 * k)] = static_cast<float>(length * std::sin(angle));
+    }
+    obs_dim_ = od;
+  }
+  void reset() override { base_.reset(); }
+  void act(const float* obs, float* action) override {
+    base_.act(obs, action);
+    candidates_[0] = action[0], candidates_[1] = action[1];
+    torch::NoGradGuard no_grad;
+    const auto f = torch::kFloat32;
+    const torch::Tensor o = torch::from_blob(const_cast<float*>(obs), {1, 1, obs_dim_}, f).expand({1, 33, obs_dim_});
+    const torch::Tensor a = torch::from_blob(candidates_.data(), {1, 33, 2}, f);
+    const torch::Tensor q = critics_->forward(o.contiguous(), a, memory_).amin(0).reshape({33}).contiguous();
+    const float* qv = q.data_ptr<float>();
+    int best = 0;
+    for (int i = 1; i < 33; ++i)
+      if (qv[i] > qv[best]) best = i;
+    if (best > 0 && qv[best] > qv[0] + margin_)
+      action[0] = candidates_[2 * best], action[1] = candidates_[2 * best + 1];
+  }
+  bool attention(std::vector<float>* weights) const override { return base_.attention(weights); }
+
+ private:
+  DdtImitator base_;
+  Critic critics_;
+  double margin_;
+  DemoMemory memory_;
+  std::vector<float> candidates_;
+  int64_t obs_dim_ = 0;
+};
+
 std::unique_ptr<Imitator> make_imitator(const Actor& actor, const Demo& demo, bool sample) {
   return std::make_unique<DdtImitator>(actor, demo, sample);
 }
@@ -1035,6 +1084,14 @@ json DdtLearner::training_summary() const {
 
 std::unique_ptr<Imitator> DdtLearner::imitator(const Demo& demo) const {
   if (!state_) throw InputError("DDT: imitator() before train() or load()");
+  if (config_.eval_q_select) {
+    if (!critics_loaded_)
+      throw InputError(
+          "ddt option eval_policy=q-select needs the critics: a training checkpoint (seed_<k>.ckpt) as "
+          "--model, not a model folder");
+    state_->critics->eval();
+    return std::make_unique<QSelectImitator>(state_->evaluated(), state_->critics, demo, config_.q_select_margin);
+  }
   return make_imitator(state_->evaluated(), demo, config_.eval_sample);
 }
 
@@ -1217,8 +1274,12 @@ void DdtLearner::apply_options() {
     } else if (k == "stall_explore") {
       c.stall_explore = static_cast<int>(integer(k, v, 0, 1000));
     } else if (k == "eval_policy") {
-      if (v != "mean" && v != "sample") throw InputError("ddt option eval_policy=" + v + " must be mean or sample");
+      if (v != "mean" && v != "sample" && v != "q-select")
+        throw InputError("ddt option eval_policy=" + v + " must be mean, sample or q-select");
       c.eval_sample = v == "sample";
+      c.eval_q_select = v == "q-select";
+    } else if (k == "q_select_margin") {
+      c.q_select_margin = number(k, v, 0, 1e6);
     } else if (k == "n_step") {
       c.n_step = static_cast<int>(integer(k, v, 1, 100));
     } else if (k == "noise_correlation") {
@@ -1292,7 +1353,8 @@ void DdtLearner::apply_options() {
           "architecture, attention_scores, critic_trunk, target_entropy, start_noise, obs_norm, "
           "progress_bonus_at, position_prior, timeouts, stall_explore, disturbance_starts, "
           "disturbance_start_noise, actor_probes, actor_probe_margin, actor_probe_weight, noise_correlation, n_step, "
-          "mean_rollouts, mean_rollout_n_step, mean_action_q, actor_ema, eval_policy, dropout, prefix_tasks, "
+          "mean_rollouts, mean_rollout_n_step, mean_action_q, actor_ema, eval_policy, q_select_margin, dropout, "
+          "prefix_tasks, "
           "prefix_min_length, recipe");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");

@@ -117,6 +117,13 @@ struct DdtConfig {
   /// seeded per demo and episode, so a rerun gives the same numbers (eval_policy=sample; a diagnostic of how much
   /// of the training policy's behaviour its mean keeps, docs/results-vpam.md, session 9).
   bool eval_sample = false;
+  /// eval_policy=q-select (an evaluation-only deviation; needs the critics: after training, or `run --model` of a
+  /// checkpoint): the imitator's action is the actor's mean action unless one of 32 probe moves (16 directions x
+  /// 0.5 and 1 world unit, as `render --q-probe`) has a min-over-twins Q above the mean action's by more than
+  /// q_select_margin; then that probe. For the new demos' stalls one step short of the goal, where the critic ranks
+  /// the step into the goal first and the actor does not take it (docs/results-vpam.md, session 19).
+  bool eval_q_select = false;
+  double q_select_margin = 0.5;
   int eval_every_rounds = 50;  ///< Learning-curve point every this many rounds (0: never).
   int eval_demos = 20;         ///< Per split, for the learning curve.
   double checkpoint_every_s = 300;
@@ -144,6 +151,10 @@ class DdtLearner : public Learner {
   /// A model folder (the actor) or a training checkpoint folder (the actor and, for q_values, the critics).
   void load(const std::string& dir) override;
   std::string evaluation_actions() const override {
+    if (config_.eval_q_select)
+      return "deterministic: the mean action, or the best of 32 probe moves where the critics rate it above the "
+             "mean action by more than " +
+             std::to_string(config_.q_select_margin);
     return config_.eval_sample ? "policy samples, noise seeded per demo and episode" : "deterministic";
   }
   /// min over the twin critics of Q(obs, a; demo); needs load() of a checkpoint folder.

@@ -371,6 +371,50 @@ TEST(DdtLearner, QValuesComeFromACheckpointsCritics) {
   EXPECT_THROW(a->q_values(demo, demo.state(1, 10), {1, 0, 0}, &none), InputError);  // not whole actions
 }
 
+// eval_policy=q-select acts with the mean action unless a probe move's Q beats it by more than the margin, then the
+// best probe; it needs a checkpoint's critics.
+TEST(DdtLearner, QSelectTakesTheBestProbeOnlyWhenTheCriticsRateItClearlyHigher) {
+  Fixture f;
+  const std::string ckpt = tmp("qsel-ckpt");
+  auto trained = f.learner(tiny(300));
+  trained->train(f.ctx(5, ckpt));
+  const Demo& demo = *f.data.split("new_demo")[0];
+  DdtConfig qc = tiny(300);
+  qc.eval_q_select = true;
+  qc.q_select_margin = 0;
+  auto greedy = f.learner(qc);
+  greedy->load(ckpt);
+  qc.q_select_margin = 1e6;
+  auto cautious = f.learner(qc);
+  cautious->load(ckpt);
+  auto mean = f.learner(tiny(300));
+  mean->load(ckpt);
+  auto ig = greedy->imitator(demo), ic = cautious->imitator(demo), im = mean->imitator(demo);
+  int took_probe = 0;
+  for (int t = 0; t < demo.length; ++t) {
+    const float* obs = demo.state(t, 10);
+    float g[2], c[2], m[2];
+    ig->act(obs, g);
+    ic->act(obs, c);
+    im->act(obs, m);
+    EXPECT_EQ(c[0], m[0]);  // an unreachable margin: always the mean action
+    EXPECT_EQ(c[1], m[1]);
+    std::vector<float> q;
+    ASSERT_TRUE(mean->q_values(demo, obs, {m[0], m[1], g[0], g[1]}, &q));
+    EXPECT_GE(q[1], q[0] - 1e-5f) << "step " << t;  // with margin 0 the choice is never rated below the mean
+    took_probe += g[0] != m[0] || g[1] != m[1];
+  }
+  EXPECT_GT(took_probe, 0);  // a barely trained critic prefers some probe somewhere
+  EXPECT_NE(greedy->evaluation_actions().find("probe"), std::string::npos);
+  const std::string model = tmp("qsel-model");
+  trained->save(model);
+  auto no_critic = f.learner(qc);
+  no_critic->load(model);
+  EXPECT_THROW(no_critic->imitator(demo), InputError);
+  DdtLearner bad;
+  EXPECT_THROW(bad.set_options({{"q_select_margin", "-1"}}), InputError);
+}
+
 // timeouts=terminal (the authors' rule) stores a time-out as terminal; the default bootstraps it. Recorded in the
 // configuration only when set, so the default's configuration (and every existing cell id) is unchanged.
 TEST(DdtLearner, TimeoutsOptionDecidesWhatATimeOutStores) {
