@@ -135,62 +135,86 @@ json build_curves(const std::vector<CurveInput>& inputs, const CurveDef& def) {
   if (def.smooth < 1) throw InputError("--smooth must be at least 1");
   if (def.metrics.empty()) throw InputError("no metric to plot");
   if (inputs.empty()) throw InputError("no input: give run folders or .curve.jsonl files");
-  json groups = json::array();
+  struct Group {
+    const CurveInput* input;
+    std::string cell;
+    bool named_cell;  // the input holds several cells: the label names this one
+    std::vector<RunCurve> runs;
+  };
+  std::vector<Group> read;
   for (const CurveInput& in : inputs) {
     const auto cells = find_curves(in.path);
     for (const auto& [cell, files] : cells) {
-      std::vector<RunCurve> runs;
-      for (const std::string& f : files) runs.push_back(read_curve(f, def));
-      double lo = -HUGE_VAL, hi = HUGE_VAL;
-      for (const RunCurve& r : runs) lo = std::max(lo, r.x.front()), hi = std::min(hi, r.x.back());
-      std::vector<double> grid;
-      if (hi > lo)
-        for (int i = 0; i < def.grid; ++i) grid.push_back(lo + (hi - lo) * i / (def.grid - 1));
-      else
-        grid.push_back(lo);  // the runs' ranges do not overlap: one point, each run's nearest end
-      json g;
-      std::string label = in.label.empty() ? in.path : in.label;
-      if (cells.size() > 1 && !cell.empty()) label += " " + cell;
-      g["label"] = label;
-      g["input"] = in.path;
-      g["cell"] = cell;
-      g["grid"] = grid;
-      json jruns = json::array();
-      for (const RunCurve& r : runs) {
-        json jr = {{"path", r.path}, {"points", r.x.size()}, {"x", r.x}};
-        jr["seed"] = r.seed >= 0 ? json(r.seed) : json(nullptr);
-        for (const std::string& m : def.metrics) jr[m] = r.y.at(m);
-        jruns.push_back(jr);
-      }
-      g["runs"] = jruns;
-      for (const std::string& m : def.metrics) {
-        std::vector<double> mean(grid.size(), 0.0), mn(grid.size(), HUGE_VAL), mx(grid.size(), -HUGE_VAL);
-        for (const RunCurve& r : runs)
-          for (size_t i = 0; i < grid.size(); ++i) {
-            const double v = interpolate(r.x, r.y.at(m), grid[i]);
-            mean[i] += v / static_cast<double>(runs.size());
-            mn[i] = std::min(mn[i], v);
-            mx[i] = std::max(mx[i], v);
-          }
-        double last = 0;
-        std::vector<double> per_run;
-        for (const RunCurve& r : runs) {
-          per_run.push_back(r.y.at(m).back());
-          last += r.y.at(m).back() / static_cast<double>(runs.size());
-        }
-        g["mean"][m] = mean;
-        g["min"][m] = mn;
-        g["max"][m] = mx;
-        g["last"][m] = {{"mean", last}, {"per_run", per_run}};
-      }
-      groups.push_back(g);
+      Group g{&in, cell, cells.size() > 1 && !cell.empty(), {}};
+      for (const std::string& f : files) g.runs.push_back(read_curve(f, def));
+      read.push_back(std::move(g));
     }
+  }
+  // The x range a group's runs all cover (def.shared_range: that all runs of all groups cover).
+  const auto covered = [](const std::vector<const RunCurve*>& runs) {
+    double lo = -HUGE_VAL, hi = HUGE_VAL;
+    for (const RunCurve* r : runs) lo = std::max(lo, r->x.front()), hi = std::min(hi, r->x.back());
+    return std::make_pair(lo, hi);
+  };
+  std::vector<const RunCurve*> all;
+  for (const Group& g : read)
+    for (const RunCurve& r : g.runs) all.push_back(&r);
+  const auto shared = covered(all);
+  json groups = json::array();
+  for (const Group& grp : read) {
+    const CurveInput& in = *grp.input;
+    const std::vector<RunCurve>& runs = grp.runs;
+    std::vector<const RunCurve*> mine;
+    for (const RunCurve& r : runs) mine.push_back(&r);
+    const auto [lo, hi] = def.shared_range ? shared : covered(mine);
+    std::vector<double> grid;
+    if (hi > lo)
+      for (int i = 0; i < def.grid; ++i) grid.push_back(lo + (hi - lo) * i / (def.grid - 1));
+    else
+      grid.push_back(lo);  // the runs' ranges do not overlap: one point, each run's nearest end
+    json g;
+    std::string label = in.label.empty() ? in.path : in.label;
+    if (grp.named_cell) label += " " + grp.cell;
+    g["label"] = label;
+    g["input"] = in.path;
+    g["cell"] = grp.cell;
+    g["grid"] = grid;
+    json jruns = json::array();
+    for (const RunCurve& r : runs) {
+      json jr = {{"path", r.path}, {"points", r.x.size()}, {"x", r.x}};
+      jr["seed"] = r.seed >= 0 ? json(r.seed) : json(nullptr);
+      for (const std::string& m : def.metrics) jr[m] = r.y.at(m);
+      jruns.push_back(jr);
+    }
+    g["runs"] = jruns;
+    for (const std::string& m : def.metrics) {
+      std::vector<double> mean(grid.size(), 0.0), mn(grid.size(), HUGE_VAL), mx(grid.size(), -HUGE_VAL);
+      for (const RunCurve& r : runs)
+        for (size_t i = 0; i < grid.size(); ++i) {
+          const double v = interpolate(r.x, r.y.at(m), grid[i]);
+          mean[i] += v / static_cast<double>(runs.size());
+          mn[i] = std::min(mn[i], v);
+          mx[i] = std::max(mx[i], v);
+        }
+      double last = 0;
+      std::vector<double> per_run;
+      for (const RunCurve& r : runs) {
+        per_run.push_back(r.y.at(m).back());
+        last += r.y.at(m).back() / static_cast<double>(runs.size());
+      }
+      g["mean"][m] = mean;
+      g["min"][m] = mn;
+      g["max"][m] = mx;
+      g["last"][m] = {{"mean", last}, {"per_run", per_run}};
+    }
+    groups.push_back(g);
   }
   return {{"schema_version", kCurvesSchemaVersion},
           {"kind", "osil-bench-curves"},
           {"x", def.x},
           {"metrics", def.metrics},
           {"smooth", def.smooth},
+          {"shared_range", def.shared_range},
           {"groups", groups}};
 }
 

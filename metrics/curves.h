@@ -26,6 +26,9 @@ struct CurveDef {
   std::vector<std::string> metrics = {"seen_success", "new_demo_success"};
   int grid = 25;   ///< Points of the common grid each group is resampled onto (>= 2).
   int smooth = 1;  ///< Trailing moving average over this many logged points per seed before resampling (1: none).
+  /// false: each group's grid spans the range its own runs cover; true: the range every run of every group covers,
+  /// so the table's columns sit at the same x for all configurations (`--shared-range`).
+  bool shared_range = false;
 };
 
 /// Reads the curves of every input. Curves under one input are grouped by the folder they sit in (a run's cell:

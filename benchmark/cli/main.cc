@@ -215,6 +215,8 @@ int main(int argc, char** argv) {
   curves->add_option("--grid", curve_def.grid, "Points of the common grid")->capture_default_str();
   curves->add_option("--smooth", curve_def.smooth, "Trailing moving average over this many logged points")
       ->capture_default_str();
+  curves->add_flag("--shared-range", curve_def.shared_range,
+                   "One x range for every configuration (what all their runs cover), so the table's columns align");
   curves->add_option("--out", curves_out, "Also draw the curves into this .svg or .png");
   curves->add_option("--format", format, "text, md or json")->capture_default_str();
 

@@ -96,6 +96,10 @@ TEST(Curves, GroupsByCellSmoothsTrailingAndReadsUpdates) {
   EXPECT_EQ(c["groups"][0]["runs"][0]["seen_success"], json::array({0.0, 0.5, 0.5}));
   EXPECT_EQ(c["groups"][0]["grid"], json::array({0.0, 2.0, 4.0}));
   EXPECT_EQ(c["groups"][1]["grid"], json::array({0.0, 1.0, 2.0}));
+  def.shared_range = true;  // one range for both: what all their runs cover, 0..2
+  const json shared = build_curves({{"", d.string()}}, def);
+  EXPECT_EQ(shared["groups"][0]["grid"], json::array({0.0, 1.0, 2.0}));
+  EXPECT_NEAR(shared["groups"][0]["mean"]["seen_success"][2].get<double>(), 0.5, 1e-12);
 }
 
 TEST(Curves, RefusesBadInputNamingTheFileAndLine) {
