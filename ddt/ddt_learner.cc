@@ -1015,18 +1015,24 @@ class DdtImitator : public Imitator {
   std::vector<float> attention_;
 };
 
+// A demo's memory in `critics`, exactly as training builds it for one demo: states [1, T, obs], actions [1, T, act],
+// no padding. For q-select and q_values().
+DemoMemory critic_memory(Critic critics, const Demo& demo) {  // a module holder: a shared handle
+  torch::NoGradGuard no_grad;
+  const int64_t od = critics->def.obs_dim, ad = critics->def.act_dim;
+  const auto f = torch::kFloat32;
+  const torch::Tensor ds = torch::from_blob(const_cast<float*>(demo.states.data()), {1, demo.length, od}, f).clone();
+  const torch::Tensor da = torch::from_blob(const_cast<float*>(demo.actions.data()), {1, demo.length, ad}, f).clone();
+  return critics->trunk->encode_demo(ds, da, torch::Tensor());
+}
+
 // eval_policy=q-select: the mean action, or the best probe move where the critics rate it clearly higher.
 class QSelectImitator : public Imitator {
  public:
   QSelectImitator(Actor actor, Critic critics, const Demo& demo, double margin)
       : base_(actor, demo, false), critics_(std::move(critics)), margin_(margin) {
-    torch::NoGradGuard no_grad;
-    const int64_t od = critics_->def.obs_dim, ad = critics_->def.act_dim;
-    TORCH_CHECK(ad == 2, "q-select probes planar moves (2 action dims)");
-    const auto f = torch::kFloat32;
-    const torch::Tensor ds = torch::from_blob(const_cast<float*>(demo.states.data()), {1, demo.length, od}, f).clone();
-    const torch::Tensor da = torch::from_blob(const_cast<float*>(demo.actions.data()), {1, demo.length, ad}, f).clone();
-    memory_ = critics_->trunk->encode_demo(ds, da, torch::Tensor());
+    TORCH_CHECK(critics_->def.act_dim == 2, "q-select probes planar moves (2 action dims)");
+    memory_ = critic_memory(critics_, demo);
     // Row 0: the mean action (filled per step); rows 1..32: 16 directions x 0.5 and 1 world unit.
     candidates_.assign(33 * 2, 0.0f);
     for (int k = 0; k < 32; ++k) {
@@ -1034,7 +1040,7 @@ class QSelectImitator : public Imitator {
       candidates_[static_cast<size_t>(2 + 2 * k)] = static_cast<float>(length * std::cos(angle));
       candidates_[static_cast<size_t>(3 + 2 * k)] = static_cast<float>(length * std::sin(angle));
     }
-    obs_dim_ = od;
+    obs_dim_ = critics_->def.obs_dim;
   }
   void reset() override { base_.reset(); }
   void act(const float* obs, float* action) override {
@@ -1183,10 +1189,7 @@ bool DdtLearner::q_values(const Demo& demo, const float* obs, const std::vector<
     throw InputError("q_values: the actions are not a whole number of " + std::to_string(ad) + "-float actions");
   torch::NoGradGuard no_grad;
   const auto f = torch::kFloat32;
-  // The demo memory exactly as training builds it for one demo: states [1, T, obs], actions [1, T, act], no padding.
-  const torch::Tensor ds = torch::from_blob(const_cast<float*>(demo.states.data()), {1, demo.length, od}, f).clone();
-  const torch::Tensor da = torch::from_blob(const_cast<float*>(demo.actions.data()), {1, demo.length, ad}, f).clone();
-  const DemoMemory m = state_->critics->trunk->encode_demo(ds, da, torch::Tensor());
+  const DemoMemory m = critic_memory(state_->critics, demo);
   const torch::Tensor o = torch::from_blob(const_cast<float*>(obs), {1, 1, od}, f).expand({1, n, od}).contiguous();
   const torch::Tensor a = torch::from_blob(const_cast<float*>(actions.data()), {1, n, ad}, f).clone();
   const torch::Tensor qmin = state_->critics->forward(o, a, m).amin(0).reshape({n}).contiguous();  // min over twins
