@@ -119,6 +119,7 @@ json DdtConfig::to_json() const {
     if (d.normalize_obs) j["observations"] = "box-normalised";  // absent = raw: older configs keep their hashes
     if (d.position_prior > 0) j["position_prior"] = {{"weight", d.position_prior}, {"dims", d.position_dims}};
     if (d.dropout > 0) j["dropout"] = d.dropout;  // absent = none: older configs keep their hashes
+    if (d.end_flag) j["end_flag"] = true;         // absent = none: older configs keep their hashes
     return j;
   };
   json critic_json = n(critic);
@@ -1124,6 +1125,7 @@ void netdef_from_json(const json& a, NetDef& n) {
   n.normalize_obs = a.value("observations", std::string("raw")) == "box-normalised";  // bounds: in the weights
   n.shared_trunk = a.value("trunk", std::string("separate")) == "shared";
   n.dropout = a.value("dropout", 0.0);
+  n.end_flag = a.value("end_flag", false);
   if (!(n.dropout >= 0 && n.dropout <= 0.9)) throw InputError("its dropout is outside [0, 0.9]");  // as the option
   n.position_prior = 0;
   n.position_dims.clear();
@@ -1332,6 +1334,8 @@ void DdtLearner::apply_options() {
       if (v != "dot-product" && v != "tied-distance")
         throw InputError("ddt option attention_scores=" + v + " must be dot-product or tied-distance");
       c.actor.tied_distance = c.critic.tied_distance = v == "tied-distance";
+    } else if (k == "end_flag") {
+      c.actor.end_flag = c.critic.end_flag = integer(k, v, 0, 1) == 1;
     } else if (k == "position_prior") {
       c.actor.position_prior = c.critic.position_prior = number(k, v, 0, 1e4);
     } else if (k == "mean_action_q") {
@@ -1358,7 +1362,7 @@ void DdtLearner::apply_options() {
           "disturbance_start_noise, actor_probes, actor_probe_margin, actor_probe_weight, noise_correlation, n_step, "
           "mean_rollouts, mean_rollout_n_step, mean_action_q, actor_ema, eval_policy, q_select_margin, dropout, "
           "prefix_tasks, "
-          "prefix_min_length, recipe");
+          "prefix_min_length, end_flag, recipe");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
   if (c.mean_rollout_n_step > 0 && c.mean_rollouts <= 0)

@@ -70,11 +70,12 @@ FastActor::FastActor(ActorImpl& actor, const float* demo_states, const float* de
         demo_positions_(t, static_cast<Eigen::Index>(j)) = demo_states[t * od + def_.position_dims[j]];
   }
   Mat keys(length, d), values(length, d);
-  Vec sa(od + ad);
+  Vec sa(od + ad + (def_.end_flag ? 1 : 0));
   for (int64_t t = 0; t < length; ++t) {
     const Vec s = prepare(demo_states + t * od);
     sa.head(od) = s;
-    sa.tail(ad) = Eigen::Map<const Vec>(demo_actions + t * ad, ad);
+    sa.segment(od, ad) = Eigen::Map<const Vec>(demo_actions + t * ad, ad);
+    if (def_.end_flag) sa(od + ad) = t == length - 1 ? 1.0f : 0.0f;  // as DemoTransformerImpl::value_tokens
     values.row(t) = value_encoder(sa).transpose();
     if (def_.demo_keys) {
       keys.row(t) = key_encoder(s).transpose();

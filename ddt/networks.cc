@@ -187,7 +187,8 @@ DemoTransformerImpl::DemoTransformerImpl(const NetDef& d)
   }
   if (def.position_prior > 0) position_index = torch::tensor(def.position_dims, torch::kLong);
   state_encoder = register_module("state_encoder", TokenEncoder(def.obs_dim, def, dropout));
-  value_encoder = register_module("value_encoder", TokenEncoder(def.obs_dim + def.act_dim, def, dropout));
+  value_encoder =
+      register_module("value_encoder", TokenEncoder(def.obs_dim + def.act_dim + (def.end_flag ? 1 : 0), def, dropout));
   if (!def.demo_keys) query_encoder = register_module("query_encoder", TokenEncoder(def.obs_dim, def, dropout));
   for (int64_t n = 0; n < def.attention_layers; ++n)
     layers.push_back(register_module("attention_" + std::to_string(n), DemoAttention(def, dropout)));
@@ -213,13 +214,29 @@ torch::Tensor DemoTransformerImpl::encode_query(const torch::Tensor& obs) {
   return def.demo_keys ? state_encoder(x) : query_encoder(x);
 }
 
+torch::Tensor DemoTransformerImpl::value_tokens(const torch::Tensor& states, const torch::Tensor& demo_actions,
+                                                const torch::Tensor& pad) const {
+  if (!def.end_flag) return torch::cat({states, demo_actions}, -1);
+  const int64_t G = states.size(0), L = states.size(1);
+  torch::Tensor flag;
+  if (pad.defined()) {  // padding sits at the end of each demo: the last real token is followed by padding or the end
+    const torch::Tensor real = pad.logical_not().to(states.dtype());
+    const torch::Tensor next_real = torch::cat({real.slice(1, 1), torch::zeros({G, 1}, real.options())}, 1);
+    flag = real * (1 - next_real);
+  } else {
+    flag = torch::zeros({G, L}, states.options());
+    flag.select(1, L - 1).fill_(1);
+  }
+  return torch::cat({states, demo_actions, flag.unsqueeze(-1)}, -1);
+}
+
 DemoMemory DemoTransformerImpl::encode_demo(const torch::Tensor& demo_states, const torch::Tensor& demo_actions,
                                             const torch::Tensor& pad) {
   DemoMemory m;
   m.pad = pad;
   if (def.position_prior > 0) m.positions = positions(demo_states);
   const torch::Tensor states = prepare(demo_states);
-  const torch::Tensor values = value_encoder(for_members(torch::cat({states, demo_actions}, -1), def.members));
+  const torch::Tensor values = value_encoder(for_members(value_tokens(states, demo_actions, pad), def.members));
   const torch::Tensor keys =
       def.demo_keys ? state_encoder(for_members(states, def.members)) : values;  // shared with the query
   for (DemoAttention& layer : layers) {
@@ -241,7 +258,7 @@ torch::Tensor DemoTransformerImpl::forward(const torch::Tensor& obs, const DemoM
 torch::Tensor DemoTransformerImpl::forward_naive(const torch::Tensor& obs, const torch::Tensor& demo_states,
                                                  const torch::Tensor& demo_actions, const torch::Tensor& pad) {
   const torch::Tensor states = prepare(demo_states);
-  const torch::Tensor values = value_encoder(for_members(torch::cat({states, demo_actions}, -1), def.members));
+  const torch::Tensor values = value_encoder(for_members(value_tokens(states, demo_actions, pad), def.members));
   const torch::Tensor keys = def.demo_keys ? state_encoder(for_members(states, def.members)) : values;
   torch::Tensor c = encode_query(obs);
   const torch::Tensor bias = def.position_prior > 0 ? position_bias(obs, positions(demo_states)) : torch::Tensor();

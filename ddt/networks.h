@@ -58,6 +58,11 @@ struct NetDef {
   /// the learner's mean-action rollouts act without it, as evaluation does). 0: none (the smoke, quick and standard
   /// presets; the paper preset has 0.1). Masks come from the network's DropoutSource (below).
   double dropout = 0;
+  /// true: every value token [s_i, a_i] gets a third part, 1 on the demo's last step and 0 elsewhere, so that the
+  /// network can tell "the goal is one action past this state" from "the demo goes on from here" (a deviation,
+  /// `end_flag=1`, for the new demos' stalls one step short of their goal: docs/results-vpam.md, session 20; the
+  /// authors' critic reads the last demo row as a goal input, their actor does not).
+  bool end_flag = false;
 };
 
 /// Where a network's dropout masks come from. The learner points `generator` at its own generator for training,
@@ -152,6 +157,10 @@ struct DemoTransformerImpl : torch::nn::Module {
   /// The position prior's logit bias [G, M, L] for obs [G, M, obs] and demo positions [G, L, P].
   torch::Tensor position_bias(const torch::Tensor& obs, const torch::Tensor& demo_positions) const;
   torch::Tensor position_index;  ///< def.position_dims as a tensor, built once (not saved: it is in the config).
+  /// The value encoder's input [G, L, obs + act (+ 1)]: prepared states, actions and, with def.end_flag, the mark of
+  /// each demo's last real token (the one before its padding, or the last).
+  torch::Tensor value_tokens(const torch::Tensor& states, const torch::Tensor& demo_actions,
+                             const torch::Tensor& pad) const;
   /// Shared by every layer of this trunk (and the critic's head); its generator is set by the learner.
   DropoutPtr dropout;
 

@@ -516,6 +516,15 @@ TEST(DdtLearner, DefaultOffOptionsChangeTrainingDeterministically) {
          EXPECT_EQ(j["prefix_tasks"].value("min_length", 0), 3);
        },
        {{"prefix_tasks", "-1"}, {"prefix_tasks", "some"}, {"prefix_min_length", "0"}}},
+      // The demo's last step marked in every value token; a network's setting, so it sits in "actor"/"critic".
+      {"end_flag",
+       "single-map/no-obstacles/coords",
+       [](DdtConfig& c) { c.actor.end_flag = c.critic.end_flag = true; },
+       [](const json& j) {
+         EXPECT_TRUE(j["actor"].value("end_flag", false));
+         EXPECT_TRUE(j["critic"].value("end_flag", false));
+       },
+       {{"end_flag", "2"}, {"end_flag", "yes"}}},
       // n-step returns in the replay rows.
       {"n_step",
        "single-map/no-obstacles/coords",

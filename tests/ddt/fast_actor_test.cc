@@ -12,6 +12,7 @@ namespace {
 struct Arch {
   bool demo_keys, tied_distance, normalize_obs;
   double position_prior = 0;
+  bool end_flag = false;
 };
 class FastActorArch : public ::testing::TestWithParam<Arch> {};
 
@@ -22,6 +23,7 @@ TEST_P(FastActorArch, EqualsTheTorchActor) {
   d.normalize_obs = GetParam().normalize_obs;
   d.position_prior = GetParam().position_prior;
   if (d.position_prior > 0) d.position_dims = {8, 9};
+  d.end_flag = GetParam().end_flag;
   for (int i = 0; i < 10; ++i) {  // a box of mixed scales, one dimension unbounded (left raw)
     d.obs_low.push_back(i == 3 ? -INFINITY : -1.0f - 2.0f * i);
     d.obs_high.push_back(i == 3 ? INFINITY : 3.0f * i + 0.5f);
@@ -58,7 +60,8 @@ TEST_P(FastActorArch, EqualsTheTorchActor) {
 INSTANTIATE_TEST_SUITE_P(Ddt, FastActorArch,
                          ::testing::Values(Arch{true, false, false}, Arch{false, false, false}, Arch{true, true, false},
                                            Arch{true, true, true}, Arch{false, false, true},
-                                           Arch{true, true, false, 0.5}, Arch{true, false, true, 2.0}));
+                                           Arch{true, true, false, 0.5}, Arch{true, false, true, 2.0},
+                                           Arch{true, true, false, 1.0, true}));
 
 // A strong position prior puts the attention on the demo step nearest to the agent's position, whatever the weights.
 TEST(FastActor, StrongPositionPriorAttendsToTheNearestDemoPosition) {

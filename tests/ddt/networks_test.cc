@@ -72,6 +72,40 @@ TEST_P(Scores, PositionPriorKeepsGroupedEqualToNaive) {
   EXPECT_GT((plain->forward(obs, plain->encode_demo(ds, da, pad)) - grouped).abs().max().item<float>(), 1e-3);
 }
 
+// end_flag marks each demo's last real token in the value encoder's input: the token before the padding, or the
+// last; grouped and naive attention still agree, and a demo alone equals itself in the padded batch.
+TEST(Networks, EndFlagMarksTheLastRealTokenOfEachDemo) {
+  torch::manual_seed(4);
+  NetDef def = small();
+  def.tied_distance = true;
+  def.end_flag = true;
+  DemoTransformer trunk(def);
+  const int64_t G = 3, M = 4, L = 6;
+  const auto obs = torch::randn({G, M, 10}), ds = torch::randn({G, L, 10}), da = torch::randn({G, L, 2});
+  auto pad = torch::zeros({G, L}, torch::kBool);
+  pad.index_put_({1, torch::indexing::Slice(3, L)}, true);  // demo 1 is 3 steps long
+  const auto tokens = trunk->value_tokens(ds, da, pad);
+  ASSERT_EQ(tokens.size(-1), 13);
+  const auto flags = tokens.select(-1, 12);
+  EXPECT_TRUE(
+      torch::equal(flags, torch::tensor({{0, 0, 0, 0, 0, 1}, {0, 0, 1, 0, 0, 0}, {0, 0, 0, 0, 0, 1}}, torch::kFloat)));
+  EXPECT_TRUE(torch::equal(trunk->value_tokens(ds, da, {}).select(-1, 12).sum(1), torch::ones({G})));
+  const auto grouped = trunk->forward(obs, trunk->encode_demo(ds, da, pad));
+  EXPECT_LT((grouped - trunk->forward_naive(obs, ds, da, pad)).abs().max().item<float>(), 1e-5);
+  const auto alone = trunk->forward(
+      obs.slice(0, 1, 2), trunk->encode_demo(ds.slice(0, 1, 2).slice(1, 0, 3), da.slice(0, 1, 2).slice(1, 0, 3), {}));
+  EXPECT_LT((alone - grouped.slice(1, 1, 2)).abs().max().item<float>(), 1e-5);
+  // The flag is an input the values depend on (it is wired in, not dropped).
+  auto unflagged = tokens.clone();
+  unflagged.select(-1, 12).zero_();
+  torch::NoGradGuard guard;
+  EXPECT_GT((trunk->value_encoder(tokens.unsqueeze(0)) - trunk->value_encoder(unflagged.unsqueeze(0)))
+                .abs()
+                .max()
+                .item<float>(),
+            1e-4);
+}
+
 TEST(Networks, TiedDistanceScoresPickTheNearestKey) {
   // With one projection for query and keys, the first layer's scores are -|W (e(s) - e(s_i))|^2 / sqrt(dh) up to a
   // per-query constant: a query equal to a demo state scores that state highest, at initialisation.
