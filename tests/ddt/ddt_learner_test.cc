@@ -236,6 +236,10 @@ TEST(DdtLearner, SaveLoadRoundTripGivesTheSameActions) {
   const auto loaded = trained_then_loaded(dropped, "dropout");
   EXPECT_FALSE(loaded->actor()->is_training());
   EXPECT_DOUBLE_EQ(loaded->config()["actor"].value("dropout", 0.0), 0.2);
+  // The end-of-demo mark: the loaded value encoders read it as the trained ones did.
+  DdtConfig flagged = tiny(300);
+  flagged.actor.end_flag = flagged.critic.end_flag = true;
+  EXPECT_TRUE(trained_then_loaded(flagged, "end-flag")->ddt_config().actor.end_flag);
   // A model of the older network layout (no "network_format" field) is refused by name, not by a torch error.
   json old = read_json_file(dir + "/config.json");
   old.erase("network_format");
