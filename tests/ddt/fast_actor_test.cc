@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ostream>
 
 namespace osil::ddt {
 namespace {
@@ -14,6 +15,11 @@ struct Arch {
   double position_prior = 0;
   bool end_flag = false;
 };
+// Named in test listings by its fields (gtest would otherwise print the struct's bytes, padding included).
+void PrintTo(const Arch& a, std::ostream* os) {
+  *os << (a.demo_keys ? "demo-keys" : "standard") << (a.tied_distance ? " tied" : " dot")
+      << (a.normalize_obs ? " box" : "") << " prior " << a.position_prior << (a.end_flag ? " end-flag" : "");
+}
 class FastActorArch : public ::testing::TestWithParam<Arch> {};
 
 TEST_P(FastActorArch, EqualsTheTorchActor) {
