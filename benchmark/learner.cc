@@ -2,6 +2,7 @@
 #include "benchmark/learner.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "suites/core/error.h"
 
@@ -59,6 +60,17 @@ std::vector<LearnerRegistry::Entry> LearnerRegistry::entries() const {
   std::vector<Entry> out = entries_;
   std::sort(out.begin(), out.end(), [](const Entry& a, const Entry& b) { return a.name < b.name; });
   return out;
+}
+
+std::vector<float> planar_probe_moves() {
+  std::vector<float> moves;
+  moves.reserve(64);
+  for (const double length : {0.5, 1.0})  // [world units]
+    for (int k = 0; k < 16; ++k) {
+      moves.push_back(static_cast<float>(length * std::cos(k * M_PI / 8)));
+      moves.push_back(static_cast<float>(length * std::sin(k * M_PI / 8)));
+    }
+  return moves;
 }
 
 }  // namespace osil

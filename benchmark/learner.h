@@ -103,6 +103,10 @@ class Learner {
   TaskSpaces spaces_;
 };
 
+/// The 32 planar probe moves of `render --q-probe` and eval_policy=q-select: 16 directions (k * 22.5 degrees from
+/// +x) at 0.5 world units, then the same 16 at 1 world unit; interleaved (dx, dy), 64 floats.
+std::vector<float> planar_probe_moves();
+
 using LearnerFactory = std::function<std::unique_ptr<Learner>()>;
 
 class LearnerRegistry {

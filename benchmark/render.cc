@@ -147,13 +147,9 @@ std::string render_vpam(const Suite& suite, const RenderRequest& req) {
   env->world().rays(ray_x, ray_y, cfg.ray_length, cfg.diagonal_length(), rays.data());
   if (!req.q_probe.empty() && !req.learner) throw InputError("--q-probe needs --learner");
   std::ostringstream q_csv;
-  std::vector<float> probe_moves;  // 16 directions x {0.5, 1} world units, then the three named actions
+  std::vector<float> probe_moves;  // the 32 planar probe moves, then per step the three named actions
   if (!req.q_probe.empty()) {
-    for (const double len : {0.5, 1.0})
-      for (int k = 0; k < 16; ++k) {
-        probe_moves.push_back(static_cast<float>(len * std::cos(k * M_PI / 8)));
-        probe_moves.push_back(static_cast<float>(len * std::sin(k * M_PI / 8)));
-      }
+    probe_moves = planar_probe_moves();
     q_csv << "step,x,y";
     for (const std::string& n : env->observation_space().names) q_csv << ",obs:" << n;
     q_csv << ",nearest_demo_step,policy_dx,policy_dy,q_policy,q_stay,demo_dx,demo_dy,q_demo,best_dx,best_dy,q_best,"

@@ -1034,13 +1034,10 @@ class QSelectImitator : public Imitator {
       : base_(actor, demo, false), critics_(std::move(critics)), margin_(margin) {
     TORCH_CHECK(critics_->def.act_dim == 2, "q-select probes planar moves (2 action dims)");
     memory_ = critic_memory(critics_, demo);
-    // Row 0: the mean action (filled per step); rows 1..32: 16 directions x 0.5 and 1 world unit.
-    candidates_.assign(33 * 2, 0.0f);
-    for (int k = 0; k < 32; ++k) {
-      const double angle = 2 * M_PI * (k % 16) / 16.0, length = k < 16 ? 0.5 : 1.0;
-      candidates_[static_cast<size_t>(2 + 2 * k)] = static_cast<float>(length * std::cos(angle));
-      candidates_[static_cast<size_t>(3 + 2 * k)] = static_cast<float>(length * std::sin(angle));
-    }
+    // Row 0: the mean action (filled per step); rows 1..32: the planar probe moves.
+    candidates_ = {0.0f, 0.0f};
+    const std::vector<float> probes = planar_probe_moves();
+    candidates_.insert(candidates_.end(), probes.begin(), probes.end());
     obs_dim_ = critics_->def.obs_dim;
   }
   void reset() override { base_.reset(); }

@@ -60,6 +60,12 @@ struct Fixture {
     l->setup({env->observation_space(), env->action_space(), env->horizon()});
     return l;
   }
+  /// A tiny learner trained with checkpoints into `ckpt` (critics included), for the Q diagnostics.
+  std::unique_ptr<DdtLearner> trained_with_checkpoint(const std::string& ckpt) {
+    auto l = learner(tiny(300));
+    l->train(ctx(5, ckpt));
+    return l;
+  }
 };
 
 uint64_t params_hash(const Actor& a) {
@@ -351,8 +357,7 @@ TEST(DdtLearner, PositionPriorReadsTheCoordinatesAndRoundTrips) {
 TEST(DdtLearner, QValuesComeFromACheckpointsCritics) {
   Fixture f;
   const std::string ckpt = tmp("q-ckpt");
-  auto a = f.learner(tiny(300));
-  a->train(f.ctx(5, ckpt));
+  auto a = f.trained_with_checkpoint(ckpt);
   const Demo& demo = *f.data.split("new_demo")[0];
   const std::vector<float> moves = {1, 0, 0, 1, -1, 0, 0, -1, 0, 0};
   std::vector<float> qa, qb, none;
@@ -380,8 +385,7 @@ TEST(DdtLearner, QValuesComeFromACheckpointsCritics) {
 TEST(DdtLearner, QSelectTakesTheBestProbeOnlyWhenTheCriticsRateItClearlyHigher) {
   Fixture f;
   const std::string ckpt = tmp("qsel-ckpt");
-  auto trained = f.learner(tiny(300));
-  trained->train(f.ctx(5, ckpt));
+  auto trained = f.trained_with_checkpoint(ckpt);
   const Demo& demo = *f.data.split("new_demo")[0];
   DdtConfig qc = tiny(300);
   qc.eval_q_select = true;
@@ -394,6 +398,7 @@ TEST(DdtLearner, QSelectTakesTheBestProbeOnlyWhenTheCriticsRateItClearlyHigher) 
   auto mean = f.learner(tiny(300));
   mean->load(ckpt);
   auto ig = greedy->imitator(demo), ic = cautious->imitator(demo), im = mean->imitator(demo);
+  const std::vector<float> probes = planar_probe_moves();
   int took_probe = 0;
   for (int t = 0; t < demo.length; ++t) {
     const float* obs = demo.state(t, 10);
@@ -406,7 +411,11 @@ TEST(DdtLearner, QSelectTakesTheBestProbeOnlyWhenTheCriticsRateItClearlyHigher) 
     std::vector<float> q;
     ASSERT_TRUE(mean->q_values(demo, obs, {m[0], m[1], g[0], g[1]}, &q));
     EXPECT_GE(q[1], q[0] - 1e-5f) << "step " << t;  // with margin 0 the choice is never rated below the mean
-    took_probe += g[0] != m[0] || g[1] != m[1];
+    if (g[0] == m[0] && g[1] == m[1]) continue;
+    ++took_probe;
+    bool is_probe = false;  // anything but the mean action is one of the planar probe moves
+    for (size_t i = 0; i < probes.size(); i += 2) is_probe |= g[0] == probes[i] && g[1] == probes[i + 1];
+    EXPECT_TRUE(is_probe) << "step " << t;
   }
   EXPECT_GT(took_probe, 0);  // a barely trained critic prefers some probe somewhere
   EXPECT_NE(greedy->evaluation_actions().find("probe"), std::string::npos);
