@@ -120,6 +120,7 @@ json DdtConfig::to_json() const {
     if (d.position_prior > 0) j["position_prior"] = {{"weight", d.position_prior}, {"dims", d.position_dims}};
     if (d.dropout > 0) j["dropout"] = d.dropout;  // absent = none: older configs keep their hashes
     if (d.end_flag) j["end_flag"] = true;         // absent = none: older configs keep their hashes
+    if (d.value_attention_layers > 0) j["value_attention_layers"] = d.value_attention_layers;  // absent = none
     return j;
   };
   json critic_json = n(critic);
@@ -1123,6 +1124,9 @@ void netdef_from_json(const json& a, NetDef& n) {
   n.shared_trunk = a.value("trunk", std::string("separate")) == "shared";
   n.dropout = a.value("dropout", 0.0);
   n.end_flag = a.value("end_flag", false);
+  n.value_attention_layers = a.value("value_attention_layers", int64_t{0});
+  if (n.value_attention_layers < 0 || n.value_attention_layers > 64)
+    throw InputError("its value_attention_layers is outside [0, 64]");
   if (!(n.dropout >= 0 && n.dropout <= 0.9)) throw InputError("its dropout is outside [0, 0.9]");  // as the option
   n.position_prior = 0;
   n.position_dims.clear();
@@ -1154,6 +1158,8 @@ void DdtLearner::load(const std::string& dir) {
   const bool with_critics = !fs::exists(cfg) && fs::exists(critic_weights);
   try {
     netdef_from_json(saved.at("actor"), config_.actor);
+    if (config_.actor.value_attention_layers > 0)
+      throw InputError("its actor has value self-attention, which only the critic supports");
     if (with_critics) netdef_from_json(saved.at("critic"), config_.critic);
   } catch (const std::exception& e) {
     throw InputError("DDT model '" + dir + "' has an unreadable network configuration: " + e.what());
@@ -1333,6 +1339,8 @@ void DdtLearner::apply_options() {
       c.actor.tied_distance = c.critic.tied_distance = v == "tied-distance";
     } else if (k == "end_flag") {
       c.actor.end_flag = c.critic.end_flag = integer(k, v, 0, 1) == 1;
+    } else if (k == "critic_value_attention") {
+      c.critic.value_attention_layers = integer(k, v, 0, 64);
     } else if (k == "position_prior") {
       c.actor.position_prior = c.critic.position_prior = number(k, v, 0, 1e4);
     } else if (k == "mean_action_q") {
@@ -1359,7 +1367,7 @@ void DdtLearner::apply_options() {
           "disturbance_start_noise, actor_probes, actor_probe_margin, actor_probe_weight, noise_correlation, n_step, "
           "mean_rollouts, mean_rollout_n_step, mean_action_q, actor_ema, eval_policy, q_select_margin, dropout, "
           "prefix_tasks, "
-          "prefix_min_length, end_flag, recipe");
+          "prefix_min_length, end_flag, critic_value_attention, recipe");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
   if (c.mean_rollout_n_step > 0 && c.mean_rollouts <= 0)

@@ -53,6 +53,7 @@ FastActor::Encoder FastActor::copy(TokenEncoderImpl& e) {
 
 FastActor::FastActor(ActorImpl& actor, const float* demo_states, const float* demo_actions, int64_t length)
     : def_(actor.def) {
+  TORCH_CHECK(def_.value_attention_layers == 0, "FastActor: value self-attention is a critic-only option");
   DemoTransformerImpl& trunk = *actor.trunk;
   const Encoder key_encoder = copy(*trunk.state_encoder);
   state_encoder_ = def_.demo_keys ? key_encoder : copy(*trunk.query_encoder);  // encodes the query

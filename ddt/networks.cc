@@ -192,6 +192,11 @@ DemoTransformerImpl::DemoTransformerImpl(const NetDef& d)
   if (!def.demo_keys) query_encoder = register_module("query_encoder", TokenEncoder(def.obs_dim, def, dropout));
   for (int64_t n = 0; n < def.attention_layers; ++n)
     layers.push_back(register_module("attention_" + std::to_string(n), DemoAttention(def, dropout)));
+  NetDef self_attention = def;
+  self_attention.tied_distance = false;  // the authors' encoder: scaled dot products among the demo's tokens
+  for (int64_t n = 0; n < def.value_attention_layers; ++n)
+    value_layers.push_back(
+        register_module("value_attention_" + std::to_string(n), DemoAttention(self_attention, dropout)));
   final_norm = register_module("final_norm", LayerNormE(def.members, def.d_model));
 }
 
@@ -230,13 +235,23 @@ torch::Tensor DemoTransformerImpl::value_tokens(const torch::Tensor& states, con
   return torch::cat({states, demo_actions, flag.unsqueeze(-1)}, -1);
 }
 
+torch::Tensor DemoTransformerImpl::encode_values(const torch::Tensor& states, const torch::Tensor& demo_actions,
+                                                 const torch::Tensor& pad) {
+  torch::Tensor values = value_encoder(for_members(value_tokens(states, demo_actions, pad), def.members));
+  for (DemoAttention& layer : value_layers) {  // every token queries all real tokens of its own demo
+    auto [kp, vp] = layer->project(values, values);
+    values = layer->forward(values, kp, vp, pad);
+  }
+  return values;
+}
+
 DemoMemory DemoTransformerImpl::encode_demo(const torch::Tensor& demo_states, const torch::Tensor& demo_actions,
                                             const torch::Tensor& pad) {
   DemoMemory m;
   m.pad = pad;
   if (def.position_prior > 0) m.positions = positions(demo_states);
   const torch::Tensor states = prepare(demo_states);
-  const torch::Tensor values = value_encoder(for_members(value_tokens(states, demo_actions, pad), def.members));
+  const torch::Tensor values = encode_values(states, demo_actions, pad);
   const torch::Tensor keys =
       def.demo_keys ? state_encoder(for_members(states, def.members)) : values;  // shared with the query
   for (DemoAttention& layer : layers) {
@@ -258,7 +273,7 @@ torch::Tensor DemoTransformerImpl::forward(const torch::Tensor& obs, const DemoM
 torch::Tensor DemoTransformerImpl::forward_naive(const torch::Tensor& obs, const torch::Tensor& demo_states,
                                                  const torch::Tensor& demo_actions, const torch::Tensor& pad) {
   const torch::Tensor states = prepare(demo_states);
-  const torch::Tensor values = value_encoder(for_members(value_tokens(states, demo_actions, pad), def.members));
+  const torch::Tensor values = encode_values(states, demo_actions, pad);
   const torch::Tensor keys = def.demo_keys ? state_encoder(for_members(states, def.members)) : values;
   torch::Tensor c = encode_query(obs);
   const torch::Tensor bias = def.position_prior > 0 ? position_bias(obs, positions(demo_states)) : torch::Tensor();

@@ -63,6 +63,12 @@ struct NetDef {
   /// `end_flag=1`, for the new demos' stalls one step short of their goal: docs/results-vpam.md, session 20; the
   /// authors' critic reads the last demo row as a goal input, their actor does not).
   bool end_flag = false;
+  /// > 0: this many post-norm self-attention layers over the demo's value tokens, after the value encoder, so that
+  /// each value carries context from the rest of the demo (where it goes next, where it ends) -- the authors'
+  /// critic's 4-layer transformer encoder over its demo tokens (a fidelity option, `critic_value_attention=N`; 0,
+  /// the default, is the per-token value encoder of paper Fig. 11). Dot-product scores, padding masked. Torch path
+  /// only (the FastActor refuses it), so the learner offers it for the critic.
+  int64_t value_attention_layers = 0;
 };
 
 /// Where a network's dropout masks come from. The learner points `generator` at its own generator for training,
@@ -161,6 +167,8 @@ struct DemoTransformerImpl : torch::nn::Module {
   /// each demo's last real token (the one before its padding, or the last).
   torch::Tensor value_tokens(const torch::Tensor& states, const torch::Tensor& demo_actions,
                              const torch::Tensor& pad) const;
+  /// The value encoder followed by the value self-attention layers: [G, L, obs + act (+ 1)] -> [E, G, L, d].
+  torch::Tensor encode_values(const torch::Tensor& states, const torch::Tensor& demo_actions, const torch::Tensor& pad);
   /// Shared by every layer of this trunk (and the critic's head); its generator is set by the learner.
   DropoutPtr dropout;
 
@@ -170,6 +178,7 @@ struct DemoTransformerImpl : torch::nn::Module {
   /// obs [G, M, obs] -> [E, G, M, d].
   torch::Tensor encode_query(const torch::Tensor& obs);
   std::vector<DemoAttention> layers;
+  std::vector<DemoAttention> value_layers;  ///< def.value_attention_layers self-attention layers over the values.
   LayerNormE final_norm{nullptr};
 };
 TORCH_MODULE(DemoTransformer);

@@ -74,12 +74,13 @@ namespace {
 // One full SAC update (both critics, targets, actor, temperature), batch 256, demos of 40 steps, at each preset.
 // dropout < 0: the preset's (the paper preset's 0.1, none in the others).
 void BM_DdtSacUpdate(benchmark::State& state, const std::string& preset, int demos_per_batch,
-                     bool separate_critic_trunks = false, double dropout = -1) {
+                     bool separate_critic_trunks = false, double dropout = -1, int64_t critic_value_attention = 0) {
   use_one_thread();
   osil::ddt::DdtLearner learner;
   osil::ddt::DdtConfig c = osil::ddt::ddt_preset(preset, 10, 2);
   if (separate_critic_trunks) c.critic.shared_trunk = false;
   if (dropout >= 0) c.actor.dropout = c.critic.dropout = dropout;
+  c.critic.value_attention_layers = critic_value_attention;
   c.batch = state.range(0);
   c.demos_per_batch = demos_per_batch;
   learner.set_config(c);
@@ -106,6 +107,11 @@ BENCHMARK_CAPTURE(BM_DdtSacUpdate, standard, std::string("standard"), 8)
     ->Iterations(10);
 // The standard preset with the authors' dropout (dropout=0.1): the masks' cost.
 BENCHMARK_CAPTURE(BM_DdtSacUpdate, standard_dropout, std::string("standard"), 8, false, 0.1)
+    ->Arg(256)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(10);
+// The standard preset with two self-attention layers over the critic's value tokens (critic_value_attention=2).
+BENCHMARK_CAPTURE(BM_DdtSacUpdate, standard_critic_value_attention, std::string("standard"), 8, false, -1, 2)
     ->Arg(256)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(10);

@@ -61,8 +61,8 @@ struct Fixture {
     return l;
   }
   /// A tiny learner trained with checkpoints into `ckpt` (critics included), for the Q diagnostics.
-  std::unique_ptr<DdtLearner> trained_with_checkpoint(const std::string& ckpt) {
-    auto l = learner(tiny(300));
+  std::unique_ptr<DdtLearner> trained_with_checkpoint(const std::string& ckpt, const DdtConfig& c = tiny(300)) {
+    auto l = learner(c);
     l->train(ctx(5, ckpt));
     return l;
   }
@@ -380,6 +380,42 @@ TEST(DdtLearner, QValuesComeFromACheckpointsCritics) {
   EXPECT_THROW(a->q_values(demo, demo.state(1, 10), {1, 0, 0}, &none), InputError);  // not whole actions
 }
 
+// critic_value_attention: the critic's value tokens attend to each other (the authors' critic encoder); a training
+// checkpoint records it, so its loaded critics give the trained learner's values, and it is the critic's alone.
+TEST(DdtLearner, CriticValueAttentionIsRecordedAndReloadedWithTheCritics) {
+  Fixture f;
+  DdtConfig c = tiny(300);
+  c.critic.value_attention_layers = 2;
+  const std::string ckpt = tmp("value-attention-ckpt");
+  auto a = f.trained_with_checkpoint(ckpt, c);
+  EXPECT_EQ(a->config()["critic"].value("value_attention_layers", 0), 2);
+  EXPECT_FALSE(a->config()["actor"].contains("value_attention_layers"));
+  auto b = f.learner(tiny(300));
+  b->load(ckpt);
+  EXPECT_EQ(b->ddt_config().critic.value_attention_layers, 2);
+  const Demo& demo = *f.data.split("new_demo")[0];
+  const std::vector<float> moves = {1, 0, 0, 1, -1, 0};
+  std::vector<float> qa, qb;
+  ASSERT_TRUE(a->q_values(demo, demo.state(1, 10), moves, &qa));
+  ASSERT_TRUE(b->q_values(demo, demo.state(1, 10), moves, &qb));
+  ASSERT_EQ(qa.size(), 3u);
+  for (size_t i = 0; i < qa.size(); ++i) EXPECT_EQ(qa[i], qb[i]) << "move " << i;
+  expect_same_actions(*a, *b, demo);
+  // A checkpoint whose actor claims it is refused by name.
+  json state = read_json_file(ckpt + "/state.json");
+  state["config"]["actor"]["value_attention_layers"] = 1;
+  write_json_file(ckpt + "/state.json", state);
+  try {
+    f.learner(tiny(300))->load(ckpt);
+    ADD_FAILURE() << "an actor with value self-attention was loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("value self-attention"), std::string::npos) << e.what();
+  }
+  DdtLearner bad;
+  EXPECT_THROW(bad.set_options({{"critic_value_attention", "-1"}}), InputError);
+  EXPECT_THROW(bad.set_options({{"critic_value_attention", "two"}}), InputError);
+}
+
 // eval_policy=q-select acts with the mean action unless a probe move's Q beats it by more than the margin, then the
 // best probe; it needs a checkpoint's critics.
 TEST(DdtLearner, QSelectTakesTheBestProbeOnlyWhenTheCriticsRateItClearlyHigher) {
@@ -538,6 +574,15 @@ TEST(DdtLearner, DefaultOffOptionsChangeTrainingDeterministically) {
          EXPECT_TRUE(j["critic"].value("end_flag", false));
        },
        {{"end_flag", "2"}, {"end_flag", "yes"}}},
+      // Self-attention over the critic's value tokens (the authors' critic encoder); the actor keeps none.
+      {"critic_value_attention",
+       "single-map/no-obstacles/coords",
+       [](DdtConfig& c) { c.critic.value_attention_layers = 1; },
+       [](const json& j) {
+         EXPECT_EQ(j["critic"].value("value_attention_layers", 0), 1);
+         EXPECT_FALSE(j["actor"].contains("value_attention_layers"));
+       },
+       {{"critic_value_attention", "65"}}},
       // n-step returns in the replay rows.
       {"n_step",
        "single-map/no-obstacles/coords",

@@ -106,6 +106,43 @@ TEST(Networks, EndFlagMarksTheLastRealTokenOfEachDemo) {
             1e-4);
 }
 
+// Value self-attention (the authors' critic encoder): grouped and naive attention still agree, padding is inert, a
+// demo alone equals itself in the padded batch, and a value now depends on the demo's other tokens.
+TEST_P(Scores, ValueSelfAttentionKeepsGroupedEqualToNaive) {
+  torch::manual_seed(5);
+  NetDef def = small();
+  def.tied_distance = GetParam();
+  def.value_attention_layers = 2;
+  def.members = 2;
+  DemoTransformer trunk(def);
+  ASSERT_EQ(trunk->value_layers.size(), 2u);
+  const int64_t G = 3, M = 4, L = 6;
+  const auto obs = torch::randn({G, M, 10}), ds = torch::randn({G, L, 10}), da = torch::randn({G, L, 2});
+  auto pad = torch::zeros({G, L}, torch::kBool);
+  pad.index_put_({1, torch::indexing::Slice(3, L)}, true);  // demo 1 is 3 steps long
+  const auto grouped = trunk->forward(obs, trunk->encode_demo(ds, da, pad));
+  EXPECT_LT((grouped - trunk->forward_naive(obs, ds, da, pad)).abs().max().item<float>(), 1e-5);
+  auto ds2 = ds.clone();
+  ds2.index_put_({1, torch::indexing::Slice(3, L)}, 1000.0);
+  EXPECT_LT((trunk->forward(obs, trunk->encode_demo(ds2, da, pad)) - grouped).abs().max().item<float>(), 1e-5);
+  const auto alone = trunk->forward(
+      obs.slice(0, 1, 2), trunk->encode_demo(ds.slice(0, 1, 2).slice(1, 0, 3), da.slice(0, 1, 2).slice(1, 0, 3), {}));
+  EXPECT_LT((alone - grouped.slice(1, 1, 2)).abs().max().item<float>(), 1e-5);
+  torch::NoGradGuard guard;
+  auto moved = ds.clone();
+  moved.index_put_({0, L - 1}, moved.index({0, L - 1}) + 1.0);  // only demo 0's last token changes
+  const auto before = trunk->encode_values(ds, da, pad), after = trunk->encode_values(moved, da, pad);
+  EXPECT_GT((before.select(2, 0) - after.select(2, 0)).abs().max().item<float>(), 1e-4);  // reaches token 0
+  NetDef plain = def;
+  plain.value_attention_layers = 0;
+  DemoTransformer per_token(plain);
+  EXPECT_LT((per_token->encode_values(ds, da, pad).select(2, 0) - per_token->encode_values(moved, da, pad).select(2, 0))
+                .abs()
+                .max()
+                .item<float>(),
+            1e-6);
+}
+
 TEST(Networks, TiedDistanceScoresPickTheNearestKey) {
   // With one projection for query and keys, the first layer's scores are -|W (e(s) - e(s_i))|^2 / sqrt(dh) up to a
   // per-query constant: a query equal to a demo state scores that state highest, at initialisation.
@@ -190,7 +227,9 @@ TEST_P(Scores, GradientsReachEveryParameter) {
   def.tied_distance = GetParam();
   def.dropout = 0.1;  // with masks drawn (below): every parameter still gets a gradient
   Actor actor(def);
-  Critic critic(def);
+  NetDef critic_def = def;
+  critic_def.value_attention_layers = 1;  // the critic-only option's layers get gradients too
+  Critic critic(critic_def);
   auto gen = at::detail::createCPUGenerator(3);
   actor->trunk->dropout->generator = critic->trunk->dropout->generator = &gen;
   const auto obs = torch::randn({2, 4, 10}), ds = torch::randn({2, 6, 10}), da = torch::randn({2, 6, 2});
