@@ -155,9 +155,10 @@ json DdtConfig::to_json() const {
   if (n_step > 1) j["n_step"] = n_step;                       // absent = one-step targets
   if (mean_rollouts > 0) j["mean_rollouts"] = mean_rollouts;  // absent = every training episode samples
   if (mean_rollouts > 0 && mean_rollout_n_step > 0) j["mean_rollout_n_step"] = mean_rollout_n_step;  // absent = n_step
-  if (mean_action_q > 0) j["mean_action_q"] = mean_action_q;  // absent = SAC's actor loss
-  if (actor_ema > 0) j["actor_ema"] = actor_ema;              // absent = the last actor is evaluated
-  if (eval_sample) j["eval_policy"] = "sample";               // absent = the deterministic mean action
+  if (mean_action_q > 0) j["mean_action_q"] = mean_action_q;                     // absent = SAC's actor loss
+  if (bc_weight > 0) j["bc_weight"] = {{"weight", bc_weight}, {"filter", "q"}};  // absent = SAC's actor loss
+  if (actor_ema > 0) j["actor_ema"] = actor_ema;                                 // absent = the last actor is evaluated
+  if (eval_sample) j["eval_policy"] = "sample";  // absent = the deterministic mean action
   if (eval_q_select) j["eval_policy"] = {{"name", "q-select"}, {"margin", q_select_margin}};
   if (noise_correlation > 0) j["noise_correlation"] = noise_correlation;  // absent = off (white noise)
   if (actor_probes > 0)                                                   // absent = off
@@ -482,6 +483,19 @@ void sac_update(DdtLearner::State& S, const DdtConfig& c, size_t od, size_t ad, 
     torch::Tensor actor_total = actor_loss;
     if (c.mean_action_q > 0)  // the evaluated (mean) action climbs the critic too
       actor_total = actor_total - c.mean_action_q * S.critics->head(features, ps.mean_action).amin(0).mean();
+    if (c.bc_weight > 0 && m_demo > 0) {  // behaviour cloning on the demo rows, where the critics agree (Q-filter)
+      const auto demo_part = [&](const torch::Tensor& x) { return x.slice(1, 0, m_demo); };  // [G, m_demo, act]
+      const torch::Tensor demo_features = features.slice(2, 0, m_demo);                      // [E, G, m_demo, d]
+      torch::Tensor keep;
+      {
+        torch::NoGradGuard guard;
+        const torch::Tensor q_demo = S.critics->head(demo_features, demo_part(act)).amin(0);
+        const torch::Tensor q_mean = S.critics->head(demo_features, demo_part(ps.mean_action)).amin(0);
+        keep = (q_demo >= q_mean).to(torch::kFloat);  // [G, m_demo]
+      }
+      const torch::Tensor err = (demo_part(ps.mean_action) - demo_part(act)).pow(2).sum(-1);
+      actor_total = actor_total + c.bc_weight * (keep * err).mean();
+    }
     if (c.actor_probes > 0) {  // probe-action improvement: pull the mean toward a clearly better probe action
       const int64_t P = c.actor_probes, A = static_cast<int64_t>(ad);
       torch::Tensor best, better;
@@ -1345,6 +1359,8 @@ void DdtLearner::apply_options() {
       c.actor.position_prior = c.critic.position_prior = number(k, v, 0, 1e4);
     } else if (k == "mean_action_q") {
       c.mean_action_q = number(k, v, 0, 100);
+    } else if (k == "bc_weight") {
+      c.bc_weight = number(k, v, 0, 1e4);
     } else if (k == "actor_ema") {
       c.actor_ema = number(k, v, 0, 1);
     } else if (k == "dropout") {
@@ -1367,7 +1383,7 @@ void DdtLearner::apply_options() {
           "disturbance_start_noise, actor_probes, actor_probe_margin, actor_probe_weight, noise_correlation, n_step, "
           "mean_rollouts, mean_rollout_n_step, mean_action_q, actor_ema, eval_policy, q_select_margin, dropout, "
           "prefix_tasks, "
-          "prefix_min_length, end_flag, critic_value_attention, recipe");
+          "prefix_min_length, end_flag, critic_value_attention, bc_weight, recipe");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
   if (c.mean_rollout_n_step > 0 && c.mean_rollouts <= 0)

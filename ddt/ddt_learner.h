@@ -93,6 +93,13 @@ struct DdtConfig {
   /// sides of mu (a tight turn), their pulls on mu cancel and the mean keeps an action no sample is rated for
   /// (docs/results-vpam.md, session 14).
   double mean_action_q = 0;
+  /// Behaviour cloning on the batch's demo rows (a deviation, default 0 = SAC's actor loss): the actor loss adds
+  /// this weight times the mean over each group's demo rows (the demo's own transitions, demo_share of its rows) of
+  /// |scale tanh(mu(s_i)) - a_i|^2, kept only where the critics rate the demo action a_i at least as high as the
+  /// mean action (the Q-filter of Nair et al., ICRA 2018, as in DDPGfD-style agents). SAC's actor learns "follow
+  /// the demo" only through dQ/da; the demo rows give it that function as a supervised target on all training
+  /// demos, for the new demos whose mean action does not take a demo's turn (demo 44, docs/results-vpam.md).
+  double bc_weight = 0;
   /// An exponential moving average of the actor's weights as the evaluated policy (a deviation, default 0 = the
   /// last actor): after every actor step the average moves by this rate toward the actor (as the critics' targets
   /// move by tau), and the imitator, the saved model and the learning curve's scores use the average. Training is

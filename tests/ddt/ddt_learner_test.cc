@@ -574,6 +574,15 @@ TEST(DdtLearner, DefaultOffOptionsChangeTrainingDeterministically) {
          EXPECT_TRUE(j["critic"].value("end_flag", false));
        },
        {{"end_flag", "2"}, {"end_flag", "yes"}}},
+      // Behaviour cloning on the demo rows, Q-filtered.
+      {"bc_weight",
+       "single-map/no-obstacles/coords",
+       [](DdtConfig& c) { c.bc_weight = 2; },
+       [](const json& j) {
+         EXPECT_DOUBLE_EQ(j["bc_weight"].value("weight", 0.0), 2.0);
+         EXPECT_EQ(j["bc_weight"].value("filter", ""), "q");
+       },
+       {{"bc_weight", "-1"}, {"bc_weight", "lots"}}},
       // Self-attention over the critic's value tokens (the authors' critic encoder); the actor keeps none.
       {"critic_value_attention",
        "single-map/no-obstacles/coords",
@@ -897,6 +906,37 @@ TEST(DdtLearner, NonFiniteTrainingStopsWithAClearMessage) {
 
 namespace osil::ddt {
 namespace {
+
+// bc_weight: the demo rows pull the mean action toward the demo's actions, on the training demos' own states. The
+// same short training without it leaves the mean action further from them (the SAC loss alone moves it slowly).
+TEST(DdtLearner, BehaviourCloningPullsTheMeanActionTowardTheDemoActions) {
+  Fixture f;
+  TrainContext ctx = f.ctx(3, "", 1);  // one training demo, half of each batch its own transitions
+  DdtConfig plain = tiny(1500);
+  plain.demos_per_batch = 1;
+  plain.demo_share = 0.5;
+  plain.updates_per_step = 0.5;
+  DdtConfig cloned = plain;
+  cloned.bc_weight = 10;
+  auto a = f.learner(plain), b = f.learner(cloned);
+  a->train(ctx);
+  b->train(ctx);
+  const Demo& demo = *ctx.seen[0];
+  const auto error = [&](const Learner& l) {
+    auto im = l.imitator(demo);
+    double e = 0;
+    float x[2];
+    for (int t = 0; t < demo.length; ++t) {
+      im->act(demo.state(t, 10), x);
+      const float* ref = demo.action(t, 2);
+      e += (x[0] - ref[0]) * (x[0] - ref[0]) + (x[1] - ref[1]) * (x[1] - ref[1]);
+    }
+    return e / demo.length;
+  };
+  const double without = error(*a), with = error(*b);
+  std::printf("mean squared action error on the training demo: %.4f without, %.4f with bc_weight=10\n", without, with);
+  EXPECT_LT(with, 0.75 * without);  // measured: 0.42 against 0.80
+}
 
 // A one-demo toy: the shortest demo of the smoke map, learned from scratch in seconds.
 TEST(DdtLearner, LearnsAOneDemoToyMaze) {
