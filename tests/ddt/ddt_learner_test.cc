@@ -89,6 +89,21 @@ void expect_same_actions(const Learner& a, const Learner& b, const Demo& demo) {
   }
 }
 
+// Edits a saved model's or checkpoint's JSON file, then expects load() to refuse the folder with an InputError
+// whose message contains `needle` (a named refusal, not a torch error).
+void expect_load_refused_after_edit(Fixture& f, const std::string& dir, const std::string& file,
+                                    const std::function<void(json&)>& edit, const std::string& needle) {
+  json j = read_json_file(dir + "/" + file);
+  edit(j);
+  write_json_file(dir + "/" + file, j);
+  try {
+    f.learner(tiny(300))->load(dir);
+    ADD_FAILURE() << "'" << dir << "' was loaded after the edit of " << file;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
 // Episodes in one training-outcome tally (a curve point's "train" or "train_mean", a checkpoint's *_outcomes).
 int64_t tallied_episodes(const json& tally) {
   int64_t n = 0;
@@ -247,15 +262,8 @@ TEST(DdtLearner, SaveLoadRoundTripGivesTheSameActions) {
   flagged.actor.end_flag = flagged.critic.end_flag = true;
   EXPECT_TRUE(trained_then_loaded(flagged, "end-flag")->ddt_config().actor.end_flag);
   // A model of the older network layout (no "network_format" field) is refused by name, not by a torch error.
-  json old = read_json_file(dir + "/config.json");
-  old.erase("network_format");
-  write_json_file(dir + "/config.json", old);
-  try {
-    f.learner(tiny(300))->load(dir);
-    ADD_FAILURE() << "an old-format model was loaded";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("network format 1"), std::string::npos) << e.what();
-  }
+  expect_load_refused_after_edit(
+      f, dir, "config.json", [](json& j) { j.erase("network_format"); }, "network format 1");
 }
 
 // eval_policy=sample: the imitator acts with policy samples whose noise is a function of the demo and of the
@@ -402,15 +410,9 @@ TEST(DdtLearner, CriticValueAttentionIsRecordedAndReloadedWithTheCritics) {
   for (size_t i = 0; i < qa.size(); ++i) EXPECT_EQ(qa[i], qb[i]) << "move " << i;
   expect_same_actions(*a, *b, demo);
   // A checkpoint whose actor claims it is refused by name.
-  json state = read_json_file(ckpt + "/state.json");
-  state["config"]["actor"]["value_attention_layers"] = 1;
-  write_json_file(ckpt + "/state.json", state);
-  try {
-    f.learner(tiny(300))->load(ckpt);
-    ADD_FAILURE() << "an actor with value self-attention was loaded";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("value self-attention"), std::string::npos) << e.what();
-  }
+  expect_load_refused_after_edit(
+      f, ckpt, "state.json", [](json& j) { j["config"]["actor"]["value_attention_layers"] = 1; },
+      "value self-attention");
   DdtLearner bad;
   EXPECT_THROW(bad.set_options({{"critic_value_attention", "-1"}}), InputError);
   EXPECT_THROW(bad.set_options({{"critic_value_attention", "two"}}), InputError);
