@@ -71,16 +71,15 @@ BENCHMARK(BM_DdtTrunkNaive)->Arg(6)->Arg(1)->Unit(benchmark::kMillisecond)->Iter
 
 namespace {
 
-// One full SAC update (both critics, targets, actor, temperature), batch 256, demos of 40 steps, at each preset.
-// dropout < 0: the preset's (the paper preset's 0.1, none in the others).
+// One full SAC update (both critics, targets, actor, temperature), batch 256, demos of 40 steps, at each preset;
+// `variant` changes the preset's configuration (an option's cost).
+using ConfigVariant = void (*)(osil::ddt::DdtConfig&);
 void BM_DdtSacUpdate(benchmark::State& state, const std::string& preset, int demos_per_batch,
-                     bool separate_critic_trunks = false, double dropout = -1, int64_t critic_value_attention = 0) {
+                     ConfigVariant variant = nullptr) {
   use_one_thread();
   osil::ddt::DdtLearner learner;
   osil::ddt::DdtConfig c = osil::ddt::ddt_preset(preset, 10, 2);
-  if (separate_critic_trunks) c.critic.shared_trunk = false;
-  if (dropout >= 0) c.actor.dropout = c.critic.dropout = dropout;
-  c.critic.value_attention_layers = critic_value_attention;
+  if (variant) variant(c);
   c.batch = state.range(0);
   c.demos_per_batch = demos_per_batch;
   learner.set_config(c);
@@ -106,12 +105,14 @@ BENCHMARK_CAPTURE(BM_DdtSacUpdate, standard, std::string("standard"), 8)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(10);
 // The standard preset with the authors' dropout (dropout=0.1): the masks' cost.
-BENCHMARK_CAPTURE(BM_DdtSacUpdate, standard_dropout, std::string("standard"), 8, false, 0.1)
+BENCHMARK_CAPTURE(BM_DdtSacUpdate, standard_dropout, std::string("standard"), 8,
+                  [](osil::ddt::DdtConfig& c) { c.actor.dropout = c.critic.dropout = 0.1; })
     ->Arg(256)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(10);
 // The standard preset with two self-attention layers over the critic's value tokens (critic_value_attention=2).
-BENCHMARK_CAPTURE(BM_DdtSacUpdate, standard_critic_value_attention, std::string("standard"), 8, false, -1, 2)
+BENCHMARK_CAPTURE(BM_DdtSacUpdate, standard_critic_value_attention, std::string("standard"), 8,
+                  [](osil::ddt::DdtConfig& c) { c.critic.value_attention_layers = 2; })
     ->Arg(256)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(10);
@@ -123,7 +124,8 @@ BENCHMARK_CAPTURE(BM_DdtSacUpdate, quick, std::string("quick"), 4)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(20);
 // The quick preset with critic_trunk=separate (its default before session 4 shared the twin critics' trunk).
-BENCHMARK_CAPTURE(BM_DdtSacUpdate, quick_separate_critic_trunks, std::string("quick"), 4, true)
+BENCHMARK_CAPTURE(BM_DdtSacUpdate, quick_separate_critic_trunks, std::string("quick"), 4,
+                  [](osil::ddt::DdtConfig& c) { c.critic.shared_trunk = false; })
     ->Arg(256)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(20);

@@ -20,6 +20,23 @@ NetDef small() {
 
 class Scores : public ::testing::TestWithParam<bool> {};  // tied-distance scores?
 
+// The batching invariants every trunk option keeps: grouped attention equals the naive (per-query) one, demo 1's
+// padded tokens (from `length` on) can hold anything, and demo 1 alone equals itself in the padded batch. Returns
+// the grouped output.
+torch::Tensor expect_batching_invariants(DemoTransformer& trunk, const torch::Tensor& obs, const torch::Tensor& ds,
+                                         const torch::Tensor& da, const torch::Tensor& pad, int64_t length) {
+  using torch::indexing::Slice;
+  const auto grouped = trunk->forward(obs, trunk->encode_demo(ds, da, pad));
+  EXPECT_LT((grouped - trunk->forward_naive(obs, ds, da, pad)).abs().max().item<float>(), 1e-5);
+  auto ds2 = ds.clone();
+  ds2.index_put_({1, Slice(length, ds.size(1))}, 1000.0);
+  EXPECT_LT((trunk->forward(obs, trunk->encode_demo(ds2, da, pad)) - grouped).abs().max().item<float>(), 1e-5);
+  const auto alone = trunk->forward(obs.slice(0, 1, 2), trunk->encode_demo(ds.slice(0, 1, 2).slice(1, 0, length),
+                                                                           da.slice(0, 1, 2).slice(1, 0, length), {}));
+  EXPECT_LT((alone - grouped.slice(1, 1, 2)).abs().max().item<float>(), 1e-5);
+  return grouped;
+}
+
 TEST_P(Scores, GroupedAttentionEqualsNaiveAttention) {
   torch::manual_seed(1);
   NetDef def = small();
@@ -30,18 +47,7 @@ TEST_P(Scores, GroupedAttentionEqualsNaiveAttention) {
   auto pad = torch::zeros({G, L}, torch::kBool);
   pad.index_put_({1, torch::indexing::Slice(4, L)}, true);  // demo 1 is 4 steps long
   pad.index_put_({2, torch::indexing::Slice(6, L)}, true);
-  const auto grouped = trunk->forward(obs, trunk->encode_demo(ds, da, pad));
-  const auto naive = trunk->forward_naive(obs, ds, da, pad);
-  EXPECT_LT((grouped - naive).abs().max().item<float>(), 1e-5);
-  // Padding is ignored: the padded tokens of demo 1 can hold anything.
-  auto ds2 = ds.clone();
-  ds2.index_put_({1, torch::indexing::Slice(4, L)}, 1000.0);
-  const auto grouped2 = trunk->forward(obs, trunk->encode_demo(ds2, da, pad));
-  EXPECT_LT((grouped2 - grouped).abs().max().item<float>(), 1e-5);
-  // And a demo evaluated alone equals the same demo in the padded batch.
-  const auto alone = trunk->forward(
-      obs.slice(0, 1, 2), trunk->encode_demo(ds.slice(0, 1, 2).slice(1, 0, 4), da.slice(0, 1, 2).slice(1, 0, 4), {}));
-  EXPECT_LT((alone - grouped.slice(1, 1, 2)).abs().max().item<float>(), 1e-5);
+  expect_batching_invariants(trunk, obs, ds, da, pad, 4);
 }
 
 INSTANTIATE_TEST_SUITE_P(Networks, Scores, ::testing::Values(false, true));
@@ -59,11 +65,7 @@ TEST_P(Scores, PositionPriorKeepsGroupedEqualToNaive) {
   const auto obs = torch::randn({G, M, 10}) * 3, ds = torch::randn({G, L, 10}) * 3, da = torch::randn({G, L, 2});
   auto pad = torch::zeros({G, L}, torch::kBool);
   pad.index_put_({1, torch::indexing::Slice(3, L)}, true);
-  const auto grouped = trunk->forward(obs, trunk->encode_demo(ds, da, pad));
-  EXPECT_LT((grouped - trunk->forward_naive(obs, ds, da, pad)).abs().max().item<float>(), 1e-5);
-  auto ds2 = ds.clone();
-  ds2.index_put_({1, torch::indexing::Slice(3, L)}, 1000.0);
-  EXPECT_LT((trunk->forward(obs, trunk->encode_demo(ds2, da, pad)) - grouped).abs().max().item<float>(), 1e-5);
+  const auto grouped = expect_batching_invariants(trunk, obs, ds, da, pad, 3);
   NetDef off = def;
   off.position_prior = 0;
   DemoTransformer plain(off);
@@ -90,11 +92,7 @@ TEST(Networks, EndFlagMarksTheLastRealTokenOfEachDemo) {
   EXPECT_TRUE(
       torch::equal(flags, torch::tensor({{0, 0, 0, 0, 0, 1}, {0, 0, 1, 0, 0, 0}, {0, 0, 0, 0, 0, 1}}, torch::kFloat)));
   EXPECT_TRUE(torch::equal(trunk->value_tokens(ds, da, {}).select(-1, 12).sum(1), torch::ones({G})));
-  const auto grouped = trunk->forward(obs, trunk->encode_demo(ds, da, pad));
-  EXPECT_LT((grouped - trunk->forward_naive(obs, ds, da, pad)).abs().max().item<float>(), 1e-5);
-  const auto alone = trunk->forward(
-      obs.slice(0, 1, 2), trunk->encode_demo(ds.slice(0, 1, 2).slice(1, 0, 3), da.slice(0, 1, 2).slice(1, 0, 3), {}));
-  EXPECT_LT((alone - grouped.slice(1, 1, 2)).abs().max().item<float>(), 1e-5);
+  expect_batching_invariants(trunk, obs, ds, da, pad, 3);
   // The flag is an input the values depend on (it is wired in, not dropped).
   auto unflagged = tokens.clone();
   unflagged.select(-1, 12).zero_();
@@ -120,14 +118,7 @@ TEST_P(Scores, ValueSelfAttentionKeepsGroupedEqualToNaive) {
   const auto obs = torch::randn({G, M, 10}), ds = torch::randn({G, L, 10}), da = torch::randn({G, L, 2});
   auto pad = torch::zeros({G, L}, torch::kBool);
   pad.index_put_({1, torch::indexing::Slice(3, L)}, true);  // demo 1 is 3 steps long
-  const auto grouped = trunk->forward(obs, trunk->encode_demo(ds, da, pad));
-  EXPECT_LT((grouped - trunk->forward_naive(obs, ds, da, pad)).abs().max().item<float>(), 1e-5);
-  auto ds2 = ds.clone();
-  ds2.index_put_({1, torch::indexing::Slice(3, L)}, 1000.0);
-  EXPECT_LT((trunk->forward(obs, trunk->encode_demo(ds2, da, pad)) - grouped).abs().max().item<float>(), 1e-5);
-  const auto alone = trunk->forward(
-      obs.slice(0, 1, 2), trunk->encode_demo(ds.slice(0, 1, 2).slice(1, 0, 3), da.slice(0, 1, 2).slice(1, 0, 3), {}));
-  EXPECT_LT((alone - grouped.slice(1, 1, 2)).abs().max().item<float>(), 1e-5);
+  expect_batching_invariants(trunk, obs, ds, da, pad, 3);
   torch::NoGradGuard guard;
   auto moved = ds.clone();
   moved.index_put_({0, L - 1}, moved.index({0, L - 1}) + 1.0);  // only demo 0's last token changes
