@@ -157,6 +157,7 @@ json DdtConfig::to_json() const {
   if (mean_rollouts > 0 && mean_rollout_n_step > 0) j["mean_rollout_n_step"] = mean_rollout_n_step;  // absent = n_step
   if (mean_action_q > 0) j["mean_action_q"] = mean_action_q;                     // absent = SAC's actor loss
   if (bc_weight > 0) j["bc_weight"] = {{"weight", bc_weight}, {"filter", "q"}};  // absent = SAC's actor loss
+  if (bc_weight > 0 && bc_nearest_rows) j["bc_weight"]["rows"] = "nearest";      // absent = the demo rows
   if (actor_ema > 0) j["actor_ema"] = actor_ema;                                 // absent = the last actor is evaluated
   if (eval_sample) j["eval_policy"] = "sample";  // absent = the deterministic mean action
   if (eval_q_select) j["eval_policy"] = {{"name", "q-select"}, {"margin", q_select_margin}};
@@ -275,6 +276,7 @@ struct DdtLearner::State {
   double update_debt = 0;
   std::vector<DemoBuffer> buffers;
   std::vector<DemoTransitions> demo_rows;
+  torch::Tensor position_index;  ///< The observation's position dimensions (bc_rows=nearest reads them).
   /// The curriculum's record: per demo, its last (up to) 100 training episodes, 1 = failed (the authors' window).
   std::vector<std::vector<uint8_t>> outcomes;
   json curve = json::array();
@@ -353,6 +355,21 @@ const DdtLearner::Stats& DdtLearner::stats() const {
   return state_ ? state_->stats : empty;
 }
 
+namespace {
+
+// The agent's position in the observation (the position prior and bc_rows=nearest read it): the dimensions named
+// "x ..." and "y ..." [world units].
+std::vector<int64_t> observation_position_dims(const TaskSpaces& spaces) {
+  std::vector<int64_t> dims;
+  for (size_t i = 0; i < spaces.observation.names.size(); ++i) {
+    const std::string& name = spaces.observation.names[i];
+    if (name.rfind("x ", 0) == 0 || name.rfind("y ", 0) == 0) dims.push_back(static_cast<int64_t>(i));
+  }
+  return dims;
+}
+
+}  // namespace
+
 void DdtLearner::setup(const TaskSpaces& spaces) {
   Learner::setup(spaces);
   use_one_thread();
@@ -360,15 +377,14 @@ void DdtLearner::setup(const TaskSpaces& spaces) {
   // The preset and the options were applied by set_budget / set_options; only the sizes come from the task.
   config_.actor.obs_dim = config_.critic.obs_dim = od;
   config_.actor.act_dim = config_.critic.act_dim = ad;
-  // The position prior reads the agent's position: the observation dimensions named "x ..." and "y ...".
-  std::vector<int64_t> position_dims;
-  for (size_t i = 0; i < spaces.observation.names.size(); ++i) {
-    const std::string& name = spaces.observation.names[i];
-    if (name.rfind("x ", 0) == 0 || name.rfind("y ", 0) == 0) position_dims.push_back(static_cast<int64_t>(i));
-  }
+  const std::vector<int64_t> position_dims = observation_position_dims(spaces);
   if (config_.actor.position_prior > 0 && position_dims.empty())
     throw InputError(
         "ddt option position_prior needs the agent's position in the observation (dimensions named "
+        "'x ...' and 'y ...'); this task has none (a no-coords setting?)");
+  if (config_.bc_weight > 0 && config_.bc_nearest_rows && position_dims.empty())
+    throw InputError(
+        "ddt option bc_rows=nearest needs the agent's position in the observation (dimensions named "
         "'x ...' and 'y ...'); this task has none (a no-coords setting?)");
   for (NetDef* n : {&config_.actor, &config_.critic}) {
     n->obs_low = spaces.observation.low;
@@ -483,17 +499,31 @@ void sac_update(DdtLearner::State& S, const DdtConfig& c, size_t od, size_t ad, 
     torch::Tensor actor_total = actor_loss;
     if (c.mean_action_q > 0)  // the evaluated (mean) action climbs the critic too
       actor_total = actor_total - c.mean_action_q * S.critics->head(features, ps.mean_action).amin(0).mean();
-    if (c.bc_weight > 0 && m_demo > 0) {  // behaviour cloning on the demo rows, where the critics agree (Q-filter)
-      const auto demo_part = [&](const torch::Tensor& x) { return x.slice(1, 0, m_demo); };  // [G, m_demo, act]
-      const torch::Tensor demo_features = features.slice(2, 0, m_demo);                      // [E, G, m_demo, d]
-      torch::Tensor keep;
+    // Behaviour cloning where the critics agree (Q-filter): the demo rows toward their own actions, or
+    // (bc_rows=nearest) every row toward the action of the demo step nearest to its position.
+    const int64_t bc_rows = c.bc_nearest_rows ? M : m_demo;
+    if (c.bc_weight > 0 && bc_rows > 0) {
+      const auto rows = [&](const torch::Tensor& x) { return x.slice(1, 0, bc_rows); };  // [G, rows, ...]
+      const torch::Tensor bc_features = features.slice(2, 0, bc_rows);                   // [E, G, rows, d]
+      torch::Tensor target, keep;
       {
         torch::NoGradGuard guard;
-        const torch::Tensor q_demo = S.critics->head(demo_features, demo_part(act)).amin(0);
-        const torch::Tensor q_mean = S.critics->head(demo_features, demo_part(ps.mean_action)).amin(0);
-        keep = (q_demo >= q_mean).to(torch::kFloat);  // [G, m_demo]
+        if (c.bc_nearest_rows) {
+          TORCH_CHECK(S.position_index.numel() > 0, "bc_rows=nearest without position dimensions");
+          const torch::Tensor p = obs.index_select(2, S.position_index);         // [G, M, 2]
+          const torch::Tensor pd = db.states.index_select(2, S.position_index);  // [G, L, 2]
+          torch::Tensor d2 = (p.unsqueeze(2) - pd.unsqueeze(1)).pow(2).sum(-1);  // [G, M, L]
+          if (db.pad.defined()) d2 = d2.masked_fill(db.pad.unsqueeze(1), std::numeric_limits<float>::infinity());
+          const torch::Tensor nearest = d2.argmin(2);  // [G, M]
+          target = db.actions.gather(1, nearest.unsqueeze(-1).expand({K, M, static_cast<int64_t>(ad)}));
+        } else {
+          target = rows(act);
+        }
+        const torch::Tensor q_target = S.critics->head(bc_features, target).amin(0);
+        const torch::Tensor q_mean = S.critics->head(bc_features, rows(ps.mean_action)).amin(0);
+        keep = (q_target >= q_mean).to(torch::kFloat);  // [G, rows]
       }
-      const torch::Tensor err = (demo_part(ps.mean_action) - demo_part(act)).pow(2).sum(-1);
+      const torch::Tensor err = (rows(ps.mean_action) - target).pow(2).sum(-1);
       actor_total = actor_total + c.bc_weight * (keep * err).mean();
     }
     if (c.actor_probes > 0) {  // probe-action improvement: pull the mean toward a clearly better probe action
@@ -562,6 +592,7 @@ void DdtLearner::train(const TrainContext& ctx) {
       }
   }
   state_ = std::make_unique<State>(c, ctx.seed);
+  state_->position_index = torch::tensor(observation_position_dims(spaces_), torch::kLong);
   critics_loaded_ = true;
   State& S = *state_;
   const int n_demos = static_cast<int>(tasks.size());  // buffers, demo rows and the curriculum are per task
@@ -965,6 +996,7 @@ void DdtLearner::train(const TrainContext& ctx) {
 
 void DdtLearner::prepare_synthetic(int n_demos, int length, uint64_t seed) {
   state_ = std::make_unique<State>(config_, seed);
+  state_->position_index = torch::tensor(observation_position_dims(spaces_), torch::kLong);
   const size_t od = spaces_.observation.dim(), ad = spaces_.action.dim();
   Rng rng(seed);
   state_->buffers.resize(static_cast<size_t>(n_demos));
@@ -1361,6 +1393,9 @@ void DdtLearner::apply_options() {
       c.mean_action_q = number(k, v, 0, 100);
     } else if (k == "bc_weight") {
       c.bc_weight = number(k, v, 0, 1e4);
+    } else if (k == "bc_rows") {
+      if (v != "demo" && v != "nearest") throw InputError("ddt option bc_rows=" + v + " must be demo or nearest");
+      c.bc_nearest_rows = v == "nearest";
     } else if (k == "actor_ema") {
       c.actor_ema = number(k, v, 0, 1);
     } else if (k == "dropout") {
@@ -1383,9 +1418,11 @@ void DdtLearner::apply_options() {
           "disturbance_start_noise, actor_probes, actor_probe_margin, actor_probe_weight, noise_correlation, n_step, "
           "mean_rollouts, mean_rollout_n_step, mean_action_q, actor_ema, eval_policy, q_select_margin, dropout, "
           "prefix_tasks, "
-          "prefix_min_length, end_flag, critic_value_attention, bc_weight, recipe");
+          "prefix_min_length, end_flag, critic_value_attention, bc_weight, bc_rows, recipe");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
+  if (c.bc_nearest_rows && c.bc_weight <= 0)
+    throw InputError("ddt option bc_rows chooses the rows bc_weight clones: set bc_weight > 0 too");
   if (c.mean_rollout_n_step > 0 && c.mean_rollouts <= 0)
     throw InputError("ddt option mean_rollout_n_step acts on mean-action episodes only: set mean_rollouts > 0 too");
 }

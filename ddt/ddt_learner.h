@@ -100,6 +100,13 @@ struct DdtConfig {
   /// the demo" only through dQ/da; the demo rows give it that function as a supervised target on all training
   /// demos, for the new demos whose mean action does not take a demo's turn (demo 44, docs/results-vpam.md).
   double bc_weight = 0;
+  /// Which rows `bc_weight` clones: false = the demo rows toward their own actions (the default); true
+  /// (`bc_rows=nearest`) = every row of the batch, rollout rows included, toward the action of the demo step nearest
+  /// to the row's position (the OSIL reward's a-bar; VPAM's `coords` settings), under the same Q-filter. The demo
+  /// rows never show a blocked state, so cloning them also pulls the actor into obstacles; on rollout rows the filter
+  /// can refuse the pull where the critics rate the demo's action below the mean action (docs/results-vpam.md,
+  /// session 23).
+  bool bc_nearest_rows = false;
   /// An exponential moving average of the actor's weights as the evaluated policy (a deviation, default 0 = the
   /// last actor): after every actor step the average moves by this rate toward the actor (as the critics' targets
   /// move by tau), and the imitator, the saved model and the learning curve's scores use the average. Training is

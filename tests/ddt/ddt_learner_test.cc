@@ -585,6 +585,15 @@ TEST(DdtLearner, DefaultOffOptionsChangeTrainingDeterministically) {
          EXPECT_EQ(j["bc_weight"].value("filter", ""), "q");
        },
        {{"bc_weight", "-1"}, {"bc_weight", "lots"}}},
+      // The same on every row, toward the nearest demo step's action; bc_rows alone clones nothing and is refused.
+      {"bc_weight",
+       "single-map/no-obstacles/coords",
+       [](DdtConfig& c) {
+         c.bc_weight = 2;
+         c.bc_nearest_rows = true;
+       },
+       [](const json& j) { EXPECT_EQ(j["bc_weight"].value("rows", ""), "nearest"); },
+       {{"bc_rows", "all"}, {"bc_rows", "nearest"}}},
       // Self-attention over the critic's value tokens (the authors' critic encoder); the actor keeps none.
       {"critic_value_attention",
        "single-map/no-obstacles/coords",
@@ -938,6 +947,46 @@ TEST(DdtLearner, BehaviourCloningPullsTheMeanActionTowardTheDemoActions) {
   const double without = error(*a), with = error(*b);
   std::printf("mean squared action error on the training demo: %.4f without, %.4f with bc_weight=10\n", without, with);
   EXPECT_LT(with, 0.75 * without);  // measured: 0.42 against 0.80
+}
+
+// bc_rows=nearest: with no demo rows in the batch (demo_share 0) the demo-row cloning has nothing to clone, and the
+// rollout rows' pull toward the nearest demo step's action still brings the mean action to the demo's. Refused where
+// the observation has no position.
+TEST(DdtLearner, NearestRowCloningPullsTheMeanActionWithoutDemoRows) {
+  Fixture f;
+  TrainContext ctx = f.ctx(3, "", 1);
+  DdtConfig demo_rows = tiny(1500);
+  demo_rows.demos_per_batch = 1;
+  demo_rows.demo_share = 0;
+  demo_rows.updates_per_step = 0.5;
+  demo_rows.bc_weight = 10;
+  DdtConfig nearest = demo_rows;
+  nearest.bc_nearest_rows = true;
+  auto a = f.learner(demo_rows), b = f.learner(nearest);
+  a->train(ctx);
+  b->train(ctx);
+  const Demo& demo = *ctx.seen[0];
+  const auto error = [&](const Learner& l) {
+    auto im = l.imitator(demo);
+    double e = 0;
+    float x[2];
+    for (int t = 0; t < demo.length; ++t) {
+      im->act(demo.state(t, 10), x);
+      const float* ref = demo.action(t, 2);
+      e += (x[0] - ref[0]) * (x[0] - ref[0]) + (x[1] - ref[1]) * (x[1] - ref[1]);
+    }
+    return e / demo.length;
+  };
+  const double without = error(*a), with = error(*b);
+  std::printf("mean squared action error on the training demo: %.4f demo rows (none), %.4f nearest rows\n", without,
+              with);
+  EXPECT_LT(with, 0.75 * without);
+  const std::string no_coords = "single-map/no-obstacles/no-coords";
+  const Dataset data = f.suite.generate_dataset(no_coords, 0, "smoke");
+  auto env = f.suite.make_env(no_coords, data);
+  DdtLearner blind;
+  blind.set_config(nearest);
+  EXPECT_THROW(blind.setup({env->observation_space(), env->action_space(), env->horizon()}), InputError);
 }
 
 // A one-demo toy: the shortest demo of the smoke map, learned from scratch in seconds.
