@@ -337,6 +337,16 @@ TEST(DdtLearner, TargetEntropyOptionMovesTheTemperatureAndBadExplorationOptionsA
   EXPECT_THROW(bad.set_options({{"start_noise", "0.9"}}), InputError);  // would start inside walls
 }
 
+// A configuration that reads the agent's position is refused, at setup, on a task whose observation has none.
+void expect_refused_without_coordinates(Fixture& f, const DdtConfig& c) {
+  const std::string no_coords = "single-map/no-obstacles/no-coords";
+  const Dataset data = f.suite.generate_dataset(no_coords, 0, "smoke");
+  auto env = f.suite.make_env(no_coords, data);
+  DdtLearner blind;
+  blind.set_config(c);
+  EXPECT_THROW(blind.setup({env->observation_space(), env->action_space(), env->horizon()}), InputError);
+}
+
 // The position prior finds the agent's position by the observation's names, travels with a saved model, and is
 // refused where the observation has no position.
 TEST(DdtLearner, PositionPriorReadsTheCoordinatesAndRoundTrips) {
@@ -352,12 +362,7 @@ TEST(DdtLearner, PositionPriorReadsTheCoordinatesAndRoundTrips) {
   m->load(dir);
   EXPECT_EQ(m->ddt_config().actor.position_prior, 1.0);
   expect_same_actions(*l, *m, *f.data.split("new_demo")[0]);
-  const std::string no_coords = "single-map/no-obstacles/no-coords";
-  const Dataset data = f.suite.generate_dataset(no_coords, 0, "smoke");
-  auto env = f.suite.make_env(no_coords, data);
-  DdtLearner blind;
-  blind.set_config(c);
-  EXPECT_THROW(blind.setup({env->observation_space(), env->action_space(), env->horizon()}), InputError);
+  expect_refused_without_coordinates(f, c);
 }
 
 // render --q-probe reads the critics of a training checkpoint: loaded, they give the trained learner's values; a
@@ -918,33 +923,45 @@ TEST(DdtLearner, NonFiniteTrainingStopsWithAClearMessage) {
 namespace osil::ddt {
 namespace {
 
+// The mean squared difference between a learner's actions and the demo's own, on the demo's states.
+double demo_action_error(const Learner& l, const Demo& demo) {
+  auto im = l.imitator(demo);
+  double e = 0;
+  float x[2];
+  for (int t = 0; t < demo.length; ++t) {
+    im->act(demo.state(t, 10), x);
+    const float* ref = demo.action(t, 2);
+    e += (x[0] - ref[0]) * (x[0] - ref[0]) + (x[1] - ref[1]) * (x[1] - ref[1]);
+  }
+  return e / demo.length;
+}
+
+// Trains `base` and `cloned` on one training demo (same seed) and returns their demo_action_error on it.
+std::pair<double, double> cloning_errors(Fixture& f, const DdtConfig& base, const DdtConfig& cloned) {
+  TrainContext ctx = f.ctx(3, "", 1);
+  auto a = f.learner(base), b = f.learner(cloned);
+  a->train(ctx);
+  b->train(ctx);
+  return {demo_action_error(*a, *ctx.seen[0]), demo_action_error(*b, *ctx.seen[0])};
+}
+
+// A short one-demo training whose batches are its demo's buffers only; `demo_share` of each its own transitions.
+DdtConfig one_demo_config(double demo_share) {
+  DdtConfig c = tiny(1500);
+  c.demos_per_batch = 1;
+  c.demo_share = demo_share;
+  c.updates_per_step = 0.5;
+  return c;
+}
+
 // bc_weight: the demo rows pull the mean action toward the demo's actions, on the training demos' own states. The
 // same short training without it leaves the mean action further from them (the SAC loss alone moves it slowly).
 TEST(DdtLearner, BehaviourCloningPullsTheMeanActionTowardTheDemoActions) {
   Fixture f;
-  TrainContext ctx = f.ctx(3, "", 1);  // one training demo, half of each batch its own transitions
-  DdtConfig plain = tiny(1500);
-  plain.demos_per_batch = 1;
-  plain.demo_share = 0.5;
-  plain.updates_per_step = 0.5;
+  const DdtConfig plain = one_demo_config(0.5);  // half of each batch the demo's own transitions
   DdtConfig cloned = plain;
   cloned.bc_weight = 10;
-  auto a = f.learner(plain), b = f.learner(cloned);
-  a->train(ctx);
-  b->train(ctx);
-  const Demo& demo = *ctx.seen[0];
-  const auto error = [&](const Learner& l) {
-    auto im = l.imitator(demo);
-    double e = 0;
-    float x[2];
-    for (int t = 0; t < demo.length; ++t) {
-      im->act(demo.state(t, 10), x);
-      const float* ref = demo.action(t, 2);
-      e += (x[0] - ref[0]) * (x[0] - ref[0]) + (x[1] - ref[1]) * (x[1] - ref[1]);
-    }
-    return e / demo.length;
-  };
-  const double without = error(*a), with = error(*b);
+  const auto [without, with] = cloning_errors(f, plain, cloned);
   std::printf("mean squared action error on the training demo: %.4f without, %.4f with bc_weight=10\n", without, with);
   EXPECT_LT(with, 0.75 * without);  // measured: 0.42 against 0.80
 }
@@ -954,39 +971,15 @@ TEST(DdtLearner, BehaviourCloningPullsTheMeanActionTowardTheDemoActions) {
 // the observation has no position.
 TEST(DdtLearner, NearestRowCloningPullsTheMeanActionWithoutDemoRows) {
   Fixture f;
-  TrainContext ctx = f.ctx(3, "", 1);
-  DdtConfig demo_rows = tiny(1500);
-  demo_rows.demos_per_batch = 1;
-  demo_rows.demo_share = 0;
-  demo_rows.updates_per_step = 0.5;
+  DdtConfig demo_rows = one_demo_config(0);
   demo_rows.bc_weight = 10;
   DdtConfig nearest = demo_rows;
   nearest.bc_nearest_rows = true;
-  auto a = f.learner(demo_rows), b = f.learner(nearest);
-  a->train(ctx);
-  b->train(ctx);
-  const Demo& demo = *ctx.seen[0];
-  const auto error = [&](const Learner& l) {
-    auto im = l.imitator(demo);
-    double e = 0;
-    float x[2];
-    for (int t = 0; t < demo.length; ++t) {
-      im->act(demo.state(t, 10), x);
-      const float* ref = demo.action(t, 2);
-      e += (x[0] - ref[0]) * (x[0] - ref[0]) + (x[1] - ref[1]) * (x[1] - ref[1]);
-    }
-    return e / demo.length;
-  };
-  const double without = error(*a), with = error(*b);
+  const auto [without, with] = cloning_errors(f, demo_rows, nearest);
   std::printf("mean squared action error on the training demo: %.4f demo rows (none), %.4f nearest rows\n", without,
               with);
-  EXPECT_LT(with, 0.75 * without);
-  const std::string no_coords = "single-map/no-obstacles/no-coords";
-  const Dataset data = f.suite.generate_dataset(no_coords, 0, "smoke");
-  auto env = f.suite.make_env(no_coords, data);
-  DdtLearner blind;
-  blind.set_config(nearest);
-  EXPECT_THROW(blind.setup({env->observation_space(), env->action_space(), env->horizon()}), InputError);
+  EXPECT_LT(with, 0.75 * without);  // measured: 0.56 against 1.06
+  expect_refused_without_coordinates(f, nearest);
 }
 
 // A one-demo toy: the shortest demo of the smoke map, learned from scratch in seconds.
