@@ -378,14 +378,13 @@ void DdtLearner::setup(const TaskSpaces& spaces) {
   config_.actor.obs_dim = config_.critic.obs_dim = od;
   config_.actor.act_dim = config_.critic.act_dim = ad;
   const std::vector<int64_t> position_dims = observation_position_dims(spaces);
-  if (config_.actor.position_prior > 0 && position_dims.empty())
-    throw InputError(
-        "ddt option position_prior needs the agent's position in the observation (dimensions named "
-        "'x ...' and 'y ...'); this task has none (a no-coords setting?)");
-  if (config_.bc_weight > 0 && config_.bc_nearest_rows && position_dims.empty())
-    throw InputError(
-        "ddt option bc_rows=nearest needs the agent's position in the observation (dimensions named "
-        "'x ...' and 'y ...'); this task has none (a no-coords setting?)");
+  const char* reads_position = config_.actor.position_prior > 0                   ? "position_prior"
+                               : config_.bc_weight > 0 && config_.bc_nearest_rows ? "bc_rows=nearest"
+                                                                                  : nullptr;
+  if (reads_position && position_dims.empty())
+    throw InputError(std::string("ddt option ") + reads_position +
+                     " needs the agent's position in the observation (dimensions named 'x ...' and 'y ...'); "
+                     "this task has none (a no-coords setting?)");
   for (NetDef* n : {&config_.actor, &config_.critic}) {
     n->obs_low = spaces.observation.low;
     n->obs_high = spaces.observation.high;
@@ -510,9 +509,8 @@ void sac_update(DdtLearner::State& S, const DdtConfig& c, size_t od, size_t ad, 
         torch::NoGradGuard guard;
         if (c.bc_nearest_rows) {
           TORCH_CHECK(S.position_index.numel() > 0, "bc_rows=nearest without position dimensions");
-          const torch::Tensor p = obs.index_select(2, S.position_index);         // [G, M, 2]
-          const torch::Tensor pd = db.states.index_select(2, S.position_index);  // [G, L, 2]
-          torch::Tensor d2 = (p.unsqueeze(2) - pd.unsqueeze(1)).pow(2).sum(-1);  // [G, M, L]
+          torch::Tensor d2 = squared_distances(obs.index_select(2, S.position_index),
+                                               db.states.index_select(2, S.position_index));  // [G, M, L]
           if (db.pad.defined()) d2 = d2.masked_fill(db.pad.unsqueeze(1), std::numeric_limits<float>::infinity());
           const torch::Tensor nearest = d2.argmin(2);  // [G, M]
           target = db.actions.gather(1, nearest.unsqueeze(-1).expand({K, M, static_cast<int64_t>(ad)}));

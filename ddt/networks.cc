@@ -208,10 +208,12 @@ torch::Tensor DemoTransformerImpl::positions(const torch::Tensor& states) const 
   return states.index_select(-1, position_index);
 }
 
+torch::Tensor squared_distances(const torch::Tensor& a, const torch::Tensor& b) {
+  return (a.unsqueeze(2) - b.unsqueeze(1)).pow(2).sum(-1);
+}
+
 torch::Tensor DemoTransformerImpl::position_bias(const torch::Tensor& obs, const torch::Tensor& demo_positions) const {
-  const torch::Tensor p = positions(obs);                                                  // [G, M, P]
-  const torch::Tensor d2 = (p.unsqueeze(2) - demo_positions.unsqueeze(1)).pow(2).sum(-1);  // [G, M, L]
-  return -def.position_prior * d2;
+  return -def.position_prior * squared_distances(positions(obs), demo_positions);
 }
 
 torch::Tensor DemoTransformerImpl::encode_query(const torch::Tensor& obs) {

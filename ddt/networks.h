@@ -112,6 +112,10 @@ struct TokenEncoderImpl : torch::nn::Module {
 };
 TORCH_MODULE(TokenEncoder);
 
+/// Squared distances between every query and every demo token of its group: a [G, M, P], b [G, L, P] -> [G, M, L]
+/// (P position coordinates: the position prior's logits, bc_rows=nearest's nearest demo step).
+torch::Tensor squared_distances(const torch::Tensor& a, const torch::Tensor& b);
+
 /// Keys and values of a batch of demos, projected for every attention layer.
 struct DemoMemory {
   std::vector<torch::Tensor> keys, values;  ///< Per layer: [E, G, heads, L, d_head].
