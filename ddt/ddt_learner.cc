@@ -13,6 +13,7 @@
 #include "ddt/curriculum.h"
 #include "ddt/fast_actor.h"
 #include "ddt/n_step.h"
+#include "ddt/stall.h"
 #include "suites/core/error.h"
 #include "suites/core/rng.h"
 
@@ -152,6 +153,7 @@ json DdtConfig::to_json() const {
          {"curriculum", curriculum ? "failure-rate" : "uniform"}};
   if (timeouts_terminal) j["timeouts"] = "terminal";          // absent = bootstrapped: older configs keep their hashes
   if (stall_explore > 0) j["stall_explore"] = stall_explore;  // absent = off
+  if (stall_end > 0) j["stall_end"] = stall_end;              // absent = off
   if (n_step > 1) j["n_step"] = n_step;                       // absent = one-step targets
   if (mean_rollouts > 0) j["mean_rollouts"] = mean_rollouts;  // absent = every training episode samples
   if (mean_rollouts > 0 && mean_rollout_n_step > 0) j["mean_rollout_n_step"] = mean_rollout_n_step;  // absent = n_step
@@ -286,12 +288,15 @@ struct DdtLearner::State {
   struct TrainingOutcomes {
     int64_t episodes[2][3] = {};  ///< [undisturbed, disturbed][success, death, time-out]
     int64_t obstacles_ahead = 0, obstacles_passed = 0;
-    json to_json() const {
+    int64_t stall_ends = 0;  ///< c.stall_end: of the time-outs, those ended early as stalls
+    json to_json(bool with_stall_ends) const {
       const auto row = [](const int64_t* n) { return json{{"success", n[0]}, {"death", n[1]}, {"timeout", n[2]}}; };
-      return {{"undisturbed", row(episodes[0])},
-              {"disturbed", row(episodes[1])},
-              {"obstacles_ahead", obstacles_ahead},
-              {"obstacles_passed", obstacles_passed}};
+      json j = {{"undisturbed", row(episodes[0])},
+                {"disturbed", row(episodes[1])},
+                {"obstacles_ahead", obstacles_ahead},
+                {"obstacles_passed", obstacles_passed}};
+      if (with_stall_ends) j["stall_ends"] = stall_ends;  // absent when off: logs and checkpoints as before
+      return j;
     }
     void from_json(const json& j) {
       const char* cond[2] = {"undisturbed", "disturbed"};
@@ -300,6 +305,7 @@ struct DdtLearner::State {
         for (int b = 0; b < 3; ++b) episodes[a][b] = j.at(cond[a]).at(out[b]).get<int64_t>();
       obstacles_ahead = j.at("obstacles_ahead").get<int64_t>();
       obstacles_passed = j.at("obstacles_passed").get<int64_t>();
+      stall_ends = j.value("stall_ends", int64_t{0});
     }
   } train_outcomes, mean_outcomes;  // the policy-sample episodes; the mean-action ones (c.mean_rollouts)
 
@@ -748,11 +754,11 @@ void DdtLearner::train(const TrainContext& ctx) {
                {"rng", rng},
                {"outcomes", S.outcomes},
                {"curve", S.curve},
-               {"train_outcomes", S.train_outcomes.to_json()},
+               {"train_outcomes", S.train_outcomes.to_json(c.stall_end > 0)},
                // Time spent so far, so that a resumed run's timing covers all of its training.
                {"time_s", {{"update", S.stats.update_s}, {"act", S.stats.act_s}, {"env", S.stats.env_s}}},
                {"last_losses", {{"critic", S.stats.last_critic_loss}, {"actor", S.stats.last_actor_loss}}}};
-    if (c.mean_rollouts > 0) st["mean_outcomes"] = S.mean_outcomes.to_json();
+    if (c.mean_rollouts > 0) st["mean_outcomes"] = S.mean_outcomes.to_json(c.stall_end > 0);
     write_json_file((tmp / "state.json").string(), st);  // written last: its presence marks a complete checkpoint
     const fs::path old = ckpt + ".old";
     fs::remove_all(old);
@@ -801,8 +807,8 @@ void DdtLearner::train(const TrainContext& ctx) {
                        {"update_s", S.stats.update_s},
                        {"act_s", S.stats.act_s},
                        {"env_s", S.stats.env_s},
-                       {"train", S.train_outcomes.to_json()}});
-    if (c.mean_rollouts > 0) S.curve.back()["train_mean"] = S.mean_outcomes.to_json();
+                       {"train", S.train_outcomes.to_json(c.stall_end > 0)}});
+    if (c.mean_rollouts > 0) S.curve.back()["train_mean"] = S.mean_outcomes.to_json(c.stall_end > 0);
     if (S.actor_ema) {  // the live actor on the same episodes: the average's effect, paired
       const auto [live_seen, live_new] = scores(S.actor);
       S.curve.back()["live_actor"] = {{"seen_success", live_seen}, {"new_demo_success", live_new}};
@@ -837,6 +843,8 @@ void DdtLearner::train(const TrainContext& ctx) {
     std::vector<NStepQueue> queues(best_nearest.size(), NStepQueue(c.n_step, c.gamma, od, ad));
     std::vector<bool> noise_started(best_nearest.size(), false);
     std::vector<bool> acts_mean(best_nearest.size(), false);  // c.mean_rollouts: this episode acts with the mean
+    // c.stall_end: each episode's progress along its demo.
+    std::vector<ProgressWatch> progress_watch(best_nearest.size(), ProgressWatch(std::max(1, c.stall_end)));
     for (int e = 0; e < c.num_envs; ++e) {
       int di = static_cast<int>(S.rng.index(static_cast<uint64_t>(n_demos)));
       if (c.curriculum && !S.rng.bernoulli(0.1)) {  // the authors' sampler: proportional to failure rate
@@ -927,11 +935,18 @@ void DdtLearner::train(const TrainContext& ctx) {
           a = random_action.data();
         }
         const StepResult& r = env.step(a);
-        const bool end = r.terminated || r.truncated;
-        const OsilRewardTerms rw = osil_reward(c.reward, d, sim_dim, ad, sim.data(), a, r.reward,
-                                               c.reward.pays_bonus(r.terminated, r.truncated));
+        bool end = r.terminated || r.truncated;
+        OsilRewardTerms rw = osil_reward(c.reward, d, sim_dim, ad, sim.data(), a, r.reward,
+                                         c.reward.pays_bonus(r.terminated, r.truncated));
+        // c.stall_end: a stalled episode ends here, this step stored as a death would be.
+        const bool stall_ended = c.stall_end > 0 && !end && progress_watch[es].stalled_after(rw.nearest);
+        if (stall_ended) {
+          rw = osil_reward(c.reward, d, sim_dim, ad, sim.data(), a, -1.0, c.reward.pays_bonus(true, false));
+          end = true;
+        }
         DemoBuffer& buffer = S.buffers[static_cast<size_t>(demo_of[es])];
-        queues[es].step(obs[es].data(), a, rw.reward, r.obs, end, c.stores_terminal(r.terminated, r.truncated),
+        queues[es].step(obs[es].data(), a, rw.reward, r.obs, end,
+                        stall_ended || c.stores_terminal(r.terminated, r.truncated),
                         [&](const float* o, const float* act_row, float ret, const float* next, float term) {
                           buffer.push(o, act_row, ret, next, term, od, ad);
                         });
@@ -955,6 +970,7 @@ void DdtLearner::train(const TrainContext& ctx) {
           if (o.size() > 100) o.erase(o.begin());
           State::TrainingOutcomes& to = acts_mean[es] ? S.mean_outcomes : S.train_outcomes;
           ++to.episodes[env.disturbances() > 0 ? 1 : 0][r.info.success ? 0 : r.terminated ? 1 : 2];
+          to.stall_ends += stall_ended;
           for (int step : env.disturbance_steps())
             if (start_nearest[es] <= step + 2) {  // not already behind the agent at its start
               ++to.obstacles_ahead;
@@ -1325,6 +1341,8 @@ void DdtLearner::apply_options() {
       c.timeouts_terminal = v == "terminal";
     } else if (k == "stall_explore") {
       c.stall_explore = static_cast<int>(integer(k, v, 0, 1000));
+    } else if (k == "stall_end") {
+      c.stall_end = static_cast<int>(integer(k, v, 0, 1000));
     } else if (k == "eval_policy") {
       if (v != "mean" && v != "sample" && v != "q-select")
         throw InputError("ddt option eval_policy=" + v + " must be mean, sample or q-select");
@@ -1412,7 +1430,7 @@ void DdtLearner::apply_options() {
           "num_envs, warmup_steps, buffer_per_demo, gamma, alpha, eta, reward, optimizer, curriculum, "
           "eval_every_rounds, d_model, heads, ff, attention_layers, encoder_layers, checkpoint_every_s, "
           "architecture, attention_scores, critic_trunk, target_entropy, start_noise, obs_norm, "
-          "progress_bonus_at, position_prior, timeouts, stall_explore, disturbance_starts, "
+          "progress_bonus_at, position_prior, timeouts, stall_explore, stall_end, disturbance_starts, "
           "disturbance_start_noise, actor_probes, actor_probe_margin, actor_probe_weight, noise_correlation, n_step, "
           "mean_rollouts, mean_rollout_n_step, mean_action_q, actor_ema, eval_policy, q_select_margin, dropout, "
           "prefix_tasks, "

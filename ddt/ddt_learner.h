@@ -49,6 +49,12 @@ struct DdtConfig {
   /// learned from as any other. For the obstacle stall: the policy's own noise (sigma ~0.09 world units) never
   /// reaches a detour's 0.35-1.0 sidestep (docs/results-vpam.md, session 6).
   int stall_explore = 0;
+  /// Stalls end as failures in training rollouts (a deviation, default 0 = off): an episode whose furthest nearest
+  /// demo step has not advanced for this many steps ends there, its last transition stored as a death (task reward
+  /// -1, terminal, no bootstrap). The evaluated policy loses most new-demo obstacle episodes by waiting or cycling
+  /// in front of the obstacle until the time limit (docs/results-vpam.md, session 25); with the wait bootstrapped,
+  /// nothing in a time-out's rows says it failed. Tallied as time-outs, with `stall_ends` beside them.
+  int stall_end = 0;
   /// Exploring starts at disturbances in training rollouts (a deviation, default 0 = off): this share of training
   /// episodes asks the env to start one demo step before the last demo state in front of one of its obstacles
   /// (EpisodeSpec::start_before_disturbance), with uniform noise of half-width `disturbance_start_noise` [world

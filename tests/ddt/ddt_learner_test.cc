@@ -515,6 +515,12 @@ TEST(DdtLearner, DefaultOffOptionsChangeTrainingDeterministically) {
        [](DdtConfig& c) { c.stall_explore = 3; },
        [](const json& j) { EXPECT_EQ(j.value("stall_explore", 0), 3); },
        {{"stall_explore", "-1"}, {"stall_explore", "often"}}},
+      // Stalled episodes end as deaths.
+      {"stall_end",
+       "single-map/no-obstacles/coords",
+       [](DdtConfig& c) { c.stall_end = 3; },
+       [](const json& j) { EXPECT_EQ(j.value("stall_end", 0), 3); },
+       {{"stall_end", "-1"}, {"stall_end", "1001"}, {"stall_end", "soon"}}},
       // Starts next to an obstacle: needs an obstacle setting to act.
       {"disturbance_starts",
        "single-map/obstacles/coords:obstacle_probability=0.5",
@@ -657,6 +663,47 @@ TEST(DdtLearner, CurveLogsTrainingOutcomesAndObstaclesPassed) {
   EXPECT_GT(disturbed, 0);
   EXPECT_GE(ahead, disturbed);  // obstacles are placed ahead of the start only
   EXPECT_LE(passed, ahead);
+}
+
+// stall_end=N: training episodes that go N steps without a new furthest demo step end there, tallied as time-outs
+// and counted apart; episodes are shorter, so the same env steps make more of them; a resumed run equals an
+// uninterrupted one, tallies included.
+TEST(DdtLearner, StallEndEndsStalledTrainingEpisodesAndResumes) {
+  Fixture f;
+  DdtConfig c = tiny(400);
+  c.eval_every_rounds = 1;
+  c.eval_demos = 1;
+  // Sums of one count over a run's curve points: f(the point's training tally).
+  const auto sum = [](const std::string& path, const std::function<int64_t(const json&)>& f) {
+    int64_t n = 0;
+    for (const json& p : curve_points(path)) n += f(p.at("train"));
+    return n;
+  };
+  const auto stall_ends = [](const json& t) { return t.value("stall_ends", int64_t{-1}); };
+  const auto timeouts = [](const json& t) {
+    return t.at("undisturbed").at("timeout").get<int64_t>() + t.at("disturbed").at("timeout").get<int64_t>();
+  };
+  auto plain = f.learner(c);
+  plain->train(f.ctx(5, tmp("stall-plain")));
+  EXPECT_LT(sum(tmp_path("stall-plain"), stall_ends), 0) << "logged without the option";
+
+  c.stall_end = 4;
+  const std::string whole = tmp("stall-whole"), ckpt = tmp("stall-resumed");
+  auto straight = f.learner(c);
+  straight->train(f.ctx(5, whole));
+  const int64_t ends = sum(whole, stall_ends);
+  EXPECT_GT(ends, 0);
+  EXPECT_LE(ends, sum(whole, timeouts));
+  EXPECT_EQ(sum(whole, tallied_episodes), straight->stats().rounds * c.num_envs);
+  EXPECT_GT(straight->stats().rounds, plain->stats().rounds);
+
+  DdtConfig first = c;
+  first.env_steps = 150;
+  f.learner(first)->train(f.ctx(5, ckpt));
+  auto resumed = f.learner(c);
+  resumed->train(f.ctx(5, ckpt));
+  EXPECT_EQ(params_hash(resumed->actor()), params_hash(straight->actor()));
+  EXPECT_EQ(sum(ckpt, stall_ends), ends);
 }
 
 // mean_rollouts=1: every training episode acts with the mean action and is tallied apart ("train_mean"); a run
