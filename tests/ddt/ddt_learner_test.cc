@@ -60,6 +60,17 @@ struct Fixture {
     l->setup({env->observation_space(), env->action_space(), env->horizon()});
     return l;
   }
+  /// c trained to `stop_at` env steps with checkpoints into `ckpt` (as a killed run leaves it), then resumed from
+  /// them to c.env_steps: the resumed learner.
+  std::unique_ptr<DdtLearner> resumed(const DdtConfig& c, const std::string& ckpt, int64_t stop_at = 150,
+                                      uint64_t seed = 5) {
+    DdtConfig first = c;
+    first.env_steps = stop_at;
+    learner(first)->train(ctx(seed, ckpt));
+    auto l = learner(c);
+    l->train(ctx(seed, ckpt));
+    return l;
+  }
   /// A tiny learner trained with checkpoints into `ckpt` (critics included), for the Q diagnostics.
   std::unique_ptr<DdtLearner> trained_with_checkpoint(const std::string& ckpt, const DdtConfig& c = tiny(300)) {
     auto l = learner(c);
@@ -697,12 +708,7 @@ TEST(DdtLearner, StallEndEndsStalledTrainingEpisodesAndResumes) {
   EXPECT_EQ(sum(whole, tallied_episodes), straight->stats().rounds * c.num_envs);
   EXPECT_GT(straight->stats().rounds, plain->stats().rounds);
 
-  DdtConfig first = c;
-  first.env_steps = 150;
-  f.learner(first)->train(f.ctx(5, ckpt));
-  auto resumed = f.learner(c);
-  resumed->train(f.ctx(5, ckpt));
-  EXPECT_EQ(params_hash(resumed->actor()), params_hash(straight->actor()));
+  EXPECT_EQ(params_hash(f.resumed(c, ckpt)->actor()), params_hash(straight->actor()));
   EXPECT_EQ(sum(ckpt, stall_ends), ends);
 }
 
@@ -729,11 +735,7 @@ TEST(DdtLearner, MeanRolloutsAreTalliedApartAndResume) {
   EXPECT_EQ(sampled, 0);
   EXPECT_EQ(mean, straight->stats().rounds * c.num_envs);
 
-  DdtConfig first = c;
-  first.env_steps = 150;
-  f.learner(first)->train(f.ctx(5, ckpt));
-  auto resumed = f.learner(c);
-  resumed->train(f.ctx(5, ckpt));
+  auto resumed = f.resumed(c, ckpt);
   EXPECT_EQ(params_hash(resumed->actor()), params_hash(straight->actor()));
   EXPECT_EQ(tallies(ckpt).second, resumed->stats().rounds * c.num_envs);
 
@@ -840,12 +842,7 @@ TEST(DdtLearner, ActorAverageIsScoredAndSavedAndLeavesTrainingAlone) {
   for (const json& p : curve_points(tmp_path("ema-plain"))) EXPECT_FALSE(p.contains("live_actor"));
 
   // Resume: the checkpoint carries the average.
-  const std::string part = tmp("ema-resume");
-  DdtConfig first = avg;
-  first.env_steps = 150;
-  f.learner(first)->train(f.ctx(5, part));
-  auto resumed = f.learner(avg);
-  resumed->train(f.ctx(5, part));
+  auto resumed = f.resumed(avg, tmp("ema-resume"));
   auto straight = f.learner(avg);
   straight->train(f.ctx(5, ""));
   EXPECT_EQ(params_hash(resumed->evaluated_actor()), params_hash(straight->evaluated_actor()));
