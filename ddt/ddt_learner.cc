@@ -832,19 +832,20 @@ void DdtLearner::train(const TrainContext& ctx) {
     std::vector<int> demo_of(static_cast<size_t>(c.num_envs));
     std::vector<std::vector<float>> obs(static_cast<size_t>(c.num_envs));
     std::vector<bool> active(static_cast<size_t>(c.num_envs), true);
-    // Stall-triggered exploration (c.stall_explore): per episode, its best nearest demo step so far, the steps since
-    // it last advanced, and the random actions still to take.
-    std::vector<int> best_nearest(static_cast<size_t>(c.num_envs), -1), since_advance(best_nearest.size(), 0),
-        explore_left(best_nearest.size(), 0);
+    const size_t n_envs = static_cast<size_t>(c.num_envs);
+    // Stall-triggered exploration (c.stall_explore): per episode, its progress along the demo since the last
+    // exploration, and the random actions still to take.
+    std::vector<ProgressWatch> explore_watch(n_envs, ProgressWatch(std::max(1, c.stall_explore)));
+    std::vector<int> explore_left(n_envs, 0);
     // For the training-outcome log: each episode's nearest demo step at its start and the furthest it reached.
-    std::vector<int> start_nearest(best_nearest.size(), -1), reached(best_nearest.size(), -1);
+    std::vector<int> start_nearest(n_envs, -1), reached(n_envs, -1);
     // Correlated exploration noise (c.noise_correlation): each episode's AR(1) state, started at its first draw.
-    std::vector<float> noise_state(best_nearest.size() * ad, 0.0f);
-    std::vector<NStepQueue> queues(best_nearest.size(), NStepQueue(c.n_step, c.gamma, od, ad));
-    std::vector<bool> noise_started(best_nearest.size(), false);
-    std::vector<bool> acts_mean(best_nearest.size(), false);  // c.mean_rollouts: this episode acts with the mean
+    std::vector<float> noise_state(n_envs * ad, 0.0f);
+    std::vector<NStepQueue> queues(n_envs, NStepQueue(c.n_step, c.gamma, od, ad));
+    std::vector<bool> noise_started(n_envs, false);
+    std::vector<bool> acts_mean(n_envs, false);  // c.mean_rollouts: this episode acts with the mean
     // c.stall_end: each episode's progress along its demo.
-    std::vector<ProgressWatch> progress_watch(best_nearest.size(), ProgressWatch(std::max(1, c.stall_end)));
+    std::vector<ProgressWatch> progress_watch(n_envs, ProgressWatch(std::max(1, c.stall_end)));
     for (int e = 0; e < c.num_envs; ++e) {
       int di = static_cast<int>(S.rng.index(static_cast<uint64_t>(n_demos)));
       if (c.curriculum && !S.rng.bernoulli(0.1)) {  // the authors' sampler: proportional to failure rate
@@ -952,14 +953,9 @@ void DdtLearner::train(const TrainContext& ctx) {
                         });
         if (start_nearest[es] < 0) start_nearest[es] = rw.nearest;
         reached[es] = std::max(reached[es], rw.nearest);
-        if (c.stall_explore > 0) {
-          if (rw.nearest > best_nearest[es]) {
-            best_nearest[es] = rw.nearest;
-            since_advance[es] = 0;
-          } else if (++since_advance[es] >= c.stall_explore && explore_left[es] == 0) {
-            explore_left[es] = c.stall_explore;
-            since_advance[es] = 0;
-          }
+        if (c.stall_explore > 0 && explore_watch[es].stalled_after(rw.nearest) && explore_left[es] == 0) {
+          explore_left[es] = c.stall_explore;
+          explore_watch[es].restart();  // the next exploration after another stall_explore steps without progress
         }
         obs[static_cast<size_t>(e)].assign(r.obs, r.obs + od);
         if (end) {

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The stall signal of training rollouts (DdtConfig::stall_end): how long an episode has gone without reaching a
-// demo step further along than any it reached before.
+// The stall signal of training rollouts (DdtConfig::stall_end, stall_explore): how long an episode has gone without
+// reaching a demo step further along than any it reached before.
 #pragma once
 
 namespace osil::ddt {
@@ -23,6 +23,8 @@ class ProgressWatch {
     }
     return ++since_advance_ >= patience_;
   }
+  /// Counts the steps without progress from zero again, keeping the furthest step (stall_explore re-arms so).
+  void restart() { since_advance_ = 0; }
   int furthest() const { return furthest_; }
 
  private:
