@@ -14,12 +14,10 @@ critic's Q of the policy's move along the cycle and how much the best of the 32 
 re-rendered; pass --learner-option through --option for others. Run from the repository root after building.
 """
 import argparse
-import csv
 import json
 import math
-import os
-import subprocess
-import tempfile
+
+from rollout_csv import rollout_rows
 
 
 def period_of(xy, tol, longest=60):
@@ -45,45 +43,35 @@ def main():
                     help="time-outs of episodes with an obstacle placed (default) or without")
     a = ap.parse_args()
     run = json.load(open(a.run_file))
-    setting, budget = run["spec"]["setting"], run["spec"]["budget"]["name"]
     e = run["episodes"]
     picked = [i for i in range(len(e["demo"]))
               if e["split"][i] == a.split and e["timeout"][i]
               and (e["disturbances"][i] > 0) == (a.condition == "disturbed")][: a.episodes]
     periodic = 0
-    with tempfile.TemporaryDirectory() as tmp:
-        for i in picked:
-            csv_path = os.path.join(tmp, "q.csv")
-            cmd = ["build/osil-bench", "render", "--suite", run["spec"]["suite"], "--setting", setting, "--budget",
-                   budget, "--demo", str(e["demo"][i]), "--episode", str(e["episode"][i]), "--run-seed",
-                   str(run["spec"]["seed"]), "--learner", "ddt", "--model", a.critics_dir, "--q-probe", csv_path,
-                   "--out", os.path.join(tmp, "r.svg")]
-            for o in a.option:
-                cmd += ["--learner-option", o]
-            subprocess.run(cmd, check=True, capture_output=True)
-            rows = list(csv.DictReader(open(csv_path)))
-            xy = [(float(r["x"]), float(r["y"])) for r in rows]
-            tail = xy[-40:]
-            cx, cy = sum(p[0] for p in tail) / len(tail), sum(p[1] for p in tail) / len(tail)
-            radius = max(math.hypot(p[0] - cx, p[1] - cy) for p in tail)
-            near = [int(r["nearest_demo_step"]) for r in rows[-40:]]
-            p = period_of(xy, a.tolerance)
-            periodic += p is not None
-            line = (f"demo {e['demo'][i]:3d} episode {e['episode'][i]}  period {p}  radius of the last 40 steps "
-                    f"{radius:.2f}  nearest demo steps {min(near)}..{max(near)}")
-            if p is not None and "nearest_demo_dist [world units]" in rows[0]:
-                cycle = rows[-p:]
-                rewards, qs, gaps = [], [], []
-                for r in cycle:
-                    d = float(r["nearest_demo_dist [world units]"])
-                    da = math.hypot(float(r["policy_dx"]) - float(r["demo_dx"]), float(r["policy_dy"]) - float(r["demo_dy"]))
-                    rewards.append((1 - min(d + math.exp(-d) * da, 2.0)) / 10)
-                    qs.append(float(r["q_policy"]))
-                    gaps.append(float(r["q_best"]) - float(r["q_policy"]))
-                rbar = sum(rewards) / p
-                line += (f"  cycle reward {rbar:+.3f}/step (forever: {rbar / (1 - a.gamma):+.2f})  Q(policy) "
-                         f"{min(qs):.2f}..{max(qs):.2f}  best probe move above it by {min(gaps):.2f}..{max(gaps):.2f}")
-            print(line)
+    for i in picked:
+        rows = rollout_rows(run, i, a.critics_dir, a.option)
+        xy = [(float(r["x"]), float(r["y"])) for r in rows]
+        tail = xy[-40:]
+        cx, cy = sum(p[0] for p in tail) / len(tail), sum(p[1] for p in tail) / len(tail)
+        radius = max(math.hypot(p[0] - cx, p[1] - cy) for p in tail)
+        near = [int(r["nearest_demo_step"]) for r in rows[-40:]]
+        p = period_of(xy, a.tolerance)
+        periodic += p is not None
+        line = (f"demo {e['demo'][i]:3d} episode {e['episode'][i]}  period {p}  radius of the last 40 steps "
+                f"{radius:.2f}  nearest demo steps {min(near)}..{max(near)}")
+        if p is not None and "nearest_demo_dist [world units]" in rows[0]:
+            cycle = rows[-p:]
+            rewards, qs, gaps = [], [], []
+            for r in cycle:
+                d = float(r["nearest_demo_dist [world units]"])
+                da = math.hypot(float(r["policy_dx"]) - float(r["demo_dx"]), float(r["policy_dy"]) - float(r["demo_dy"]))
+                rewards.append((1 - min(d + math.exp(-d) * da, 2.0)) / 10)
+                qs.append(float(r["q_policy"]))
+                gaps.append(float(r["q_best"]) - float(r["q_policy"]))
+            rbar = sum(rewards) / p
+            line += (f"  cycle reward {rbar:+.3f}/step (forever: {rbar / (1 - a.gamma):+.2f})  Q(policy) "
+                     f"{min(qs):.2f}..{max(qs):.2f}  best probe move above it by {min(gaps):.2f}..{max(gaps):.2f}")
+        print(line)
     print(f"periodic: {periodic} of {len(picked)} {a.condition} time-outs")
 
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """What a DDT critic believes along evaluated episodes, summarised over many of them.
 
-Usage: scripts/q_probe_stats.py RUN_FILE CRITICS_DIR [--episodes N] [--split seen]
+Usage: scripts/q_probe_stats.py RUN_FILE CRITICS_DIR [--episodes N] [--split seen] [--option k=v]
 
 RUN_FILE is a run's seed_<k>.json (VPAM); CRITICS_DIR a training checkpoint (seed_<k>.ckpt, or a committed
 seed_<k>.critics with its state.json, actor.pt and critics.pt). Re-renders N sampled disturbed time-outs and N
@@ -11,12 +11,10 @@ the spread of Q between the policy's move, standing still and the best probe mov
 after building (build/osil-bench).
 """
 import argparse
-import csv
 import json
-import os
 import random
-import subprocess
-import tempfile
+
+from rollout_csv import rollout_rows
 
 
 def main():
@@ -25,10 +23,9 @@ def main():
     ap.add_argument("critics_dir")
     ap.add_argument("--episodes", type=int, default=15)
     ap.add_argument("--split", default="seen")
+    ap.add_argument("--option", action="append", default=[], help="the run's --learner-options, for the render")
     a = ap.parse_args()
     run = json.load(open(a.run_file))
-    setting = run["spec"]["setting"]
-    seed = run["spec"]["seed"]
     e = run["episodes"]
     n = len(e["demo"])
     idx = [i for i in range(n) if e["split"][i] == a.split]
@@ -37,16 +34,10 @@ def main():
         "undisturbed successes": [i for i in idx if e["disturbances"][i] == 0 and e["success"][i]],
     }
     rng = random.Random(0)
-    tmp = tempfile.mkdtemp(prefix="q-probe-")
     for name, pool in groups.items():
         q_means, spreads = [], []
         for i in rng.sample(pool, min(a.episodes, len(pool))):
-            f = os.path.join(tmp, "%d-%d.csv" % (e["demo"][i], e["episode"][i]))
-            subprocess.run(["./build/osil-bench", "render", "--setting", setting, "--demo", str(e["demo"][i]),
-                            "--episode", str(e["episode"][i]), "--run-seed", str(seed), "--learner", "ddt",
-                            "--model", a.critics_dir, "--q-probe", f, "--out", os.path.join(tmp, "x.svg")],
-                           check=True, capture_output=True)
-            rows = list(csv.DictReader(open(f)))
+            rows = rollout_rows(run, i, a.critics_dir, a.option)
             seg = rows[50:] if name == "disturbed time-outs" else rows
             q_means.append(sum(float(r["q_policy"]) for r in seg) / len(seg))
             spreads.append(sum(max(float(r["q_best"]), float(r["q_policy"]), float(r["q_stay"])) -

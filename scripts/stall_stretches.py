@@ -14,12 +14,10 @@ repository root after building.
 """
 import argparse
 import collections
-import csv
 import json
 import math
-import os
-import subprocess
-import tempfile
+
+from rollout_csv import rollout_rows
 
 
 def longest_stretch(nearest):
@@ -46,25 +44,13 @@ def main():
     e = run["episodes"]
     picked = [i for i in range(len(e["demo"])) if e["split"][i] == a.split]
     episodes = []  # (outcome, longest stretch, spread of the last 30 positions)
-    with tempfile.TemporaryDirectory() as tmp:
-        for i in picked:
-            csv_path = os.path.join(tmp, "q.csv")
-            cmd = ["build/osil-bench", "render", "--suite", run["spec"]["suite"], "--setting", run["spec"]["setting"],
-                   "--budget", run["spec"]["budget"]["name"], "--demo", str(e["demo"][i]), "--episode",
-                   str(e["episode"][i]), "--run-seed", str(run["spec"]["seed"]), "--learner", "ddt", "--model",
-                   a.critics_dir, "--q-probe", csv_path, "--out", os.path.join(tmp, "r.svg")]
-            for o in a.option:
-                cmd += ["--learner-option", o]
-            subprocess.run(cmd, check=True, capture_output=True)
-            rows = list(csv.DictReader(open(csv_path)))
-            if len(rows) != e["steps"][i]:
-                raise SystemExit(f"demo {e['demo'][i]} episode {e['episode'][i]}: the render took {len(rows)} steps, "
-                                 f"the run file {e['steps'][i]}: pass the run's learner options with --option")
-            outcome = "success" if e["success"][i] else "death" if e["death"][i] else "timeout"
-            xy = [(float(r["x"]), float(r["y"])) for r in rows[-30:]]
-            cx, cy = sum(p[0] for p in xy) / len(xy), sum(p[1] for p in xy) / len(xy)
-            spread = max(math.hypot(p[0] - cx, p[1] - cy) for p in xy)
-            episodes.append((outcome, longest_stretch([int(r["nearest_demo_step"]) for r in rows]), spread))
+    for i in picked:
+        rows = rollout_rows(run, i, a.critics_dir, a.option)
+        outcome = "success" if e["success"][i] else "death" if e["death"][i] else "timeout"
+        xy = [(float(r["x"]), float(r["y"])) for r in rows[-30:]]
+        cx, cy = sum(p[0] for p in xy) / len(xy), sum(p[1] for p in xy) / len(xy)
+        spread = max(math.hypot(p[0] - cx, p[1] - cy) for p in xy)
+        episodes.append((outcome, longest_stretch([int(r["nearest_demo_step"]) for r in rows]), spread))
     counts = collections.Counter(o for o, _, _ in episodes)
     print(f"{a.split}: {len(episodes)} episodes, {dict(counts)}")
     for n in a.patience:
