@@ -1262,9 +1262,17 @@ std::vector<std::pair<std::string, std::string>> ddt_recipe(const std::string& n
   // The best three-seed configuration of single-map/obstacles/coords (sessions 11-13, docs/results-vpam.md): the
   // position prior, 5-step returns, and a quarter of the episodes acting with the evaluated mean action and learning
   // its Monte Carlo returns. The authors' failure-rate sampler is not in it: no gain over three seeds (session 17).
-  if (name == "obstacles")
-    return {{"position_prior", "1"}, {"n_step", "5"}, {"mean_rollouts", "0.25"}, {"mean_rollout_n_step", "100"}};
-  throw InputError("unknown ddt recipe '" + name + "'; expected: obstacles");
+  const std::vector<std::pair<std::string, std::string>> obstacles = {
+      {"position_prior", "1"}, {"n_step", "5"}, {"mean_rollouts", "0.25"}, {"mean_rollout_n_step", "100"}};
+  if (name == "obstacles") return obstacles;
+  // The first configuration to reach the obstacle target over three seeds (sessions 24-26): the end-of-demo mark
+  // and Q-filtered cloning of every batch row toward the nearest demo step's action.
+  if (name == "obstacles-bc") {
+    auto options = obstacles;
+    options.insert(options.end(), {{"end_flag", "1"}, {"bc_weight", "1"}, {"bc_rows", "nearest"}});
+    return options;
+  }
+  throw InputError("unknown ddt recipe '" + name + "'; expected: obstacles, obstacles-bc");
 }
 
 void DdtLearner::set_budget(const Budget& budget) {

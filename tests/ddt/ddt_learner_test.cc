@@ -769,7 +769,8 @@ TEST(DdtLearner, MeanRolloutsAreTalliedApartAndResume) {
 }
 
 // recipe=obstacles resolves to the config its four options give one by one (so the cell id, which hashes the
-// resolved config, is the same), options after it override it, and an unknown recipe is refused.
+// resolved config, is the same), options after it override it, recipe=obstacles-bc is it plus its three options,
+// and an unknown recipe is refused.
 TEST(DdtLearner, RecipeEqualsItsOptionsAndLaterOptionsOverrideIt) {
   const auto resolved = [](const std::vector<std::pair<std::string, std::string>>& options) {
     DdtLearner l;
@@ -789,6 +790,10 @@ TEST(DdtLearner, RecipeEqualsItsOptionsAndLaterOptionsOverrideIt) {
   EXPECT_EQ(overridden["n_step"], 3);
   EXPECT_EQ(overridden["mean_rollouts"], 0.25);
   EXPECT_EQ(resolved({{"n_step", "3"}, {"recipe", "obstacles"}})["n_step"], 5);  // in its place, not first
+  const json by_bc_recipe = resolved({{"recipe", "obstacles-bc"}});
+  EXPECT_EQ(by_bc_recipe,
+            resolved({{"recipe", "obstacles"}, {"end_flag", "1"}, {"bc_weight", "1"}, {"bc_rows", "nearest"}}));
+  EXPECT_NE(by_bc_recipe, by_recipe);
   DdtLearner bad;
   EXPECT_THROW(bad.set_options({{"recipe", "mazes"}}), InputError);
 }
