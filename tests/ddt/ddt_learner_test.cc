@@ -798,6 +798,27 @@ TEST(DdtLearner, RecipeEqualsItsOptionsAndLaterOptionsOverrideIt) {
   EXPECT_THROW(bad.set_options({{"recipe", "mazes"}}), InputError);
 }
 
+// Each recipe still trains what its committed three-seed result trained: the config recorded in those run files (the
+// one their cell ids hash, position dims filled only at setup) equals the recipe's at the standard budget, so a later
+// change of a preset or a default that would alter the recipe's runs fails here, not in a 3-hour rerun.
+TEST(DdtLearner, RecipesResolveToTheConfigOfTheirCommittedRuns) {
+  const std::vector<std::pair<std::string, std::string>> committed = {
+      {"obstacles",
+       "/results/ddt-sweeps/s12-obstacles-standard-prior-n-step-5-mean-rollouts-0.25-mc/vpam/single-map/obstacles/"
+       "coords/ddt/seed_"},
+      {"obstacles-bc", "/results/vpam/single-map/obstacles/coords/ddt/seed_"}};
+  for (const auto& [recipe, prefix] : committed) {
+    DdtLearner l;
+    l.set_budget(Budget{"standard"});
+    l.set_options({{"recipe", recipe}});
+    for (int seed = 0; seed < 3; ++seed) {
+      const json run =
+          osil::read_json_file(std::string(OSIL_SOURCE_DIR_FOR_TESTS) + prefix + std::to_string(seed) + ".json");
+      EXPECT_EQ(l.config(), run["spec"]["learner_config"]) << recipe << ", seed " << seed;
+    }
+  }
+}
+
 // actor_ema: the saved and scored actor is an average of the actor's weights, moved by the rate toward the actor
 // after each actor step; the live actor trains exactly as without it; the checkpoint keeps both; a resumed run
 // ends with the same average; the learning curve also scores the live actor on the same episodes.
