@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The learner API. A Learner trains on the `seen` demos of a setting and then binds to one demonstration at a
-// time: Learner::imitator(demo) does the per-demo work once (DDT: encode the demo, project keys and values) and
+// The learner API. A Learner trains on the `seen` demos of a setting (choosing what it may on the val demos) and
+// then binds to one demonstration at a time: Learner::imitator(demo) does the per-demo work once (DDT: encode the demo, project keys and values) and
 // returns an Imitator whose act() runs only the per-step path.
 //
 // Registration is one line per learner: OSIL_REGISTER_LEARNER(MyLearner, "name", "one-line description").
@@ -47,11 +47,14 @@ struct TaskSpaces {
   int horizon = 0;
 };
 
+/// What a learner may use while it trains: the training demos and the validation demos, never a test split. The
+/// demos are the runner's copies of the dataset's (a learner holds no view of the dataset or the suite), so no
+/// test demo is reachable from here (tests/benchmark/runner_test.cc checks it).
 struct TrainContext {
-  const Suite* suite = nullptr;
   std::string setting;
-  const Dataset* dataset = nullptr;
   std::vector<const Demo*> seen;                   ///< The training demos.
+  std::vector<const Demo*> val_demo;               ///< Validation demos of the training worlds (for new_demo).
+  std::vector<const Demo*> val_map;                ///< Validation demos of worlds of their own (for new_map).
   std::function<std::unique_ptr<Env>()> make_env;  ///< A fresh env of the setting (training may step many).
   Budget budget;
   uint64_t seed = 0;                 ///< The run seed; derive every stream from it.
@@ -132,7 +135,8 @@ class LearnerRegistry {
       name, description, [] { return std::unique_ptr<::osil::Learner>(new Class()); })
 
 /// Bumped whenever a class above changes layout; plugins built against another version are refused.
-inline constexpr int kPluginAbiVersion = 3;  // 2: Learner::evaluation_actions; 3: Suite::prefix_demo
+// 2: Learner::evaluation_actions; 3: Suite::prefix_demo; 4: TrainContext holds demos only (val splits, no suite)
+inline constexpr int kPluginAbiVersion = 4;
 
 /// Loads a plugin shared library and runs its registration; throws InputError naming the file on failure.
 void load_plugin(const std::string& path);

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <map>
 
@@ -101,14 +102,43 @@ std::string setting_path(const std::string& setting) {
   return out;
 }
 
+std::vector<std::string> parse_splits(const std::string& spec) {
+  std::vector<std::string> out;
+  if (spec == "all") return split_names();
+  for (const std::string& s : split_names())
+    if ((spec == "val" && !is_test_split(s)) || (spec == "test" && is_test_split(s))) out.push_back(s);
+  if (!out.empty()) return out;
+  std::vector<std::string> asked;
+  for (size_t start = 0; start <= spec.size();) {
+    const size_t comma = std::min(spec.find(',', start), spec.size());
+    asked.push_back(spec.substr(start, comma - start));
+    start = comma + 1;
+  }
+  for (const std::string& a : asked) {
+    bool known = false;
+    for (const std::string& s : split_names()) known |= s == a;
+    if (!known)
+      throw InputError("--splits '" + spec + "': unknown split '" + a + "'; expected val, test, all or a list of: " +
+                       join(split_names()));
+  }
+  for (const std::string& s : split_names())
+    for (const std::string& a : asked)
+      if (a == s) {
+        out.push_back(s);
+        break;
+      }
+  return out;
+}
+
 std::vector<metrics::EpisodeRecord> evaluate(const Suite& suite, const std::string& setting, const Dataset& dataset,
                                              const Learner& learner, int run_seed, const Budget& budget,
-                                             const std::function<void()>& on_episode, long* env_steps) {
+                                             const std::function<void()>& on_episode, long* env_steps,
+                                             const std::vector<std::string>& splits) {
   std::unique_ptr<Env> env = suite.make_env(setting, dataset);
   const size_t act_dim = env->action_space().dim();
   std::vector<float> action(act_dim);
   std::vector<metrics::EpisodeRecord> records;
-  for (const std::string& split : split_names()) {
+  for (const std::string& split : splits.empty() ? split_names() : splits) {
     const std::vector<const Demo*> demos = dataset.split(split);
     const int per_demo = episodes_per_demo(static_cast<int>(demos.size()), budget.min_episodes_per_split);
     for (const Demo* demo : demos) {
@@ -159,6 +189,7 @@ std::vector<Cell> plan(const RunRequest& req) {
     for (const SettingInfo& s : suite->settings()) settings.push_back(s.name);
   if (req.seeds < 1 || req.seeds > 1000)
     throw InputError("--seeds must be in 1..1000 (got " + std::to_string(req.seeds) + ")");
+  const std::vector<std::string> splits = parse_splits(req.splits);
   std::vector<Cell> cells;
   for (const std::string& setting : settings) {
     const json setting_config = suite->setting_config(setting);  // validates the setting
@@ -179,6 +210,7 @@ std::vector<Cell> plan(const RunRequest& req) {
                        {"seed", seed},
                        {"budget", budget.to_json()},
                        {"protocol", kProtocolVersion},
+                       {"splits", splits},
                        {"dataset", req.dataset_path.empty() ? json(req.dataset_seed) : json(req.dataset_path)},
                        {"code", git_commit()}};
       c.cell_id = hex(fnv1a64(req.model_dir.empty() ? id.dump() : (id.dump() + "model:" + req.model_dir)));
@@ -196,6 +228,7 @@ int run(const RunRequest& req, std::string* table_out) {
   const Budget budget = parse_budget(req.budget);
   std::unique_ptr<Suite> suite = SuiteRegistry::instance().create(req.suite);
   const std::vector<Cell> all_cells = plan(req);
+  const std::vector<std::string> scored = parse_splits(req.splits);
   if (!req.model_dir.empty()) {
     if (all_cells.size() != 1)
       throw InputError("--model evaluates one trained model: give one --setting and --seeds 1 (the plan has " +
@@ -278,7 +311,7 @@ int run(const RunRequest& req, std::string* table_out) {
   for (const Cell& c : todo) {
     const Dataset& d = prepare(c.setting).dataset;
     double units = 0;
-    for (const std::string& split : split_names()) {
+    for (const std::string& split : scored) {
       const int n = static_cast<int>(d.split(split).size());
       units += n * episodes_per_demo(n, budget.min_episodes_per_split);
     }
@@ -309,7 +342,8 @@ int run(const RunRequest& req, std::string* table_out) {
                         {"learner_config", learner->config()},
                         {"learner_config_hash", hex(fnv1a64(learner->config().dump()))},
                         {"seed", c.seed},
-                        {"budget", budget.to_json()}};
+                        {"budget", budget.to_json()},
+                        {"splits", scored}};
     run_json["dataset"] = {{"source", p.source},     {"seed", p.dataset.seed},     {"scale", p.dataset.scale},
                            {"checksum", p.checksum}, {"expert", p.dataset.expert}, {"demos", p.dataset.demos.size()}};
     for (const auto& [name, ids] : p.dataset.splits) run_json["dataset"]["splits"][name] = ids.size();
@@ -318,11 +352,21 @@ int run(const RunRequest& req, std::string* table_out) {
     try {
       std::unique_ptr<Env> probe = suite->make_env(c.setting, p.dataset);
       learner->setup({probe->observation_space(), probe->action_space(), probe->horizon()});
+      // What the model is trained with, as used: setup may resolve options from the spaces (DDT's position prior).
+      run_json["spec"]["learner_config"] = learner->config();
+      run_json["spec"]["learner_config_hash"] = hex(fnv1a64(learner->config().dump()));
+      // The learner's view: copies of the training and val demos. The test demos stay here.
+      std::deque<Demo> training_demos;
+      const auto copies = [&](const std::string& split) {
+        std::vector<const Demo*> out;
+        for (const Demo* d : p.dataset.split(split)) out.push_back(&training_demos.emplace_back(*d));
+        return out;
+      };
       TrainContext ctx;
-      ctx.suite = suite.get();
       ctx.setting = c.setting;
-      ctx.dataset = &p.dataset;
-      ctx.seen = p.dataset.split("seen");
+      ctx.seen = copies("seen");
+      ctx.val_demo = copies("val_demo");
+      ctx.val_map = copies("val_map");
       ctx.make_env = [&suite, &c, &p] { return suite->make_env(c.setting, p.dataset); };
       ctx.budget = budget;
       ctx.seed = derive_seed(static_cast<uint64_t>(c.seed), "train/" + c.learner);
@@ -334,12 +378,19 @@ int run(const RunRequest& req, std::string* table_out) {
         learner->save(c.path.substr(0, c.path.size() - 5) + ".model");  // parameter-free learners write nothing
       } else {
         learner->load(req.model_dir);  // evaluation only
+        // The model was trained with its own configuration, not the command line's: that one is the run's
+        // learner_config; what this run chose for evaluation (its options, its resolved config) sits beside it.
         json model = {{"path", req.model_dir}};
+        run_json["spec"]["evaluation"] = {{"learner_options", json::array()}, {"learner_config", learner->config()}};
+        for (const auto& [k, v] : req.learner_options)
+          run_json["spec"]["evaluation"]["learner_options"].push_back(k + "=" + v);
         for (const char* f : {"config.json", "state.json"}) {
           const std::filesystem::path cfg = std::filesystem::path(req.model_dir) / f;
           if (std::filesystem::exists(cfg)) {
             const json saved = read_json_file(cfg.string());
-            model["config"] = saved.contains("config") ? saved["config"] : saved;  // a checkpoint nests it
+            const json trained = saved.contains("config") ? saved["config"] : saved;  // a checkpoint nests it
+            run_json["spec"]["learner_config"] = trained;
+            run_json["spec"]["learner_config_hash"] = hex(fnv1a64(trained.dump()));
             if (saved.contains("env_steps")) model["env_steps"] = saved["env_steps"];
             if (saved.contains("updates")) model["updates"] = saved["updates"];
             break;
@@ -350,14 +401,18 @@ int run(const RunRequest& req, std::string* table_out) {
       train_s = seconds_since(tt);
       const auto te = Clock::now();
       const std::vector<metrics::EpisodeRecord> episodes = evaluate(
-          *suite, c.setting, p.dataset, *learner, c.seed, budget, [&] { bar.advance(1); }, &env_steps);
+          *suite, c.setting, p.dataset, *learner, c.seed, budget, [&] { bar.advance(1); }, &env_steps, scored);
       eval_s = seconds_since(te);
       json per_demo = json::object();
-      for (const std::string& split : split_names()) {
+      for (const std::string& split : scored) {
         const int n = static_cast<int>(p.dataset.split(split).size());
         if (n > 0) per_demo[split] = episodes_per_demo(n, budget.min_episodes_per_split);
       }
+      json splits_scored = json::object();
+      for (const std::string& split : scored)
+        if (!p.dataset.split(split).empty()) splits_scored[split] = split_role(split);
       run_json["protocol"] = {{"version", kProtocolVersion},
+                              {"splits_scored", splits_scored},
                               {"episodes_per_demo", per_demo},
                               {"min_episodes_per_split", budget.min_episodes_per_split},
                               {"start", "demo step 0 plus uniform noise"},

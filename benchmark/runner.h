@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// The protocol runner. The unit of work is a cell (suite, setting, learner, seed): train on `seen`, then
-// evaluate every split on a fixed list of episode seeds that is the same for every learner (common random
-// numbers), with deterministic actions, and write one run file. Finished cells are skipped on a rerun.
+// The protocol runner. The unit of work is a cell (suite, setting, learner, seed, scored splits): train on `seen`
+// (with the val demos at hand), then evaluate the chosen splits on a fixed list of episode seeds that is the same
+// for every learner (common random numbers), with deterministic actions, and write one run file. Finished cells
+// are skipped on a rerun.
 #pragma once
 
 #include <functional>
@@ -13,7 +14,8 @@
 
 namespace osil {
 
-inline constexpr int kProtocolVersion = 1;
+/// 2: validation splits; learners see the training and val demos only; the scored splits are part of a cell.
+inline constexpr int kProtocolVersion = 2;
 
 struct RunRequest {
   std::string suite = "vpam";
@@ -32,7 +34,14 @@ struct RunRequest {
   /// Evaluate this trained model folder (a run's seed_<k>.model, or a training checkpoint) instead of training;
   /// one cell only. For re-scoring a model under other evaluation options (DDT eval_policy=sample).
   std::string model_dir;
+  /// Which splits to score: "val" (seen and the validation splits: for choosing a configuration), "test" (the test
+  /// splits: once a configuration is fixed), "all", or a comma-separated list of split names.
+  std::string splits = "all";
 };
+
+/// The split names `spec` ("val", "test", "all" or a comma-separated list) stands for, in display order; throws
+/// InputError naming a bad one.
+std::vector<std::string> parse_splits(const std::string& spec);
 
 struct Cell {
   std::string suite, setting, learner;
@@ -46,10 +55,12 @@ int episodes_per_demo(int n_demos, int min_episodes);
 /// The episode seed, shared by every learner: derived from the run seed, setting, split, demo and index.
 uint64_t episode_seed(int run_seed, const std::string& setting, const std::string& split, int demo, int episode);
 
-/// Evaluates a learner (already set up and trained) on every split. `on_episode` is called after each episode.
+/// Evaluates a learner (already set up and trained) on the given splits (empty: every split). `on_episode` is
+/// called after each episode. A split's episodes do not depend on which other splits are scored.
 std::vector<metrics::EpisodeRecord> evaluate(const Suite& suite, const std::string& setting, const Dataset& dataset,
                                              const Learner& learner, int run_seed, const Budget& budget,
-                                             const std::function<void()>& on_episode = {}, long* env_steps = nullptr);
+                                             const std::function<void()>& on_episode = {}, long* env_steps = nullptr,
+                                             const std::vector<std::string>& splits = {});
 
 /// Runs every cell of the request, writes run files, plan and leaderboard into out_dir. Returns the number of
 /// cells that failed. Throws InputError for bad requests before anything is written.

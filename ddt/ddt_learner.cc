@@ -166,8 +166,6 @@ json DdtConfig::to_json() const {
   if (noise_correlation > 0) j["noise_correlation"] = noise_correlation;  // absent = off (white noise)
   if (actor_probes > 0)                                                   // absent = off
     j["actor_probes"] = {{"count", actor_probes}, {"margin", actor_probe_margin}, {"weight", actor_probe_weight}};
-  if (prefix_tasks > 0)  // absent = off
-    j["prefix_tasks"] = {{"per_demo", prefix_tasks}, {"min_length", prefix_min_length}};
   if (disturbance_starts > 0)  // absent = off
     j["disturbance_starts"] = {{"share", disturbance_starts}, {"steps_before", 1}, {"noise", disturbance_start_noise}};
   return j;
@@ -578,23 +576,7 @@ void DdtLearner::train(const TrainContext& ctx) {
   const size_t od = spaces_.observation.dim(), ad = spaces_.action.dim();
   const std::vector<const Demo*>& demos = ctx.seen;  // the training demos: the learning curve scores these
   if (demos.empty()) throw InputError("DDT needs at least one training demo");
-  // The training tasks: the demos, then (c.prefix_tasks) prefixes of them as tasks of their own.
-  std::vector<const Demo*> tasks = demos;
-  std::deque<Demo> prefixes;  // stable addresses
-  if (c.prefix_tasks > 0) {
-    if (!ctx.suite) throw InputError("ddt option prefix_tasks needs the suite (Suite::prefix_demo)");
-    Rng cut(derive_seed(ctx.seed, "prefix-tasks"));  // its own stream: the run's other draws stay as they are
-    for (const Demo* d : demos)
-      for (int k = 0; k < c.prefix_tasks && d->length > c.prefix_min_length; ++k) {
-        const int length =
-            c.prefix_min_length + static_cast<int>(cut.index(static_cast<uint64_t>(d->length - c.prefix_min_length)));
-        prefixes.emplace_back();
-        if (!ctx.suite->prefix_demo(*d, length, &prefixes.back()))
-          throw InputError("ddt option prefix_tasks: suite '" + ctx.suite->name() +
-                           "' has no prefix tasks (its goals are not where a demo ends)");
-        tasks.push_back(&prefixes.back());
-      }
-  }
+  const std::vector<const Demo*>& tasks = demos;
   state_ = std::make_unique<State>(c, ctx.seed);
   state_->position_index = torch::tensor(observation_position_dims(spaces_), torch::kLong);
   critics_loaded_ = true;
@@ -770,8 +752,9 @@ void DdtLearner::train(const TrainContext& ctx) {
 
   const auto update = [&]() { sac_update(S, c, od, ad, ckpt); };
 
-  // Learning curve: deterministic success on a few seen and held-out demos, fixed episode seeds.
-  const std::vector<const Demo*> held_out = ctx.dataset ? ctx.dataset->split("new_demo") : std::vector<const Demo*>{};
+  // Learning curve: deterministic success on a few seen and validation demos, fixed episode seeds. Never a test
+  // demo: the curve is what a user watches and stops on.
+  const std::vector<const Demo*>& held_out = ctx.val_demo;
   const auto learning_curve_point = [&]() {
     std::unique_ptr<Env> env = ctx.make_env();
     const auto run_one = [&](const Actor& actor, const Demo& d, uint64_t seed) {
@@ -785,7 +768,7 @@ void DdtLearner::train(const TrainContext& ctx) {
         if (r.terminated || r.truncated) return r.info.success;
       }
     };
-    // Success rates of one actor on the first eval_demos seen and held-out demos, same episodes for every actor.
+    // Success rates of one actor on the first eval_demos seen and val demos, same episodes for every actor.
     const auto scores = [&](const Actor& actor) {
       int seen_ok = 0, seen_n = 0, new_ok = 0, new_n = 0;
       for (int i = 0; i < std::min<int>(c.eval_demos, static_cast<int>(demos.size())); ++i, ++seen_n)
@@ -793,14 +776,14 @@ void DdtLearner::train(const TrainContext& ctx) {
             run_one(actor, *demos[static_cast<size_t>(i)], derive_seed(ctx.seed, "curve", static_cast<uint64_t>(i)));
       for (int i = 0; i < std::min<int>(c.eval_demos, static_cast<int>(held_out.size())); ++i, ++new_n)
         new_ok += run_one(actor, *held_out[static_cast<size_t>(i)],
-                          derive_seed(ctx.seed, "curve-new", static_cast<uint64_t>(i)));
+                          derive_seed(ctx.seed, "curve-val", static_cast<uint64_t>(i)));
       return std::make_pair(seen_n ? double(seen_ok) / seen_n : 0.0, new_n ? double(new_ok) / new_n : 0.0);
     };
-    const auto [seen_success, new_demo_success] = scores(S.evaluated());
+    const auto [seen_success, val_success] = scores(S.evaluated());
     S.curve.push_back({{"env_steps", S.stats.env_steps},
                        {"updates", S.stats.updates},
                        {"seen_success", seen_success},
-                       {"new_demo_success", new_demo_success},
+                       {"val_success", val_success},
                        {"critic_loss", S.stats.last_critic_loss},
                        {"actor_loss", S.stats.last_actor_loss},
                        {"alpha", S.stats.alpha},
@@ -811,7 +794,7 @@ void DdtLearner::train(const TrainContext& ctx) {
     if (c.mean_rollouts > 0) S.curve.back()["train_mean"] = S.mean_outcomes.to_json(c.stall_end > 0);
     if (S.actor_ema) {  // the live actor on the same episodes: the average's effect, paired
       const auto [live_seen, live_new] = scores(S.actor);
-      S.curve.back()["live_actor"] = {{"seen_success", live_seen}, {"new_demo_success", live_new}};
+      S.curve.back()["live_actor"] = {{"seen_success", live_seen}, {"val_success", live_new}};
     }
     S.train_outcomes = {};
     S.mean_outcomes = {};
@@ -1362,10 +1345,6 @@ void DdtLearner::apply_options() {
       c.mean_rollouts = number(k, v, 0, 1);
     } else if (k == "mean_rollout_n_step") {
       c.mean_rollout_n_step = static_cast<int>(integer(k, v, 0, 100000));
-    } else if (k == "prefix_tasks") {
-      c.prefix_tasks = static_cast<int>(integer(k, v, 0, 100));
-    } else if (k == "prefix_min_length") {
-      c.prefix_min_length = static_cast<int>(integer(k, v, 1, 100000));
     } else if (k == "actor_probes") {
       c.actor_probes = static_cast<int>(integer(k, v, 0, 1024));
     } else if (k == "actor_probe_margin") {
@@ -1437,8 +1416,7 @@ void DdtLearner::apply_options() {
           "progress_bonus_at, position_prior, timeouts, stall_explore, stall_end, disturbance_starts, "
           "disturbance_start_noise, actor_probes, actor_probe_margin, actor_probe_weight, noise_correlation, n_step, "
           "mean_rollouts, mean_rollout_n_step, mean_action_q, actor_ema, eval_policy, q_select_margin, dropout, "
-          "prefix_tasks, "
-          "prefix_min_length, end_flag, critic_value_attention, bc_weight, bc_rows, recipe");
+          "end_flag, critic_value_attention, bc_weight, bc_rows, recipe");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
   if (c.bc_nearest_rows && c.bc_weight <= 0)

@@ -120,16 +120,6 @@ struct DdtConfig {
   /// trains bitwise as one without it, and its checkpoint's actor.pt (the live actor) scores the same run without
   /// it. For the checkpoint-to-checkpoint swings of the held-out score (docs/results-vpam.md, session 15).
   double actor_ema = 0;
-  /// Sub-task augmentation (a deviation, default 0 = the training demos only): per training demo this many extra
-  /// training tasks, each a prefix of the demo (a length drawn once from the run seed, from prefix_min_length to
-  /// one step short of the whole) whose goal is where the prefix ends (Suite::prefix_demo; VPAM only). Every
-  /// prefix is itself a demonstration of reaching its last state, so the 174 training demos' goals become ~3x as
-  /// many, spread over the maze's corridors: aimed at new demos whose policy stalls at the last demo step, one
-  /// step short of a goal no training demo ends at (docs/results-vpam.md, session 19). The tasks share the
-  /// sampler, buffers and curriculum of the demos (one buffer each); the evaluation and learning curve use the
-  /// demos only.
-  int prefix_tasks = 0;
-  int prefix_min_length = 10;  ///< Shortest prefix [steps] (the VPAM dataset's shortest demo).
   /// What a transition stores as "terminal" (no bootstrap) for an env step that ended this way.
   bool stores_terminal(bool terminated, bool truncated) const { return terminated || (timeouts_terminal && truncated); }
   /// How the imitator acts at evaluation (an evaluation-only option; checkpoints resume across it): false = the

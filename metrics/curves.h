@@ -23,7 +23,7 @@ struct CurveInput {
 struct CurveDef {
   std::string x = "env_steps";  ///< The x axis: "env_steps" or "updates" (counts, so machine-independent).
   /// The logged success rates to aggregate (each a key of every curve point).
-  std::vector<std::string> metrics = {"seen_success", "new_demo_success"};
+  std::vector<std::string> metrics = {"seen_success", "val_success"};
   int grid = 25;   ///< Points of the common grid each group is resampled onto (>= 2).
   int smooth = 1;  ///< Trailing moving average over this many logged points per seed before resampling (1: none).
   /// false: each group's grid spans the range its own runs cover; true: the range every run of every group covers,

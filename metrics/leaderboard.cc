@@ -35,8 +35,8 @@ void validate_run(const json& run, const std::string& source) {
   if (!run.contains("schema_version") || !run["schema_version"].is_number_integer())
     bad(source, "field 'schema_version' is missing");
   const int v = run["schema_version"].get<int>();
-  if (v != kRunSchemaVersion)
-    bad(source, "schema_version " + std::to_string(v) + " is not supported (this build reads " +
+  if (v < 1 || v > kRunSchemaVersion)
+    bad(source, "schema_version " + std::to_string(v) + " is not supported (this build reads 1 to " +
                     std::to_string(kRunSchemaVersion) + ")");
   for (const char* k : {"cell_id", "status"})
     if (!run.contains(k) || !run[k].is_string()) bad(source, std::string("field '") + k + "' must be a string");

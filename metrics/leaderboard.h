@@ -10,7 +10,8 @@
 
 namespace osil::metrics {
 
-inline constexpr int kRunSchemaVersion = 1;
+/// 2: spec.splits, protocol.splits_scored, spec.evaluation (re-scored models); version 1 files still read.
+inline constexpr int kRunSchemaVersion = 2;
 inline constexpr int kLeaderboardSchemaVersion = 1;
 
 /// Checks a run file's structure; throws InputError naming `source` and the field.

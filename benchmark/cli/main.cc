@@ -170,6 +170,11 @@ int main(int argc, char** argv) {
   run->add_option("--model", run_model,
                   "Evaluate this trained model folder (seed_<k>.model or a checkpoint seed_<k>.ckpt) instead of "
                   "training; one --setting, --seeds 1");
+  std::string splits = "all";
+  run->add_option("--splits", splits,
+                  "Splits to score: val (seen + validation: for choosing a configuration), test (once it is fixed), "
+                  "all, or a comma-separated list")
+      ->capture_default_str();
   run->add_flag("--no-progress", no_progress, "No progress bar");
   run->add_flag("--quiet", quiet, "Do not print the table");
   int jobs = 1;
@@ -184,6 +189,7 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("--seeds", seeds, "Number of seeds")->capture_default_str()->check(CLI::Range(1, 1000));
   plan_cmd->add_option("--budget", budget, "Budget")->capture_default_str();
   plan_cmd->add_option("--out", out, "Output folder the run would use");
+  plan_cmd->add_option("--splits", splits, "Splits the run would score (as run's --splits)")->capture_default_str();
 
   std::vector<std::string> inputs;
   auto* lb = app.add_subcommand("leaderboard", "Merge run files into a table (mean ± s.e. and IQM with bootstrap CI)");
@@ -205,7 +211,7 @@ int main(int argc, char** argv) {
 
   std::vector<std::string> curve_inputs;
   metrics::CurveDef curve_def;
-  std::string curve_metrics = "seen_success,new_demo_success", curves_out;
+  std::string curve_metrics = "seen_success,val_success", curves_out;
   auto* curves = app.add_subcommand(
       "curves", "Learning curves of trained runs (held-out success while training), per configuration over seeds");
   curves->add_option("inputs", curve_inputs, "Run folders or .curve.jsonl files, each optionally LABEL=PATH")
@@ -280,6 +286,7 @@ int main(int argc, char** argv) {
       req.first_seed = first_seed;
       req.budget = budget;
       req.out_dir = out.empty() ? "out/" + suite_name + "-" + learner_name : out;
+      req.splits = splits;
       return req;
     };
     if (run->parsed()) {

@@ -194,14 +194,25 @@ Dataset dataset_from_json(const json& j, const std::string& source) {
     d.demos.push_back(std::move(demo));
   }
   const json& splits = field(j, "splits", vt::object, source, "");
+  std::vector<std::string> owner(d.demos.size());  // the split holding each demo: splits must be disjoint
   for (const auto& [name, ids] : splits.items()) {
+    bool known = false;
+    for (const std::string& s : split_names()) known |= s == name;
+    if (!known) bad(source, "splits." + name, "is not a split name; expected one of: " + join(split_names()));
     if (!ids.is_array()) bad(source, "splits." + name, "must be an array of demo ids");
     std::vector<int>& out = d.splits[name];
     for (const json& id : ids) {
       if (!id.is_number_integer() || id.get<long long>() < 0 ||
           id.get<long long>() >= static_cast<long long>(d.demos.size()))
         bad(source, "splits." + name, "contains an id outside 0.." + std::to_string(d.demos.size() - 1));
-      out.push_back(id.get<int>());
+      const int demo = id.get<int>();
+      std::string& holder = owner[static_cast<size_t>(demo)];
+      if (!holder.empty())
+        bad(source, "splits." + name,
+            "shares demo " + std::to_string(demo) + " with split '" + holder +
+                "': a demo belongs to one split, or a score on it would measure training or validation");
+      holder = name;
+      out.push_back(demo);
     }
   }
   if (!d.splits.count("seen")) bad(source, "splits.seen", "is missing");

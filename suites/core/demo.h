@@ -48,10 +48,19 @@ struct Demo {
   }
 };
 
-/// The split names, in display order.
+/// The split names, in display order. `seen` trains; the validation splits (`val_demo`, `val_map`) stand for the
+/// test splits (`new_demo`, `new_map`) and are the only held-out demos a learner may use while training or while
+/// its configuration is chosen; the test splits are scored once a configuration is fixed (docs/protocol.md).
 inline const std::vector<std::string>& split_names() {
-  static const std::vector<std::string> names = {"seen", "new_demo", "new_map"};
+  static const std::vector<std::string> names = {"seen", "val_demo", "val_map", "new_demo", "new_map"};
   return names;
+}
+/// The held-out splits a learner may see (validation), and those it never sees (test).
+inline bool is_val_split(const std::string& name) { return name == "val_demo" || name == "val_map"; }
+inline bool is_test_split(const std::string& name) { return name == "new_demo" || name == "new_map"; }
+/// What a split is for: "train", "val" or "test".
+inline const char* split_role(const std::string& name) {
+  return is_test_split(name) ? "test" : is_val_split(name) ? "val" : "train";
 }
 
 struct Dataset {

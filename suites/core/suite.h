@@ -34,12 +34,6 @@ class Suite {
   /// Checks a dataset belongs to this suite and setting (dimensions, worlds); throws InputError.
   virtual void validate_dataset(const Dataset& d, const std::string& setting) const = 0;
   virtual std::unique_ptr<Env> make_env(const std::string& setting, const Dataset& d) const = 0;
-  /// The task of reaching where the first `length` steps of `demo` lead (1 <= length <= demo.length): those steps,
-  /// and as the goal the state their last action reaches. For learners that augment training with sub-tasks of the
-  /// training demos (DDT's `prefix_tasks`). False where a suite's tasks are not defined by where a demo ends (the
-  /// MuJoCo tasks' goals are object placements); the default.
-  virtual bool prefix_demo(const Demo& demo, int length, Demo* out) const { return false; }
-
   /// Throws InputError listing the known settings when `setting` is not one of them.
   void require_setting(const std::string& setting) const;
 };

@@ -7,10 +7,11 @@
 namespace osil::mujoco {
 namespace {
 
-constexpr int kSmokeDemos = 12;  // smoke datasets: 6 seen + 6 new_demo
+constexpr int kSmokeDemos = 12;  // smoke datasets: 6 seen + 6 new_demo, then 4 val_demo
 constexpr int kSmokeSeen = 6;
+constexpr int kSmokeVal = 4;
 constexpr int kMaxAttemptsPerDemo = 20;  // an expert that fails this often on one task has a bug
-const char* kOptionKeys = "horizon, start_noise, demos, seen, random_action_max";
+const char* kOptionKeys = "horizon, start_noise, demos, seen, val, random_action_max";
 
 }  // namespace
 
@@ -27,7 +28,8 @@ json MjSetting::to_json(const MjTask& t) const {
           {"terminate_on_success", d.terminate_on_success},
           {"success", t.success_definition()},
           {"demos", demos},
-          {"seen", seen}};
+          {"seen", seen},
+          {"val", val}};
 }
 
 MjSuite::MjSuite(std::string family) : family_(std::move(family)) {
@@ -90,6 +92,8 @@ MjSetting MjSuite::parse(const std::string& setting) const {
       s.demos = static_cast<int>(parse_integer_in(what, value, 2, 100000));
     else if (key == "seen")
       s.seen = static_cast<int>(parse_integer_in(what, value, 1, 100000));
+    else if (key == "val")
+      s.val = static_cast<int>(parse_integer_in(what, value, 0, 100000));
     else
       throw InputError("setting '" + setting + "': unknown option '" + key + "'; expected one of: " + kOptionKeys);
   }
@@ -147,6 +151,7 @@ Dataset MjSuite::generate_dataset(const std::string& setting, uint64_t seed, con
   MjEnv env(task, false);
   const int n = scale == "smoke" ? kSmokeDemos : s.demos;
   const int n_seen = scale == "smoke" ? kSmokeSeen : s.seen;
+  const int n_val = scale == "smoke" ? kSmokeVal : s.val;
   Dataset d;
   d.suite = family_;
   d.setting = setting;
@@ -162,7 +167,7 @@ Dataset MjSuite::generate_dataset(const std::string& setting, uint64_t seed, con
   // Variants are drawn per demo index and retried with a fresh draw when the expert fails, so demo i does not
   // depend on how many attempts demo i-1 needed. Only successful demos are kept (the authors filter theirs too).
   int rejected = 0;
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < n + n_val; ++i) {  // demo i's variant depends on i alone, so val demos change no other
     Demo demo;
     bool ok = false;
     for (int attempt = 0; attempt < kMaxAttemptsPerDemo && !ok; ++attempt) {
@@ -186,10 +191,11 @@ Dataset MjSuite::generate_dataset(const std::string& setting, uint64_t seed, con
                  {"frame_skip", task->def().frame_skip},
                  {"demos", n},
                  {"seen", n_seen},
+                 {"val", n_val},
                  {"expert_rejected_variants", rejected},
-                 {"expert_success_rate", static_cast<double>(n) / (n + rejected)}};
+                 {"expert_success_rate", static_cast<double>(n + n_val) / (n + n_val + rejected)}};
   // The variants are i.i.d., so the first n_seen demos are as random a split as any shuffle.
-  for (int i = 0; i < n; ++i) d.splits[i < n_seen ? "seen" : "new_demo"].push_back(i);
+  for (int i = 0; i < n + n_val; ++i) d.splits[i < n_seen ? "seen" : i < n ? "new_demo" : "val_demo"].push_back(i);
   return d;
 }
 

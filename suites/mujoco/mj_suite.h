@@ -18,8 +18,9 @@ struct MjSetting {
   std::string task;
   bool disturb = false;
   TaskOptions options;
-  int demos = 300;  ///< Demos per dataset (the paper: 300, of which 60 seen and 240 new_demo).
+  int demos = 300;  ///< The paper's demos per dataset: 300, of which 60 seen and 240 new_demo.
   int seen = 60;
+  int val = 60;  ///< Validation demos (val_demo), drawn like the new_demo ones and appended after the 300.
   json to_json(const MjTask& task) const;
 };
 

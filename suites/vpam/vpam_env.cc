@@ -20,7 +20,8 @@ int parse_int(const std::string& setting, const std::string& key, const std::str
 
 const char* kOptionKeys =
     "horizon, ray_length, diagonal, maze, goal_radius, start_noise, reward_goal, reward_death, min_demo_length, "
-    "max_demo_length, train_maps, new_maps, demos_per_map, obstacle_probability, obstacle_max";
+    "max_demo_length, train_maps, new_maps, val_maps, demos_per_map, collinear_rays, obstacle_probability, "
+    "obstacle_max";
 
 }  // namespace
 
@@ -80,8 +81,15 @@ VpamConfig parse_setting(const std::string& setting) {
       c.train_maps = parse_int(setting, key, value, 1, 100000);
     else if (key == "new_maps")
       c.new_maps = parse_int(setting, key, value, 0, 100000);
+    else if (key == "val_maps")
+      c.val_maps = parse_int(setting, key, value, 0, 100000);
     else if (key == "demos_per_map")
       c.demos_per_map = parse_int(setting, key, value, 1, 1000);
+    else if (key == "collinear_rays") {
+      if (value != "pass" && value != "block")
+        throw InputError("setting '" + setting + "': collinear_rays=" + value + " must be one of: pass, block");
+      c.collinear_rays_block = value == "block";
+    }
     else if (key == "obstacle_probability") {
       if (!c.obstacles) throw InputError("setting '" + setting + "': obstacle_probability needs an obstacles setting");
       c.obstacle.probability = parse_number(setting, key, value, 0, 1);
@@ -121,11 +129,14 @@ json VpamConfig::dataset_json() const {
           {"coords", coords},
           {"ray_length", ray_length},
           {"diagonal", diagonal == DiagonalRays::kScaled ? "scaled" : "equal"},
+          {"collinear_rays", collinear_rays_block ? "block" : "pass"},
           {"maze", to_string(maze)},
           {"demo_length", {min_demo_length, max_demo_length}},
           {"train_maps", multi_map ? train_maps : 1},
           {"new_maps", multi_map ? new_maps : 0},
+          {"val_maps", multi_map ? val_maps : 0},
           {"demos_per_map", multi_map ? demos_per_map : 0},
+          {"val_demos_per_map", multi_map ? val_demos_per_map : 0},
           {"seen_share", seen_share}};
 }
 
@@ -197,7 +208,7 @@ void VpamEnv::use_map(int map) {
 }
 
 void VpamEnv::observe(double x, double y, float* out) const {
-  world().rays(x, y, config_.ray_length, config_.diagonal_length(), out);
+  world().rays(x, y, config_.ray_length, config_.diagonal_length(), out, config_.collinear_rays_block);
   if (config_.coords) {
     out[kNumRays] = static_cast<float>(x);
     out[kNumRays + 1] = static_cast<float>(y);

@@ -35,13 +35,20 @@ struct VpamConfig {
   double start_noise = 0.1;    ///< Uniform start noise half-width per coordinate at evaluation [world units].
   double reward_goal = 1.0;    ///< Task reward R_omega on success (the paper's c).
   double reward_death = -1.0;  ///< Task reward on death (the paper's -c).
-  MazeAlgorithm maze = MazeAlgorithm::kDepthFirst;
+  /// The authors' Prim-style mazes: their demo lengths match the paper's Table 14 (docs/fidelity.md).
+  MazeAlgorithm maze = MazeAlgorithm::kPrim;
+  /// A ray along a wall's line stops at a wall met end-on (true) or passes it as in the authors' ray test (false).
+  bool collinear_rays_block = false;
   int min_demo_length = 10;  ///< Demo lengths kept [steps] (paper Table 14: 10-54).
   int max_demo_length = 54;
   int train_maps = 240;     ///< Multi-map: maps with seen / new_demo demos.
-  int new_maps = 10;        ///< Multi-map: held-out maps (new_map split).
-  int demos_per_map = 10;   ///< Multi-map: demos drawn per map.
-  double seen_share = 0.9;  ///< Share of demos in `seen`; the rest are `new_demo`.
+  int new_maps = 10;        ///< Multi-map: held-out maps (new_map split, test).
+  int val_maps = 10;        ///< Multi-map: held-out maps of their own (val_map split), neither training nor new_map.
+  int demos_per_map = 10;   ///< Multi-map: demos drawn per map (seen / new_demo on training maps).
+  int val_demos_per_map = 1;  ///< Multi-map: one more goal per training map (val_demo split).
+  /// Share of a training map's demos in `seen` and `val_demo`; the rest are `new_demo`. Single map: val_demo takes
+  /// as many demos as new_demo, from the training side.
+  double seen_share = 0.9;
   ObstacleDef obstacle;
 
   size_t obs_dim() const { return 8 + (coords ? 2 : 0); }

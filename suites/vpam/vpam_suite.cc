@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "suites/vpam/vpam_suite.h"
 
+#include <algorithm>
+#include <iterator>
+
 #include "suites/core/error.h"
 #include "suites/core/rng.h"
 #include "suites/vpam/expert.h"
@@ -14,6 +17,7 @@ constexpr int kExpertVersion = 1;
 constexpr int kSmokeSingleMapDemos = 30;
 constexpr int kSmokeTrainMaps = 8;
 constexpr int kSmokeNewMaps = 2;
+constexpr int kSmokeValMaps = 2;
 
 uint64_t map_seed(uint64_t seed, int map) { return derive_seed(seed, "vpam/map", static_cast<uint64_t>(map)); }
 
@@ -42,7 +46,8 @@ std::vector<Demo> expert_demos(const VpamConfig& config, const std::vector<Segme
     d.states.resize(static_cast<size_t>(d.length) * ds);
     for (int t = 0; t < d.length; ++t) {
       // Demo states are observed on the obstacle-free map.
-      world.rays(path[t].x, path[t].y, config.ray_length, config.diagonal_length(), d.states.data() + t * ds);
+      world.rays(path[t].x, path[t].y, config.ray_length, config.diagonal_length(), d.states.data() + t * ds,
+                 config.collinear_rays_block);
       if (config.coords) {
         d.states[t * ds + kNumRays] = static_cast<float>(path[t].x);
         d.states[t * ds + kNumRays + 1] = static_cast<float>(path[t].y);
@@ -73,7 +78,7 @@ Dataset generate_dataset(const VpamConfig& config, uint64_t seed, const std::str
   d.sim_dim = 2;
   d.generator = config.dataset_json();
   d.worlds = json::array();
-  std::vector<int> train_ids, new_map_ids;
+  std::vector<int> train_ids, new_map_ids, val_demo_ids, val_map_ids;
   const auto add = [&](std::vector<Demo>& from, std::vector<int>& ids) {
     for (Demo& demo : from) {
       demo.id = static_cast<int>(d.demos.size());
@@ -81,32 +86,61 @@ Dataset generate_dataset(const VpamConfig& config, uint64_t seed, const std::str
       d.demos.push_back(std::move(demo));
     }
   };
+  const auto add_map = [&](int m) {
+    const Maze maze = generate_maze(map_seed(seed, m), config.maze);
+    const std::vector<Segment> walls = maze.walls();
+    d.worlds.push_back(maps_to_json(walls, map_seed(seed, m), config.maze));
+    return walls;
+  };
 
   if (!config.multi_map) {
-    const Maze maze = generate_maze(map_seed(seed, 0), config.maze);
-    const std::vector<Segment> walls = maze.walls();
-    d.worlds.push_back(maps_to_json(walls, map_seed(seed, 0), config.maze));
+    const std::vector<Segment> walls = add_map(0);
     std::vector<Demo> demos =
         expert_demos(config, walls, 0, derive_seed(seed, "vpam/smoke-pick"), smoke ? kSmokeSingleMapDemos : -1);
     add(demos, train_ids);
   } else {
+    // Maps 0.. are the training maps, then the new (test) maps, then the val maps; the val demos come last, so
+    // adding them leaves every earlier demo's id and content as it was.
     const int train_maps = smoke ? kSmokeTrainMaps : config.train_maps;
     const int new_maps = smoke ? kSmokeNewMaps : config.new_maps;
+    const int val_maps = smoke ? kSmokeValMaps : config.val_maps;
+    std::vector<std::vector<Demo>> val_goals(static_cast<size_t>(train_maps));
     for (int m = 0; m < train_maps + new_maps; ++m) {
-      const Maze maze = generate_maze(map_seed(seed, m), config.maze);
-      const std::vector<Segment> walls = maze.walls();
-      d.worlds.push_back(maps_to_json(walls, map_seed(seed, m), config.maze));
+      const std::vector<Segment> walls = add_map(m);
+      // The val goals are drawn with the training ones, from the same shuffle, so no goal is in both.
+      const int training = m < train_maps ? config.val_demos_per_map : 0;
       std::vector<Demo> demos = expert_demos(config, walls, m, derive_seed(seed, "vpam/pick", static_cast<uint64_t>(m)),
-                                             config.demos_per_map);
+                                             config.demos_per_map + training);
+      if (training > 0 && static_cast<int>(demos.size()) > config.demos_per_map) {
+        val_goals[static_cast<size_t>(m)].assign(std::make_move_iterator(demos.begin() + config.demos_per_map),
+                                                 std::make_move_iterator(demos.end()));
+        demos.resize(static_cast<size_t>(config.demos_per_map));
+      }
       add(demos, m < train_maps ? train_ids : new_map_ids);
     }
+    for (int m = train_maps + new_maps; m < train_maps + new_maps + val_maps; ++m) {
+      const std::vector<Segment> walls = add_map(m);
+      std::vector<Demo> demos = expert_demos(config, walls, m, derive_seed(seed, "vpam/pick", static_cast<uint64_t>(m)),
+                                             config.demos_per_map);
+      add(demos, val_map_ids);
+    }
+    for (std::vector<Demo>& demos : val_goals) add(demos, val_demo_ids);
   }
   Rng split(derive_seed(seed, "vpam/split"));
   split.shuffle(train_ids);
-  const size_t n_seen = static_cast<size_t>(config.seen_share * static_cast<double>(train_ids.size()));
-  d.splits["seen"].assign(train_ids.begin(), train_ids.begin() + static_cast<long>(n_seen));
-  d.splits["new_demo"].assign(train_ids.begin() + static_cast<long>(n_seen), train_ids.end());
-  if (config.multi_map) d.splits["new_map"] = new_map_ids;
+  const size_t n_train = static_cast<size_t>(config.seen_share * static_cast<double>(train_ids.size()));
+  // The single map's val goals are held out from the training side, as many as the test split has: new_demo keeps
+  // the same demos as without a val split.
+  const size_t n_val = config.multi_map ? 0 : std::min(n_train, train_ids.size() - n_train);
+  const auto at = [&](size_t i) { return train_ids.begin() + static_cast<long>(i); };
+  d.splits["seen"].assign(train_ids.begin(), at(n_train - n_val));
+  if (!config.multi_map) d.splits["val_demo"].assign(at(n_train - n_val), at(n_train));
+  d.splits["new_demo"].assign(at(n_train), train_ids.end());
+  if (config.multi_map) {
+    d.splits["new_map"] = new_map_ids;
+    d.splits["val_demo"] = val_demo_ids;
+    d.splits["val_map"] = val_map_ids;
+  }
   return d;
 }
 
@@ -161,24 +195,6 @@ void VpamSuite::validate_dataset(const Dataset& d, const std::string& setting) c
 
 std::unique_ptr<Env> VpamSuite::make_env(const std::string& setting, const Dataset& d) const {
   return std::make_unique<VpamEnv>(parse_setting(setting), maps_from_json(d.worlds, d.setting));
-}
-
-bool VpamSuite::prefix_demo(const Demo& demo, int length, Demo* out) const {
-  if (length < 1 || length > demo.length)
-    throw InputError("vpam: a prefix of " + std::to_string(length) + " steps of a " + std::to_string(demo.length) +
-                     "-step demo");
-  const size_t T = static_cast<size_t>(length), od = demo.states.size() / static_cast<size_t>(demo.length),
-               ad = demo.actions.size() / static_cast<size_t>(demo.length);
-  *out = demo;
-  out->length = length;
-  out->states.resize(T * od);
-  out->actions.resize(T * ad);
-  out->sim_states.resize(T * 2);
-  if (!out->full_states.empty())
-    out->full_states.resize(T * (demo.full_states.size() / static_cast<size_t>(demo.length)));
-  // A demo is a recorded episode: the state its step length-1 leads to is its step length's.
-  if (length < demo.length) out->variant.params = {demo.sim_states[2 * T], demo.sim_states[2 * T + 1]};
-  return true;
 }
 
 OSIL_REGISTER_SUITE(VpamSuite, "vpam");

@@ -24,9 +24,6 @@ class VpamSuite : public Suite {
   Dataset generate_dataset(const std::string& setting, uint64_t seed, const std::string& scale) const override;
   void validate_dataset(const Dataset& d, const std::string& setting) const override;
   std::unique_ptr<Env> make_env(const std::string& setting, const Dataset& d) const override;
-  /// The first `length` steps; the goal is the position after the last of them (demo step `length`'s state, or
-  /// the demo's own goal when length == demo.length). Same world and id.
-  bool prefix_demo(const Demo& demo, int length, Demo* out) const override;
 };
 
 }  // namespace osil::vpam

@@ -88,10 +88,10 @@ double World::collinear_contact(double x0, double y0, double x1, double y1) cons
   return best;
 }
 
-double World::cast(double x0, double y0, double x1, double y1, bool closest) const {
+double World::cast(double x0, double y0, double x1, double y1, bool closest, bool collinear) const {
   const b2Vec2 p0 = v(x0, y0), p1 = v(x1, y1);
   if (p0.x == p1.x && p0.y == p1.y) return 2.0;  // Box2D asserts on zero-length rays.
-  double best = collinear_contact(x0, y0, x1, y1);
+  double best = collinear ? collinear_contact(x0, y0, x1, y1) : 2.0;
   if (!closest && best <= 1.0) return best;
   ContactCallback callback(closest);
   world_->RayCast(&callback, p0, p1);
@@ -102,12 +102,12 @@ double World::first_contact(double x0, double y0, double x1, double y1) const { 
 
 bool World::any_contact(double x0, double y0, double x1, double y1) const { return cast(x0, y0, x1, y1, false) <= 1.0; }
 
-void World::rays(double x, double y, double length, double diagonal_length, float* out) const {
+void World::rays(double x, double y, double length, double diagonal_length, float* out, bool collinear_block) const {
   for (int r = 0; r < kNumRays; ++r) {
     const bool diagonal = kRayDir[r][0] != 0 && kRayDir[r][1] != 0;
     const double len = diagonal ? diagonal_length : length;
     const double scale = diagonal ? len / std::sqrt(2.0) : len;
-    const double f = cast(x, y, x + kRayDir[r][0] * scale, y + kRayDir[r][1] * scale, true);
+    const double f = cast(x, y, x + kRayDir[r][0] * scale, y + kRayDir[r][1] * scale, true, collinear_block);
     out[r] = static_cast<float>(std::min(f, 1.0) * len);
   }
 }

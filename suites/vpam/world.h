@@ -43,11 +43,13 @@ class World {
   /// As first_contact, but stops at any contact (cheaper; used for the step's sweep).
   bool any_contact(double x0, double y0, double x1, double y1) const;
   /// The 8 ray distances from (x, y) [world units], each capped at its ray's length. Axis rays are `length`
-  /// long; diagonal rays `diagonal_length` long.
-  void rays(double x, double y, double length, double diagonal_length, float* out) const;
+  /// long; diagonal rays `diagonal_length` long. `collinear_block`: a ray along a wall's own line stops where it
+  /// meets that wall end-on; false lets it pass, as the authors' ray test (which skips walls parallel to the ray)
+  /// does. Movement always stops at such walls.
+  void rays(double x, double y, double length, double diagonal_length, float* out, bool collinear_block = false) const;
 
  private:
-  double cast(double x0, double y0, double x1, double y1, bool closest) const;
+  double cast(double x0, double y0, double x1, double y1, bool closest, bool collinear = true) const;
   // Box2D's edge ray cast ignores segments parallel to the ray, so collinear overlap with an axis-aligned wall is
   // found here: walls indexed by the coordinate of their line, as closed intervals along it.
   double collinear_contact(double x0, double y0, double x1, double y1) const;

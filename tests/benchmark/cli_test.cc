@@ -193,7 +193,7 @@ TEST(Cli, DdtTrainsAndScoresAtSmokeSize) {
   const Result table = cli("curves smoke=" + out + " --x updates --grid 5");
   EXPECT_EQ(table.code, 0) << table.output;
   EXPECT_NE(table.output.find("smoke"), std::string::npos) << table.output;
-  EXPECT_NE(table.output.find("new_demo_success"), std::string::npos) << table.output;
+  EXPECT_NE(table.output.find("val_success"), std::string::npos) << table.output;
   const std::string fig = tmp("curves.svg");
   fs::remove(fig);
   EXPECT_EQ(cli("curves " + out + " --format md --out " + fig).code, 0);

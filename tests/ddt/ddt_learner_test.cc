@@ -43,9 +43,8 @@ struct Fixture {
   Dataset data = suite.generate_dataset(setting, 0, "smoke");
   TrainContext ctx(uint64_t seed, const std::string& ckpt, int n_seen = 4) {
     TrainContext c;
-    c.suite = &suite;
     c.setting = setting;
-    c.dataset = &data;
+    c.val_demo = data.split("val_demo");
     const auto seen = data.split("seen");
     c.seen.assign(seen.begin(), seen.begin() + std::min<size_t>(seen.size(), static_cast<size_t>(n_seen)));
     c.make_env = [this] { return suite.make_env(setting, data); };
@@ -154,7 +153,9 @@ TEST(DdtLearner, SameSeedSameWeightsGoldenHash) {
   // Golden value: a change in the network, the update, the reward, the env or the data changes it. Update it
   // deliberately and say why in the commit. It holds for OpenBLAS's AVX2 (Haswell) kernels, which ./osil-bench
   // pins (OPENBLAS_CORETYPE=Haswell); the AVX-512 ones sum in another order and give another value.
-  EXPECT_EQ(params_hash(a->actor()), 0x8ccedeb3fca72498ull)
+  // 0x8ccedeb3fca72498 before the val splits, the Prim default and passing rays; it still holds on
+  // "single-map/no-obstacles/coords:maze=dfs,collinear_rays=block" (the first 4 seen demos are the same).
+  EXPECT_EQ(params_hash(a->actor()), 0xff97c993c0fa1f4cull)
       << std::hex << params_hash(a->actor()) << " (run through ./osil-bench test, which pins the BLAS kernels)";
 }
 
@@ -577,18 +578,6 @@ TEST(DdtLearner, DefaultOffOptionsChangeTrainingDeterministically) {
        [](DdtConfig& c) { c.mean_action_q = 1; },
        [](const json& j) { EXPECT_DOUBLE_EQ(j.value("mean_action_q", 0.0), 1.0); },
        {{"mean_action_q", "-1"}, {"mean_action_q", "lots"}}},
-      // Prefixes of the training demos as extra training tasks.
-      {"prefix_tasks",
-       "single-map/no-obstacles/coords",
-       [](DdtConfig& c) {
-         c.prefix_tasks = 2;
-         c.prefix_min_length = 3;
-       },
-       [](const json& j) {
-         EXPECT_EQ(j["prefix_tasks"].value("per_demo", 0), 2);
-         EXPECT_EQ(j["prefix_tasks"].value("min_length", 0), 3);
-       },
-       {{"prefix_tasks", "-1"}, {"prefix_tasks", "some"}, {"prefix_min_length", "0"}}},
       // The demo's last step marked in every value token; a network's setting, so it sits in "actor"/"critic".
       {"end_flag",
        "single-map/no-obstacles/coords",

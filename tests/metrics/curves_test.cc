@@ -27,7 +27,7 @@ fs::path fresh_dir(const std::string& name) {
 void write_curve(const fs::path& file, const std::vector<std::array<double, 3>>& points) {
   std::string s;
   for (const auto& p : points)
-    s += json{{"env_steps", p[0]}, {"updates", p[0] / 4}, {"seen_success", p[1]}, {"new_demo_success", p[2]}}.dump() +
+    s += json{{"env_steps", p[0]}, {"updates", p[0] / 4}, {"seen_success", p[1]}, {"val_success", p[2]}}.dump() +
          "\n";
   fs::create_directories(file.parent_path());
   write_file_atomic(file.string(), s);
@@ -56,13 +56,13 @@ TEST(Curves, AveragesRunsOnTheRangeAllCoverAndKeepsEachRunsLastPoint) {
   const auto at = [&](const char* stat, const char* m, size_t i) { return g[stat][m][i].get<double>(); };
   EXPECT_NEAR(at("mean", "seen_success", 1), 0.4, 1e-12);
   EXPECT_NEAR(at("mean", "seen_success", 3), 0.8, 1e-12);
-  EXPECT_NEAR(at("mean", "new_demo_success", 2), 0.3, 1e-12);
+  EXPECT_NEAR(at("mean", "val_success", 2), 0.3, 1e-12);
   // At 20: seed 0 gives 0.2 and 0.1 -> seen min = max = 0.2; new_demo 0.1 and 0.1.
   EXPECT_NEAR(at("min", "seen_success", 0), 0.2, 1e-12);
-  EXPECT_NEAR(at("max", "new_demo_success", 0), 0.1, 1e-12);
+  EXPECT_NEAR(at("max", "val_success", 0), 0.1, 1e-12);
   // The last logged values, at each run's own end: (1.0 + 0.8) / 2.
   EXPECT_NEAR(g["last"]["seen_success"]["mean"].get<double>(), 0.9, 1e-12);
-  EXPECT_EQ(g["last"]["new_demo_success"]["per_run"], json::array({0.5, 0.4}));
+  EXPECT_EQ(g["last"]["val_success"]["per_run"], json::array({0.5, 0.4}));
 
   const json schema = read_json_file(std::string(OSIL_SOURCE_DIR_FOR_TESTS) + "/docs/schema/curves.schema.json");
   EXPECT_EQ(validate_schema(c, schema), std::vector<std::string>{});
@@ -119,7 +119,7 @@ TEST(Curves, RefusesBadInputNamingTheFileAndLine) {
   fs::create_directories(d / "z");
   write_file_atomic((d / "x/seed_0.curve.jsonl").string(),
                     "{\"env_steps\": 1, \"seen_success\": 0.5, "
-                    "\"new_demo_success\": 0.5}\n{not json\n");
+                    "\"val_success\": 0.5}\n{not json\n");
   refused({{"", (d / "x").string()}}, "line 2 is not JSON");
   write_curve(d / "y/seed_0.curve.jsonl", {{10, 0.1, 0.1}, {5, 0.2, 0.2}});
   refused({{"", (d / "y").string()}}, "decreases");

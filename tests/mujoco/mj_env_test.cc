@@ -227,12 +227,12 @@ TEST(MjSuite, GoldenDatasetChecksums) {
     const char* suite;
     const char* setting;
     const char* checksum;
-  } golden[] = {{"gymnasium", "reacher/no-disturbance", "e2c4acd87db1fa61"},
-                {"gymnasium", "pusher/no-disturbance", "dacde6b7193656e7"},
-                {"metaworld", "shelf-place/no-disturbance", "566cf4026eac3a96"},
-                {"metaworld", "peg-insert-side/no-disturbance", "e14942ae01e2aa5a"},
-                {"metaworld", "pick-place-hole/no-disturbance", "1c10daa04cab5738"},
-                {"metaworld", "sweep/no-disturbance", "a1b73d0867ccdef5"}};
+  } golden[] = {{"gymnasium", "reacher/no-disturbance", "16be53127ed23900"},
+                {"gymnasium", "pusher/no-disturbance", "f37419d1837ab997"},
+                {"metaworld", "shelf-place/no-disturbance", "38808ef8fa25b1b7"},
+                {"metaworld", "peg-insert-side/no-disturbance", "1cafe8791385d984"},
+                {"metaworld", "pick-place-hole/no-disturbance", "38e5f2311ec0a7bc"},
+                {"metaworld", "sweep/no-disturbance", "a04e23bc03f9d052"}};
   for (const auto& g : golden) {
     const auto suite = SuiteRegistry::instance().create(g.suite);
     const Dataset a = suite->generate_dataset(g.setting, 0, "smoke");
@@ -246,6 +246,7 @@ TEST(MjSuite, GoldenDatasetChecksums) {
     EXPECT_EQ(back.demos[3].full_states, a.demos[3].full_states);
     EXPECT_EQ(a.split("seen").size(), 6u);
     EXPECT_EQ(a.split("new_demo").size(), 6u);
+    EXPECT_EQ(a.split("val_demo").size(), 4u);
     suite->validate_dataset(back, g.setting);
   }
 }
@@ -253,9 +254,11 @@ TEST(MjSuite, GoldenDatasetChecksums) {
 TEST(MjSuite, PaperSizedSplits) {
   const auto suite = SuiteRegistry::instance().create("gymnasium");
   const Dataset d = suite->generate_dataset("reacher/no-disturbance", 0, "full");
-  EXPECT_EQ(d.demos.size(), 300u);
+  EXPECT_EQ(d.demos.size(), 360u);
   EXPECT_EQ(d.split("seen").size(), 60u);
   EXPECT_EQ(d.split("new_demo").size(), 240u);
+  EXPECT_EQ(d.split("val_demo").size(), 60u);
+  EXPECT_EQ(d.split("val_demo").front()->id, 300);  // appended: the paper's 300 demos keep their ids
   EXPECT_EQ(d.demos[0].length, 50);
 }
 

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "suites/core/error.h"
 #include "suites/vpam/vpam_suite.h"
@@ -29,24 +30,81 @@ TEST(Dataset, SameSeedSameBytesOtherSeedOtherBytes) {
 // bump the expert version and say so in docs/fidelity.md.
 TEST(Dataset, GoldenChecksums) {
   EXPECT_EQ(dataset_to_json(generate_dataset(parse_setting("single-map/no-obstacles/coords"), 0, "full"))["checksum"],
-            "2ab14640ef48c1eb");
+            "d1d5c0308ae91c43");
   EXPECT_EQ(dataset_to_json(generate_dataset(parse_setting("multi-map/obstacles/no-coords"), 0, "smoke"))["checksum"],
-            "68d38f44ac47c008");
+            "f039938885897d06");
 }
 
 TEST(Dataset, PaperSizedSplits) {
   const Dataset single = generate_dataset(parse_setting("single-map/obstacles/coords"), 0, "full");
   const size_t n = single.demos.size();
-  EXPECT_EQ(single.splits.at("seen").size(), static_cast<size_t>(0.9 * n));
-  EXPECT_EQ(single.splits.at("seen").size() + single.splits.at("new_demo").size(), n);
+  // new_demo: the paper's 10%; val_demo as many, from the training side.
+  const size_t test = n - static_cast<size_t>(0.9 * n);
+  EXPECT_EQ(single.splits.at("new_demo").size(), test);
+  EXPECT_EQ(single.splits.at("val_demo").size(), test);
+  EXPECT_EQ(single.splits.at("seen").size(), n - 2 * test);
   EXPECT_EQ(single.splits.count("new_map"), 0u);
+  EXPECT_EQ(single.splits.count("val_map"), 0u);
   const Dataset multi = generate_dataset(parse_setting("multi-map/obstacles/coords"), 0, "full");
-  EXPECT_EQ(multi.worlds.size(), 250u);
+  EXPECT_EQ(multi.worlds.size(), 260u);
   EXPECT_EQ(multi.splits.at("seen").size(), 2160u);
   EXPECT_EQ(multi.splits.at("new_demo").size(), 240u);
   EXPECT_EQ(multi.splits.at("new_map").size(), 100u);
-  for (int id : multi.splits.at("new_map")) EXPECT_GE(multi.demos[static_cast<size_t>(id)].variant.world, 240);
-  for (int id : multi.splits.at("seen")) EXPECT_LT(multi.demos[static_cast<size_t>(id)].variant.world, 240);
+  EXPECT_EQ(multi.splits.at("val_demo").size(), 240u);
+  EXPECT_EQ(multi.splits.at("val_map").size(), 100u);
+  const auto world = [&](int id) { return multi.demos[static_cast<size_t>(id)].variant.world; };
+  for (int id : multi.splits.at("new_map")) EXPECT_TRUE(world(id) >= 240 && world(id) < 250);
+  for (int id : multi.splits.at("val_map")) EXPECT_GE(world(id), 250);
+  for (const char* split : {"seen", "new_demo", "val_demo"})
+    for (int id : multi.splits.at(split)) EXPECT_LT(world(id), 240) << split;
+  // One val goal on every training map, none a goal of another split of that map.
+  std::set<std::pair<int, std::vector<double>>> goals;
+  for (const auto& [name, ids] : multi.splits)
+    for (int id : ids) EXPECT_TRUE(goals.insert({world(id), multi.demos[static_cast<size_t>(id)].variant.params}).second);
+  std::set<int> val_worlds;
+  for (int id : multi.splits.at("val_demo")) val_worlds.insert(world(id));
+  EXPECT_EQ(val_worlds.size(), 240u);
+}
+
+// The val splits are added without touching the test splits: every new_demo / new_map demo is the one the same
+// generator gives with no val split (val_maps=0 and no val goal, as before the val splits existed).
+TEST(Dataset, ValSplitsLeaveTheTestSplitsAsTheyWere) {
+  for (const char* setting : {"single-map/obstacles/coords", "multi-map/obstacles/no-coords"}) {
+    VpamConfig without = parse_setting(std::string(setting) + ":val_maps=0");
+    without.val_demos_per_map = 0;
+    without.seen_share = 0.9;
+    const Dataset a = generate_dataset(parse_setting(setting), 0, "smoke");
+    const Dataset b = generate_dataset(without, 0, "smoke");
+    for (const char* split : {"new_demo", "new_map"}) {
+      SCOPED_TRACE(std::string(setting) + " " + split);
+      const auto x = a.split(split), y = b.split(split);
+      ASSERT_EQ(x.size(), y.size());
+      for (size_t i = 0; i < x.size(); ++i) {
+        EXPECT_EQ(x[i]->states, y[i]->states);
+        EXPECT_EQ(x[i]->variant.params, y[i]->variant.params);
+      }
+    }
+  }
+}
+
+// A dataset file whose splits share a demo is refused, naming both splits; so is an unknown split name.
+TEST(Dataset, OverlappingSplitsAreRefused) {
+  json j = dataset_to_json(generate_dataset(parse_setting("single-map/obstacles/coords"), 0, "smoke"));
+  j["splits"]["val_demo"].push_back(j["splits"]["new_demo"][0]);
+  j.erase("checksum");
+  j["checksum"] = dataset_checksum(j);
+  try {
+    dataset_from_json(j, "overlap.json");
+    FAIL() << "accepted a demo in two splits";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("shares demo"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("new_demo"), std::string::npos) << e.what();
+  }
+  json k = dataset_to_json(generate_dataset(parse_setting("single-map/obstacles/coords"), 0, "smoke"));
+  k["splits"]["test"] = json::array();
+  k.erase("checksum");
+  k["checksum"] = dataset_checksum(k);
+  EXPECT_THROW(dataset_from_json(k, "unknown.json"), InputError);
 }
 
 TEST(Dataset, JsonAndCborRoundTrip) {

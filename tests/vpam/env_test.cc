@@ -46,39 +46,6 @@ TEST(VpamEnv, DeathOnContactIsTerminalWithTheDeathReward) {
   EXPECT_DOUBLE_EQ(env.y(), 2.0);  // stopped at the contact point
 }
 
-// A prefix of a demo is the task of reaching where it ends: replaying its actions succeeds at its last step, and
-// its states are the demo's first ones; the whole demo is its own prefix.
-TEST(VpamSuite, PrefixDemoEndsWhereItsLastActionLeads) {
-  const VpamSuite suite;
-  const std::string setting = "single-map/no-obstacles/coords";
-  const Dataset data = suite.generate_dataset(setting, 0, "smoke");
-  const Demo& demo = *data.split("seen").front();
-  ASSERT_GT(demo.length, 4);
-  for (int length : {3, demo.length - 1, demo.length}) {
-    SCOPED_TRACE(length);
-    Demo p;
-    ASSERT_TRUE(suite.prefix_demo(demo, length, &p));
-    EXPECT_EQ(p.length, length);
-    EXPECT_EQ(p.id, demo.id);
-    EXPECT_EQ(p.variant.world, demo.variant.world);
-    EXPECT_EQ(p.states, std::vector<float>(demo.states.begin(), demo.states.begin() + length * 10));
-    EXPECT_EQ(p.sim_states.size(), 2u * static_cast<size_t>(length));
-    if (length == demo.length) {
-      EXPECT_EQ(p.variant.params, demo.variant.params);
-    }
-    auto env = suite.make_env(setting, data);
-    env->reset({&p, 0, 0.0, 0, false});
-    for (int t = 0; t < length; ++t) {
-      const StepResult& r = env->step(p.action(t, 2));
-      EXPECT_EQ(r.info.success, t + 1 == length) << "step " << t;
-      if (r.terminated) break;
-    }
-  }
-  Demo p;
-  EXPECT_THROW(suite.prefix_demo(demo, 0, &p), InputError);
-  EXPECT_THROW(suite.prefix_demo(demo, demo.length + 1, &p), InputError);
-}
-
 TEST(VpamEnv, ActionsAreClippedToUnitSteps) {
   VpamEnv env(parse_setting("single-map/no-obstacles/coords"), corridor());
   const Demo demo = straight_demo(8);
@@ -242,7 +209,7 @@ TEST(VpamEnv, GoldenEpisodeHash) {
     }
   }
   EXPECT_GT(obstacles, 0);
-  EXPECT_EQ(h, 0x24d8a143c60382edull) << std::hex << h;
+  EXPECT_EQ(h, 0x9ea91aaf7634936eull) << std::hex << h;
 }
 
 }  // namespace

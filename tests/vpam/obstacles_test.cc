@@ -5,6 +5,8 @@
 #include <fcl/narrowphase/distance.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <queue>
 
@@ -96,7 +98,9 @@ TEST_F(ObstacleEpisodes, InvariantsHoldOnManyEpisodes) {
 }
 
 TEST_F(ObstacleEpisodes, SameSeedSameObstaclesAndDisturbOffMeansNone) {
-  const Demo& demo = dataset.demos[3];
+  // The longest demo: it has straight stretches where obstacles go.
+  const Demo& demo = *std::max_element(dataset.demos.begin(), dataset.demos.end(),
+                                       [](const Demo& a, const Demo& b) { return a.length < b.length; });
   EpisodeSpec spec{&demo, 0, 0.1, 77};
   int found = 0;
   for (uint64_t s = 0; s < 50 && !found; ++s) {

@@ -55,12 +55,16 @@ TEST(WorldRays, SeeObstacles) {
 }
 
 TEST(WorldRays, CollinearWallAheadIsSeen) {
-  // A vertical wall on the ray's own line: Box2D's edge cast ignores parallel segments; the world must not.
+  // A vertical wall on the ray's own line: Box2D's edge cast ignores parallel segments. collinear_rays=block
+  // stops the ray there; the default (pass) lets it through as the authors' ray test does; movement always stops.
   World w;
   w.set_walls({{0, 1, 0, 3}});
   float r[8];
-  w.rays(0, -1, 5.0, 5.0, r);
+  w.rays(0, -1, 5.0, 5.0, r, /*collinear_block=*/true);
   EXPECT_NEAR(r[0], 2.0f, 1e-6);
+  w.rays(0, -1, 5.0, 5.0, r);
+  EXPECT_NEAR(r[0], 5.0f, 1e-6);
+  EXPECT_TRUE(w.any_contact(0, -1, 0, 2));
 }
 
 TEST(WorldSweep, GrazingACornerIsContact) {
