@@ -214,6 +214,8 @@ std::vector<Cell> plan(const RunRequest& req) {
                        {"dataset", req.dataset_path.empty() ? json(req.dataset_seed) : json(req.dataset_path)},
                        {"code", git_commit()}};
       c.cell_id = hex(fnv1a64(req.model_dir.empty() ? id.dump() : (id.dump() + "model:" + req.model_dir)));
+      c.learner_config_hash = hex(fnv1a64(learner->config().dump()));
+      c.splits = splits;
       cells.push_back(c);
     }
   }
@@ -260,6 +262,8 @@ int run(const RunRequest& req, std::string* table_out) {
                                   {"setting", c.setting},
                                   {"learner", c.learner},
                                   {"seed", c.seed},
+                                  {"learner_config_hash", c.learner_config_hash},
+                                  {"splits", c.splits},
                                   {"cell_id", c.cell_id},
                                   {"path", c.path}});
   write_json_file(
@@ -341,6 +345,7 @@ int run(const RunRequest& req, std::string* table_out) {
                         {"learner", c.learner},
                         {"learner_config", learner->config()},
                         {"learner_config_hash", hex(fnv1a64(learner->config().dump()))},
+                        {"plan_config_hash", c.learner_config_hash},
                         {"seed", c.seed},
                         {"budget", budget.to_json()},
                         {"splits", scored}};

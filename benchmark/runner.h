@@ -10,12 +10,13 @@
 #include <vector>
 
 #include "benchmark/learner.h"
+#include "metrics/leaderboard.h"
 #include "metrics/scores.h"
 
 namespace osil {
 
 /// 2: validation splits; learners see the training and val demos only; the scored splits are part of a cell.
-inline constexpr int kProtocolVersion = 2;
+inline constexpr int kProtocolVersion = metrics::kProtocolVersion;
 
 struct RunRequest {
   std::string suite = "vpam";
@@ -48,6 +49,8 @@ struct Cell {
   int seed = 0;
   std::string path;     ///< Run file.
   std::string cell_id;  ///< Hash of everything that determines the result.
+  std::string learner_config_hash;  ///< Of the learner's config before setup (what the options resolve to).
+  std::vector<std::string> splits;  ///< The splits the cell scores.
 };
 
 /// Episodes per demo for a split of n demos: enough for min_episodes in the split, at least one.

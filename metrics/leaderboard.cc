@@ -2,6 +2,7 @@
 #include "metrics/leaderboard.h"
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <ctime>
 #include <filesystem>
@@ -12,12 +13,19 @@
 #include "metrics/table.h"
 #include "suites/core/demo.h"
 #include "suites/core/error.h"
+#include "suites/core/rng.h"
 
 namespace osil::metrics {
 namespace {
 
 [[noreturn]] void bad(const std::string& source, const std::string& what) {
   throw InputError("run file '" + source + "': " + what);
+}
+
+std::string hex_of(const std::string& text) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a64(text)));
+  return buf;
 }
 
 std::string utc_now() {
@@ -96,84 +104,167 @@ LoadedRuns load_runs(const std::vector<std::string>& inputs) {
   return out;
 }
 
+namespace {
+
+int protocol_version(const json& run) {
+  return run.contains("protocol") && run["protocol"].is_object() ? run["protocol"].value("version", 1) : 1;
+}
+
+// The configuration a run's scores belong to: the trained model's config, plus the evaluation options of a
+// re-scored model (run --model with --learner-option), which make it another row.
+std::string config_key(const json& spec) {
+  std::string key = spec.value("learner_config_hash", std::string("?"));
+  if (spec.contains("evaluation") && spec["evaluation"].contains("learner_options") &&
+      !spec["evaluation"]["learner_options"].empty())
+    key += "+" + hex_of(spec["evaluation"]["learner_options"].dump());
+  return key;
+}
+
+// Per-demo success rates of one run on one split (condition "all"): demo id -> (successes, episodes).
+std::map<int, std::pair<int, int>> per_demo_success(const json& run, const std::string& split) {
+  std::map<int, std::pair<int, int>> out;
+  if (!run.contains("episodes")) return out;
+  const json& e = run["episodes"];
+  if (!e.contains("split") || !e.contains("demo") || !e.contains("success")) return out;
+  for (size_t i = 0; i < e["split"].size(); ++i) {
+    if (e["split"][i] != split) continue;
+    auto& [ok, n] = out[e["demo"][i].get<int>()];
+    ok += e["success"][i].get<int>();
+    ++n;
+  }
+  return out;
+}
+
+}  // namespace
+
 json build_leaderboard(const LoadedRuns& loaded, const BootstrapDef& bootstrap) {
   // A learner run with several configurations (e.g. DDT with and without an option) is shown as one row per
-  // configuration, labelled "learner@<first 6 hex digits of its config hash>"; with one configuration, by its name.
+  // configuration, labelled "learner@<first 6 hex digits of its config key>"; with one configuration, by its name.
   std::map<std::pair<std::string, std::string>, std::set<std::string>> configs;
-  for (const json& r : loaded.runs)
+  for (size_t i = 0; i < loaded.runs.size(); ++i) {
+    const json& r = loaded.runs[i];
+    if (protocol_version(r) < kProtocolVersion) continue;
     configs[{r["spec"]["suite"].get<std::string>(), r["spec"]["learner"].get<std::string>()}].insert(
-        r["spec"].value("learner_config_hash", ""));
+        config_key(r["spec"]));
+  }
   const auto label = [&](const json& s) {
     const std::string learner = s["learner"].get<std::string>();
     if (configs[{s["suite"].get<std::string>(), learner}].size() < 2) return learner;
-    return learner + "@" + s.value("learner_config_hash", std::string("?")).substr(0, 6);
+    return learner + "@" + config_key(s).substr(0, 6);
   };
-  // (suite, setting, learner label) -> seed -> run
-  std::map<std::tuple<std::string, std::string, std::string>, std::map<uint64_t, const json*>> groups;
-  json failed = json::array(), duplicates = json::array();
-  std::set<std::string> present;  // by learner name: plans name learners, not configurations
+  // (suite, setting, learner label) -> seed -> split -> the run that scored it. A cell's split is scored by one run:
+  // byte-equal scores from two files (a copy) count once; different scores are an error naming both files.
+  using Group = std::map<uint64_t, std::map<std::string, size_t>>;
+  std::map<std::tuple<std::string, std::string, std::string>, Group> groups;
+  json failed = json::array(), copies = json::array(), excluded = json::array();
+  std::set<std::string> present;  // suite|setting|learner|config|seed of every ok run
   for (size_t i = 0; i < loaded.runs.size(); ++i) {
     const json& r = loaded.runs[i];
     const json& s = r["spec"];
+    if (protocol_version(r) < kProtocolVersion) {
+      excluded.push_back({{"path", loaded.paths[i]},
+                          {"reason", "protocol " + std::to_string(protocol_version(r)) +
+                                         ": no validation split, its configuration was chosen on the splits it "
+                                         "reports (a development-set number)"}});
+      continue;
+    }
     const auto key = std::make_tuple(s["suite"].get<std::string>(), s["setting"].get<std::string>(), label(s));
     const uint64_t seed = s["seed"].get<uint64_t>();
     if (r["status"] != "ok") {
       failed.push_back({{"path", loaded.paths[i]}, {"status", r["status"]}, {"error", r.value("error", "")}});
       continue;
     }
+    // Plans name a cell by the config its options resolve to before setup (plan_config_hash).
     present.insert(std::get<0>(key) + "|" + std::get<1>(key) + "|" + s["learner"].get<std::string>() + "|" +
+                   s.value("plan_config_hash", s.value("learner_config_hash", std::string("?"))) + "|" +
                    std::to_string(seed));
-    if (groups[key].count(seed)) {
-      duplicates.push_back(loaded.paths[i]);
-      continue;
+    bool copy = false;
+    for (const auto& [split, scores] : r["metrics"].items()) {
+      auto& slot = groups[key][seed];
+      const auto it = slot.find(split);
+      if (it == slot.end()) {
+        slot[split] = i;
+        continue;
+      }
+      const json& other = loaded.runs[it->second];
+      if (other["metrics"][split] != scores || per_demo_success(other, split) != per_demo_success(r, split))
+        throw InputError("two different runs of one cell (" + std::get<0>(key) + " " + std::get<1>(key) + " " +
+                         std::get<2>(key) + " seed " + std::to_string(seed) + ", split " + split + "): '" +
+                         loaded.paths[it->second] + "' and '" + loaded.paths[i] +
+                         "'; keep one, or give them different configurations");
+      copy = true;
     }
-    groups[key][seed] = &r;
+    if (copy) copies.push_back(loaded.paths[i]);
   }
   json entries = json::array();
-  // (suite, learner) -> per-task seed scores, for the aggregate IQM.
-  std::map<std::pair<std::string, std::string>, std::vector<std::vector<double>>> per_learner;
+  // (suite, learner, role) -> per-task seed scores, for the aggregate IQM; val and test apart, seen in neither.
+  std::map<std::tuple<std::string, std::string, std::string>, std::vector<std::vector<double>>> per_learner;
   for (const auto& [key, seeds] : groups) {
     const auto& [suite, setting, learner] = key;
-    std::set<std::string> splits;
-    for (const auto& [seed, run] : seeds)
-      for (const auto& [split, _] : (*run)["metrics"].items()) splits.insert(split);
     for (const std::string& split : osil::split_names()) {
-      if (!splits.count(split)) continue;
       for (const char* cond : {"all", "disturbed", "undisturbed"}) {
         std::vector<double> success, death, timeout;
         std::vector<uint64_t> seed_list;
+        std::vector<const json*> runs;
         int episodes = 0;
-        for (const auto& [seed, run] : seeds) {
-          const json& m = (*run)["metrics"];
-          if (!m.contains(split) || !m[split].contains(cond)) continue;
+        for (const auto& [seed, by_split] : seeds) {
+          if (!by_split.count(split)) continue;
+          const json& run = loaded.runs[by_split.at(split)];
+          const json& m = run["metrics"];
+          if (!m[split].contains(cond)) continue;
           const json& c = m[split][cond];
           success.push_back(c["success_rate"].get<double>());
           death.push_back(c.value("death_rate", 0.0));
           timeout.push_back(c.value("timeout_rate", 0.0));
           episodes += c.value("episodes", 0);
           seed_list.push_back(seed);
+          runs.push_back(&run);
         }
         if (success.empty()) continue;
         BootstrapDef b = bootstrap;
         const Interval ci = iqm_stratified_bootstrap({success}, b);
-        entries.push_back({{"suite", suite},
-                           {"setting", setting},
-                           {"learner", learner},
-                           {"split", split},
-                           {"condition", cond},
-                           {"n_seeds", success.size()},
-                           {"seeds", seed_list},
-                           {"episodes", episodes},
-                           {"success",
-                            {{"per_seed", success},
-                             {"mean", mean(success)},
-                             {"se", standard_error(success)},
-                             {"iqm", ci.point},
-                             {"ci_low", ci.low},
-                             {"ci_high", ci.high}}},
-                           {"death_mean", mean(death)},
-                           {"timeout_mean", mean(timeout)}});
-        if (std::string(cond) == "all") per_learner[{suite, learner}].push_back(success);
+        json entry = {{"suite", suite},
+                      {"setting", setting},
+                      {"learner", learner},
+                      {"split", split},
+                      {"role", osil::split_role(split)},
+                      {"condition", cond},
+                      {"n_seeds", success.size()},
+                      {"seeds", seed_list},
+                      {"episodes", episodes},
+                      {"success",
+                       {{"per_seed", success},
+                        {"mean", mean(success)},
+                        {"se", standard_error(success)},
+                        {"iqm", ci.point},
+                        {"ci_low", ci.low},
+                        {"ci_high", ci.high}}},
+                      {"death_mean", mean(death)},
+                      {"timeout_mean", mean(timeout)}};
+        if (std::string(cond) == "all") {
+          // Seeds and demos resampled: needs every seed's per-demo outcomes on the same demos.
+          std::vector<std::vector<double>> rate;
+          std::vector<int> demo_ids;
+          bool same_demos = true;
+          for (const json* run : runs) {
+            const auto per_demo = per_demo_success(*run, split);
+            std::vector<int> ids;
+            std::vector<double> row;
+            for (const auto& [demo, on] : per_demo) ids.push_back(demo), row.push_back(double(on.first) / on.second);
+            if (rate.empty()) demo_ids = ids;
+            same_demos &= !ids.empty() && ids == demo_ids;
+            rate.push_back(std::move(row));
+          }
+          if (same_demos) {
+            const Interval sd = seed_demo_bootstrap(rate, bootstrap, bootstrap.seed_demo_reps);
+            entry["success"]["n_demos"] = demo_ids.size();
+            entry["success"]["seed_demo_ci_low"] = sd.low;
+            entry["success"]["seed_demo_ci_high"] = sd.high;
+          }
+          if (osil::is_val_split(split) || osil::is_test_split(split))
+            per_learner[{suite, learner, osil::split_role(split)}].push_back(success);
+        }
+        entries.push_back(std::move(entry));
       }
     }
   }
@@ -183,8 +274,9 @@ json build_leaderboard(const LoadedRuns& loaded, const BootstrapDef& bootstrap) 
     size_t runs = 0;
     std::vector<double> all;
     for (const auto& t : tasks) runs += t.size(), all.insert(all.end(), t.begin(), t.end());
-    aggregates.push_back({{"suite", key.first},
-                          {"learner", key.second},
+    aggregates.push_back({{"suite", std::get<0>(key)},
+                          {"learner", std::get<1>(key)},
+                          {"splits", std::get<2>(key)},
                           {"metric", "success_rate"},
                           {"tasks", tasks.size()},
                           {"runs", runs},
@@ -193,27 +285,39 @@ json build_leaderboard(const LoadedRuns& loaded, const BootstrapDef& bootstrap) 
                           {"ci_low", ci.low},
                           {"ci_high", ci.high}});
   }
+  // A planned cell is present when a run of its learner, configuration (where the plan names it) and seed is.
   json missing = json::array();
   std::set<std::string> seen_missing;
   for (const json& c : loaded.planned) {
-    const std::string id = c.value("suite", "") + "|" + c.value("setting", "") + "|" + c.value("learner", "") + "|" +
-                           std::to_string(c.value("seed", 0));
-    if (!present.count(id) && seen_missing.insert(id).second) missing.push_back(c);
+    const std::string base = c.value("suite", "") + "|" + c.value("setting", "") + "|" + c.value("learner", "") + "|";
+    const std::string seed = "|" + std::to_string(c.value("seed", 0));
+    bool found = false;
+    if (c.contains("learner_config_hash"))
+      found = present.count(base + c["learner_config_hash"].get<std::string>() + seed) > 0;
+    else
+      for (const std::string& p : present) found |= p.rfind(base, 0) == 0 && p.size() >= seed.size() &&
+                                                    p.compare(p.size() - seed.size(), seed.size(), seed) == 0;
+    if (!found && seen_missing.insert(base + c.value("learner_config_hash", std::string()) + seed).second)
+      missing.push_back(c);
   }
   return {{"schema_version", kLeaderboardSchemaVersion},
           {"kind", "osil-bench-leaderboard"},
           {"generated_at", utc_now()},
+          {"protocol_version", kProtocolVersion},
           {"bootstrap",
            {{"statistic", "IQM (25% trimmed mean) over runs x tasks"},
             {"method", "percentile, stratified over seeds within each task"},
             {"reps", bootstrap.reps},
             {"confidence", bootstrap.confidence},
-            {"seed", bootstrap.seed}}},
+            {"seed", bootstrap.seed},
+            {"seed_demo", "per split: mean over seeds, seeds and demos resampled independently"},
+            {"seed_demo_reps", bootstrap.seed_demo_reps}}},
           {"entries", entries},
           {"aggregates", aggregates},
           {"runs", loaded.paths},
           {"failed", failed},
-          {"duplicates", duplicates},
+          {"copies", copies},
+          {"excluded", excluded},
           {"missing", missing}};
 }
 
@@ -246,19 +350,45 @@ std::string format_leaderboard(const json& lb, const std::string& format) {
     return fixed(s["mean"].get<double>()) + " ± " + fixed(s["se"].get<double>()) +
            " (n=" + std::to_string((*e)["n_seeds"].get<int>()) + ")";
   };
+  // With the 95% range over seeds and demos, where the run files hold per-episode outcomes.
+  const auto cell_ci = [&](const json* e) -> std::string {
+    if (!e) return "-";
+    const json& s = (*e)["success"];
+    std::string out = fixed(s["mean"].get<double>()) + " ± " + fixed(s["se"].get<double>());
+    if (s.contains("seed_demo_ci_low"))
+      out += " [" + fixed(s["seed_demo_ci_low"].get<double>()) + ", " + fixed(s["seed_demo_ci_high"].get<double>()) +
+             "]";
+    return out + " (n=" + std::to_string((*e)["n_seeds"].get<int>()) + ")";
+  };
   std::ostringstream out;
-  std::vector<std::vector<std::string>> table;
-  std::vector<std::string> header = {"suite", "setting", "learner"};
-  for (const std::string& c : cols) header.push_back(c);
-  table.push_back(header);
-  for (const auto& [key, by_split] : rows) {
-    std::vector<std::string> row = {std::get<0>(key), std::get<1>(key), std::get<2>(key)};
-    for (const std::string& c : cols) row.push_back(cell(by_split.count(c) ? by_split.at(c) : nullptr));
-    table.push_back(row);
-  }
   const auto print = [&](const std::vector<std::vector<std::string>>& t) { out << format_table(t, md); };
-  out << "Success rate, mean ± standard error over seeds (n seeds):\n\n";
-  print(table);
+  // Validation (seen and the val splits: where configurations are chosen) and test apart, one table each.
+  bool first = true;
+  for (const char* role : {"val", "test"}) {
+    std::vector<std::string> role_cols;
+    for (const std::string& c : cols)
+      if ((std::string(role) == "test") == osil::is_test_split(c)) role_cols.push_back(c);
+    if (role_cols.empty()) continue;
+    std::vector<std::vector<std::string>> table;
+    std::vector<std::string> header = {"suite", "setting", "learner"};
+    for (const std::string& c : role_cols) header.push_back(c);
+    table.push_back(header);
+    for (const auto& [key, by_split] : rows) {
+      bool any = false;
+      for (const std::string& c : role_cols) any |= by_split.count(c) > 0;
+      if (!any) continue;
+      std::vector<std::string> row = {std::get<0>(key), std::get<1>(key), std::get<2>(key)};
+      for (const std::string& c : role_cols) row.push_back(cell_ci(by_split.count(c) ? by_split.at(c) : nullptr));
+      table.push_back(row);
+    }
+    out << (first ? "" : "\n")
+        << (std::string(role) == "val"
+                ? "Training and validation splits (where a configuration is chosen)"
+                : "Test splits (scored once a configuration is fixed)")
+        << ": success rate, mean ± standard error over seeds [95% range resampling seeds and demos] (n seeds):\n\n";
+    print(table);
+    first = false;
+  }
 
   // Disturbance conditions, only where some episode was disturbed.
   std::vector<std::vector<std::string>> ct = {{"suite", "setting", "learner"}};
@@ -281,12 +411,13 @@ std::string format_leaderboard(const json& lb, const std::string& format) {
     print(ct);
   }
   if (!lb["aggregates"].empty()) {
-    out << "\nAggregate over all settings and splits: IQM ["
+    out << "\nAggregate over all settings, val and test splits apart (seen in neither): IQM ["
         << fixed(lb["bootstrap"]["confidence"].get<double>() * 100, 0) << "% stratified-bootstrap CI, "
         << lb["bootstrap"]["reps"].get<int>() << " reps, seed " << lb["bootstrap"]["seed"].get<uint64_t>() << "]:\n\n";
-    std::vector<std::vector<std::string>> at = {{"suite", "learner", "tasks", "runs", "mean", "IQM", "95% CI"}};
+    std::vector<std::vector<std::string>> at = {
+        {"suite", "learner", "splits", "tasks", "runs", "mean", "IQM", "95% CI"}};
     for (const json& a : lb["aggregates"])
-      at.push_back({a["suite"], a["learner"], std::to_string(a["tasks"].get<int>()),
+      at.push_back({a["suite"], a["learner"], a.value("splits", "?"), std::to_string(a["tasks"].get<int>()),
                     std::to_string(a["runs"].get<int>()), fixed(a["mean"].get<double>(), 3),
                     fixed(a["iqm"].get<double>(), 3),
                     "[" + fixed(a["ci_low"].get<double>(), 3) + ", " + fixed(a["ci_high"].get<double>(), 3) + "]"});
@@ -298,6 +429,11 @@ std::string format_leaderboard(const json& lb, const std::string& format) {
       out << "  " << m.value("suite", "?") << " " << m.value("setting", "?") << " " << m.value("learner", "?")
           << " seed " << m.value("seed", 0) << "\n";
   }
+  if (lb.contains("excluded") && !lb["excluded"].empty())
+    out << "\nExcluded: " << lb["excluded"].size()
+        << " run file(s) of an older protocol (development-set numbers; see the leaderboard JSON)\n";
+  if (lb.contains("copies") && !lb["copies"].empty())
+    out << "\nCopies counted once: " << lb["copies"].size() << " run file(s) with the same scores as another\n";
   if (!lb["failed"].empty()) {
     out << "\nFailed runs: " << lb["failed"].size() << "\n";
     for (const json& f : lb["failed"])

@@ -12,7 +12,10 @@ namespace osil::metrics {
 
 /// 2: spec.splits, protocol.splits_scored, spec.evaluation (re-scored models); version 1 files still read.
 inline constexpr int kRunSchemaVersion = 2;
-inline constexpr int kLeaderboardSchemaVersion = 1;
+/// 2: val and test apart (entries' role, aggregates per role), copies, excluded older-protocol runs, seed x demo CIs.
+inline constexpr int kLeaderboardSchemaVersion = 2;
+/// Runs of an older protocol (no validation split) are listed as excluded, never scored.
+inline constexpr int kProtocolVersion = 2;
 
 /// Checks a run file's structure; throws InputError naming `source` and the field.
 void validate_run(const json& run, const std::string& source);
@@ -26,6 +29,7 @@ struct LoadedRuns {
 /// plan.json files. Anything unreadable or invalid is an InputError naming the file.
 LoadedRuns load_runs(const std::vector<std::string>& paths_or_dirs);
 
+/// Throws InputError naming both files when two runs of one cell score one split differently.
 json build_leaderboard(const LoadedRuns& runs, const BootstrapDef& bootstrap);
 
 /// "text" (terminal), "md" (Markdown) or "json".

@@ -70,4 +70,38 @@ Interval iqm_stratified_bootstrap(const std::vector<std::vector<double>>& runs, 
   return out;
 }
 
+Interval seed_demo_bootstrap(const std::vector<std::vector<double>>& rate, const BootstrapDef& def, int reps) {
+  Interval out;
+  if (rate.empty() || rate[0].empty()) return out;
+  const size_t seeds = rate.size(), demos = rate[0].size();
+  const auto value = [&](const std::vector<size_t>& s, const std::vector<size_t>& d) {
+    double total = 0;
+    for (size_t i : s) {
+      double sum = 0;
+      for (size_t j : d) sum += rate[i][j];
+      total += sum / static_cast<double>(d.size());
+    }
+    return total / static_cast<double>(s.size());
+  };
+  std::vector<size_t> s(seeds), d(demos);
+  std::iota(s.begin(), s.end(), 0);
+  std::iota(d.begin(), d.end(), 0);
+  out.point = value(s, d);
+  if (reps <= 0) {
+    out.low = out.high = out.point;
+    return out;
+  }
+  Rng rng(def.seed);
+  std::vector<double> stats(static_cast<size_t>(reps));
+  for (int r = 0; r < reps; ++r) {
+    for (size_t& i : s) i = rng.index(seeds);
+    for (size_t& j : d) j = rng.index(demos);
+    stats[static_cast<size_t>(r)] = value(s, d);
+  }
+  const double tail = (1.0 - def.confidence) / 2.0 * 100.0;
+  out.low = percentile(stats, tail);
+  out.high = percentile(stats, 100.0 - tail);
+  return out;
+}
+
 }  // namespace osil::metrics

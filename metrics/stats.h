@@ -20,6 +20,7 @@ double percentile(std::vector<double> x, double q);
 
 struct BootstrapDef {
   int reps = 50000;
+  int seed_demo_reps = 5000;  ///< Reps of the seed x demo bootstrap (each costs seeds x demos).
   double confidence = 0.95;
   uint64_t seed = 0;
 };
@@ -31,5 +32,11 @@ struct Interval {
 /// IQM over all runs of all tasks, with a CI from resampling runs with replacement within each task.
 /// runs[task] holds that task's per-run scores.
 Interval iqm_stratified_bootstrap(const std::vector<std::vector<double>>& runs, const BootstrapDef& def);
+
+/// The mean over seeds of a split's success rate, with a percentile CI that resamples both the seeds and the
+/// split's demos (with replacement, independently): a split of 20 demos is a small sample of tasks, which a CI over
+/// seeds alone leaves out. rate[seed][demo] is that seed's success rate on that demo; every seed covers the same
+/// demos. `reps` replaces def.reps (each rep costs seeds x demos).
+Interval seed_demo_bootstrap(const std::vector<std::vector<double>>& rate, const BootstrapDef& def, int reps);
 
 }  // namespace osil::metrics

@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <set>
 
 #include "metrics/leaderboard.h"
 #include "metrics/schema.h"
 #include "suites/core/error.h"
+#include "suites/vpam/vpam_suite.h"
 
 namespace osil {
 namespace {
@@ -111,6 +113,115 @@ TEST(Runner, BadRequestsFailBeforeWriting) {
   r.budget = "huge";
   EXPECT_THROW(run(r), InputError);
   EXPECT_FALSE(fs::exists(out));
+}
+
+// A learner that records what its training context shows it, and whose config is resolved at setup (as DDT's
+// position prior is).
+struct ContextProbe : Learner {
+  static inline std::vector<Demo> reached;  // copies of every demo the context showed
+  static inline size_t val_demo = 0, val_map = 0;
+  json config() const override { return {{"obs_dims", resolved_}}; }
+  void setup(const TaskSpaces& spaces) override {
+    Learner::setup(spaces);
+    resolved_ = static_cast<int>(spaces.observation.dim());
+  }
+  void train(const TrainContext& ctx) override {
+    reached.clear();
+    for (const auto* split : {&ctx.seen, &ctx.val_demo, &ctx.val_map})
+      for (const Demo* d : *split) reached.push_back(*d);
+    val_demo = ctx.val_demo.size(), val_map = ctx.val_map.size();
+    ctx.make_env()->reset({ctx.seen.front(), 0, -1, 1});  // the env factory works on the view's demos
+  }
+  std::unique_ptr<Imitator> imitator(const Demo& demo) const override {
+    struct Still : Imitator {
+      void act(const float*, float* a) override { a[0] = a[1] = 0; }
+    };
+    return std::make_unique<Still>();
+  }
+  int resolved_ = 0;
+};
+OSIL_REGISTER_LEARNER(ContextProbe, "test-context-probe", "tests: records its training context");
+
+// Through its context a learner reaches the training and val demos, and no demo of a test split: neither by id nor
+// by content. The run file records the config as resolved at setup, not before it.
+TEST(Runner, ALearnerCannotReachATestDemoThroughItsContext) {
+  const std::string out = fresh_dir("sealed");
+  RunRequest r = smoke_request(out);
+  r.settings = {"multi-map/obstacles/coords"};
+  r.learner = "test-context-probe";
+  r.seeds = 1;
+  ASSERT_EQ(run(r), 0);
+  const Dataset d = vpam::VpamSuite().generate_dataset("multi-map/obstacles/coords", 0, "smoke");
+  ASSERT_FALSE(d.split("new_demo").empty());
+  ASSERT_FALSE(d.split("new_map").empty());
+  std::set<int> allowed;
+  for (const char* split : {"seen", "val_demo", "val_map"})
+    for (const Demo* demo : d.split(split)) allowed.insert(demo->id);
+  ASSERT_EQ(ContextProbe::reached.size(), allowed.size());
+  EXPECT_EQ(ContextProbe::val_demo, d.split("val_demo").size());
+  EXPECT_EQ(ContextProbe::val_map, d.split("val_map").size());
+  for (const Demo& seen : ContextProbe::reached) {
+    EXPECT_TRUE(allowed.count(seen.id)) << seen.id;
+    for (const char* split : {"new_demo", "new_map"})
+      for (const Demo* test : d.split(split))
+        EXPECT_FALSE(seen.variant.world == test->variant.world && seen.variant.params == test->variant.params &&
+                     seen.states == test->states)
+            << split << " demo " << test->id;
+  }
+  const json run_file = read_json_file(plan(r)[0].path);
+  EXPECT_EQ(run_file["spec"]["learner_config"], (json{{"obs_dims", 10}}));  // after setup
+  EXPECT_EQ(run_file["protocol"]["splits_scored"],
+            (json{{"seen", "train"}, {"val_demo", "val"}, {"val_map", "val"}, {"new_demo", "test"}, {"new_map", "test"}}));
+}
+
+// Screening on val, then scoring the same model on the test splits, gives what one run of all splits gives: the
+// same episodes and scores per split; the re-scored run records the model's training config, not the command
+// line's, and its evaluation options beside it. (Training is deterministic in the seed, DdtLearner's golden-hash
+// test, so the model is scored here once more on all splits rather than trained twice.)
+TEST(Runner, AValScreenThenItsModelsTestSplitsEqualsOneRunOfAll) {
+  const std::string out = fresh_dir("val-then-test");
+  RunRequest all = smoke_request(out + "/all");
+  all.learner = "ddt";
+  all.seeds = 1;
+  all.settings = {"single-map/no-obstacles/coords"};
+  RunRequest val = all, test = all;
+  val.out_dir = out + "/val";
+  val.splits = "val";
+  test.out_dir = out + "/test";
+  test.splits = "test";
+  test.learner_options = {{"eval_policy", "mean"}};
+  ASSERT_EQ(run(val), 0);
+  const std::string trained = plan(val)[0].path;
+  test.model_dir = all.model_dir = trained.substr(0, trained.size() - 5) + ".model";
+  ASSERT_EQ(run(all), 0);
+  ASSERT_EQ(run(test), 0);
+  const json a = read_json_file(plan(all)[0].path), v = read_json_file(trained), t = read_json_file(plan(test)[0].path);
+  EXPECT_EQ(v["spec"]["splits"], (json{"seen", "val_demo", "val_map"}));  // as asked; the single map has no val_map
+  EXPECT_EQ(v["protocol"]["splits_scored"], (json{{"seen", "train"}, {"val_demo", "val"}}));
+  EXPECT_EQ(t["protocol"]["splits_scored"], (json{{"new_demo", "test"}}));
+  EXPECT_EQ(v["metrics"]["seen"], a["metrics"]["seen"]);
+  EXPECT_EQ(v["metrics"]["val_demo"], a["metrics"]["val_demo"]);
+  EXPECT_EQ(t["metrics"]["new_demo"], a["metrics"]["new_demo"]);
+  EXPECT_FALSE(v["metrics"].contains("new_demo"));
+  EXPECT_EQ(t["metrics"].size(), 1u);
+  EXPECT_EQ(t["spec"]["learner_config"], v["spec"]["learner_config"]);
+  EXPECT_EQ(t["spec"]["learner_config_hash"], v["spec"]["learner_config_hash"]);
+  EXPECT_EQ(t["spec"]["evaluation"]["learner_options"], (json{"eval_policy=mean"}));
+  // The two halves fill one leaderboard cell, as the one run of all splits does.
+  metrics::LoadedRuns halves = metrics::load_runs({trained, plan(test)[0].path});
+  const json lb = metrics::build_leaderboard(halves, metrics::BootstrapDef{100});
+  std::set<std::string> splits;
+  for (const json& e : lb["entries"]) splits.insert(e["split"]);
+  EXPECT_EQ(splits, (std::set<std::string>{"seen", "val_demo", "new_demo"}));
+}
+
+TEST(Runner, SplitsAreParsedOrRefused) {
+  EXPECT_EQ(parse_splits("val"), (std::vector<std::string>{"seen", "val_demo", "val_map"}));
+  EXPECT_EQ(parse_splits("test"), (std::vector<std::string>{"new_demo", "new_map"}));
+  EXPECT_EQ(parse_splits("all"), split_names());
+  EXPECT_EQ(parse_splits("new_demo,seen"), (std::vector<std::string>{"seen", "new_demo"}));
+  EXPECT_THROW(parse_splits("validation"), InputError);
+  EXPECT_THROW(parse_splits("seen,"), InputError);
 }
 
 TEST(Runner, EpisodesPerDemoMeetsTheMinimum) {

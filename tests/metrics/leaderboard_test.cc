@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
+#include <map>
+#include <set>
 
 #include "metrics/schema.h"
 #include "suites/core/error.h"
@@ -15,12 +18,31 @@ json fake_run(const std::string& setting, const std::string& learner, int seed, 
   json m;
   for (const auto& [split, s] : {std::pair<std::string, double>{"seen", seen}, {"new_demo", new_demo}})
     m[split]["all"] = {{"episodes", 100}, {"success_rate", s}, {"death_rate", 1 - s}, {"timeout_rate", 0.0}};
-  return {{"schema_version", 1},
+  return {{"schema_version", 2},
           {"kind", "osil-bench-run"},
           {"cell_id", "x"},
           {"status", "ok"},
           {"spec", {{"suite", "vpam"}, {"setting", setting}, {"learner", learner}, {"seed", seed}}},
+          {"protocol", {{"version", 2}}},
           {"metrics", m}};
+}
+
+// A run of `split` with per-episode outcomes: demo d succeeds in its episodes where ok(d, episode).
+json episode_run(int seed, const std::string& split, int demos, int per_demo,
+                 const std::function<bool(int, int)>& ok) {
+  json r = fake_run("a/b/c", "ddt", seed, 0, 0);
+  r["metrics"] = json::object();
+  json e = {{"split", json::array()}, {"demo", json::array()}, {"success", json::array()}};
+  int wins = 0;
+  for (int d = 0; d < demos; ++d)
+    for (int k = 0; k < per_demo; ++k) {
+      e["split"].push_back(split), e["demo"].push_back(d), e["success"].push_back(ok(d, k) ? 1 : 0);
+      wins += ok(d, k);
+    }
+  const double rate = double(wins) / (demos * per_demo);
+  r["metrics"][split]["all"] = {{"episodes", demos * per_demo}, {"success_rate", rate}};
+  r["episodes"] = e;
+  return r;
 }
 
 TEST(Leaderboard, MeanSeAndIqmOverSeeds) {
@@ -44,8 +66,10 @@ TEST(Leaderboard, MeanSeAndIqmOverSeeds) {
   EXPECT_EQ((*e)["n_seeds"], 3);
   ASSERT_EQ(lb["missing"].size(), 1u);  // seed 3 was planned, never run
   EXPECT_EQ(lb["missing"][0]["seed"], 3);
+  // The aggregate is the test splits' (new_demo) alone: seen is in neither the val nor the test aggregate.
   ASSERT_EQ(lb["aggregates"].size(), 1u);
-  EXPECT_NEAR(lb["aggregates"][0]["mean"].get<double>(), (0.9 * 3 + 0.5 * 3) / 6, 1e-12);
+  EXPECT_EQ(lb["aggregates"][0]["splits"], "test");
+  EXPECT_NEAR(lb["aggregates"][0]["mean"].get<double>(), 0.5, 1e-12);
   const std::string text = format_leaderboard(lb, "text");
   EXPECT_NE(text.find("0.90 ± 0.06 (n=3)"), std::string::npos) << text;
   EXPECT_NE(format_leaderboard(lb, "md").find("| vpam"), std::string::npos);
@@ -69,11 +93,129 @@ TEST(Leaderboard, ConfigurationsOfOneLearnerAreSeparateRows) {
   BootstrapDef def;
   def.reps = 100;
   const json lb = build_leaderboard(runs, def);
-  EXPECT_TRUE(lb["duplicates"].empty());
+  EXPECT_TRUE(lb["copies"].empty());
   std::map<std::string, double> seen;
   for (const json& x : lb["entries"])
     if (x["split"] == "seen" && x["condition"] == "all") seen[x["learner"]] = x["success"]["mean"];
   EXPECT_EQ(seen, (std::map<std::string, double>{{"ddt@aaaaaa", 0.9}, {"ddt@bbbbbb", 0.3}, {"match", 1.0}}));
+}
+
+// Val and test splits are kept apart: in separate tables and separate aggregates.
+TEST(Leaderboard, ValAndTestSplitsAreTabledAndAggregatedApart) {
+  LoadedRuns runs;
+  for (int s = 0; s < 2; ++s) {
+    json r = fake_run("a/b/c", "match", s, 0.9, 0.4);
+    r["metrics"]["val_demo"]["all"] = {{"episodes", 100}, {"success_rate", 0.7}};
+    runs.runs.push_back(r);
+    runs.paths.push_back("r" + std::to_string(s));
+  }
+  BootstrapDef def;
+  def.reps = 100;
+  const json lb = build_leaderboard(runs, def);
+  std::map<std::string, double> by_role;
+  for (const json& a : lb["aggregates"]) by_role[a["splits"]] = a["mean"];
+  EXPECT_EQ(by_role, (std::map<std::string, double>{{"val", 0.7}, {"test", 0.4}}));
+  for (const json& e : lb["entries"])
+    EXPECT_EQ(e["role"], e["split"] == "seen" ? "train" : e["split"] == "val_demo" ? "val" : "test");
+  const std::string text = format_leaderboard(lb, "text");
+  const size_t val = text.find("Training and validation splits"), test = text.find("Test splits");
+  ASSERT_NE(val, std::string::npos) << text;
+  ASSERT_NE(test, std::string::npos) << text;
+  EXPECT_LT(text.find("val_demo"), test);
+  EXPECT_GT(text.find("new_demo"), test);
+}
+
+// No run is dropped: a byte-equal copy of a run counts once (listed as a copy); two different runs of one cell
+// are an error naming both files; a val-only run and a test-only run of one model fill one cell together.
+TEST(Leaderboard, CopiesCountOnceAndTwoDifferentRunsOfACellAreRefused) {
+  BootstrapDef def;
+  def.reps = 100;
+  LoadedRuns copies;
+  for (const char* p : {"results/a/seed_0.json", "results/b/seed_0.json"}) {
+    copies.runs.push_back(fake_run("a/b/c", "match", 0, 0.9, 0.5));
+    copies.paths.push_back(p);
+  }
+  const json lb = build_leaderboard(copies, def);
+  EXPECT_EQ(lb["copies"], json::array({"results/b/seed_0.json"}));
+  for (const json& e : lb["entries"]) EXPECT_EQ(e["n_seeds"], 1);
+
+  LoadedRuns clash = copies;
+  clash.runs[1] = fake_run("a/b/c", "match", 0, 0.9, 0.6);
+  try {
+    build_leaderboard(clash, def);
+    FAIL() << "two different runs of one cell were merged";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("results/a/seed_0.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("results/b/seed_0.json"), std::string::npos) << e.what();
+  }
+
+  LoadedRuns halves;
+  json val = fake_run("a/b/c", "match", 0, 0.9, 0), test = fake_run("a/b/c", "match", 0, 0, 0.5);
+  val["metrics"].erase("new_demo");
+  test["metrics"].erase("seen");
+  halves.runs = {val, test};
+  halves.paths = {"val.json", "test.json"};
+  const json both = build_leaderboard(halves, def);
+  std::set<std::string> splits;
+  for (const json& e : both["entries"]) splits.insert(e["split"]);
+  EXPECT_EQ(splits, (std::set<std::string>{"seen", "new_demo"}));
+  EXPECT_TRUE(both["copies"].empty());
+}
+
+// Runs of protocol 1 (chosen on their own test splits) are listed as excluded and scored nowhere.
+TEST(Leaderboard, OlderProtocolRunsAreExcluded) {
+  LoadedRuns runs;
+  json old = fake_run("a/b/c", "ddt", 0, 0.9, 0.9);
+  old["schema_version"] = 1;
+  old.erase("protocol");
+  runs.runs = {old, fake_run("a/b/c", "match", 0, 0.5, 0.5)};
+  runs.paths = {"old.json", "new.json"};
+  BootstrapDef def;
+  def.reps = 100;
+  const json lb = build_leaderboard(runs, def);
+  ASSERT_EQ(lb["excluded"].size(), 1u);
+  EXPECT_EQ(lb["excluded"][0]["path"], "old.json");
+  for (const json& e : lb["entries"]) EXPECT_EQ(e["learner"], "match");
+}
+
+// A planned cell is missing unless a run of its configuration ran: another configuration's run of the same
+// learner and seed does not fill it.
+TEST(Leaderboard, APlannedCellOfAnotherConfigurationIsMissing) {
+  LoadedRuns runs;
+  json r = fake_run("a/b/c", "ddt", 0, 0.9, 0.5);
+  r["spec"]["learner_config_hash"] = "after-setup";
+  r["spec"]["plan_config_hash"] = "aaaa";
+  runs.runs = {r};
+  runs.paths = {"r.json"};
+  runs.planned = {{{"suite", "vpam"}, {"setting", "a/b/c"}, {"learner", "ddt"}, {"seed", 0}, {"learner_config_hash", "aaaa"}},
+                  {{"suite", "vpam"}, {"setting", "a/b/c"}, {"learner", "ddt"}, {"seed", 0}, {"learner_config_hash", "bbbb"}}};
+  BootstrapDef def;
+  def.reps = 100;
+  const json lb = build_leaderboard(runs, def);
+  ASSERT_EQ(lb["missing"].size(), 1u);
+  EXPECT_EQ(lb["missing"][0]["learner_config_hash"], "bbbb");
+}
+
+// The seed x demo interval is wider than the seeds alone say when the seeds agree but the demos do not: three
+// seeds that each solve the same 10 of 20 demos have no spread over seeds, yet a 20-demo sample is uncertain.
+TEST(Leaderboard, SeedDemoIntervalResamplesTheDemos) {
+  LoadedRuns runs;
+  for (int s = 0; s < 3; ++s) {
+    runs.runs.push_back(episode_run(s, "new_demo", 20, 5, [](int d, int) { return d % 2 == 0; }));
+    runs.paths.push_back("s" + std::to_string(s));
+  }
+  BootstrapDef def;
+  def.reps = 200;
+  def.seed_demo_reps = 2000;
+  const json lb = build_leaderboard(runs, def);
+  const json& s = lb["entries"][0]["success"];
+  EXPECT_NEAR(s["mean"].get<double>(), 0.5, 1e-12);
+  EXPECT_NEAR(s["ci_high"].get<double>() - s["ci_low"].get<double>(), 0.0, 1e-12);  // seeds alone: no spread
+  EXPECT_EQ(s["n_demos"], 20);
+  // A binomial over 20 demos: a 95% range of about +-0.22.
+  EXPECT_LT(s["seed_demo_ci_low"].get<double>(), 0.35);
+  EXPECT_GT(s["seed_demo_ci_high"].get<double>(), 0.65);
+  EXPECT_NE(format_leaderboard(lb, "text").find("0.50 ± 0.00 ["), std::string::npos);
 }
 
 TEST(Leaderboard, InvalidRunFilesAreNamed) {
