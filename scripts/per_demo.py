@@ -6,7 +6,7 @@ A split's success rate averages over its demos' episodes; with ~20 demos per spl
 demo that fails all of its episodes moves the rate by ~0.05. This prints, per demo, successes / episodes in each run,
 and the demos that fail at least half their episodes in every run.
 
-  python3 scripts/per_demo.py results/.../seed_0.json results/.../seed_1.json --split new_demo --condition undisturbed
+  python3 scripts/per_demo.py results/.../seed_0.json results/.../seed_1.json --split val_demo --condition undisturbed
 """
 import argparse
 import json
@@ -34,7 +34,7 @@ def per_demo(path, split, condition):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("runs", nargs="+", help="run files (seed_k.json) of the same dataset")
-    ap.add_argument("--split", default="new_demo")
+    ap.add_argument("--split", default="val_demo")
     ap.add_argument("--condition", choices=["all", "disturbed", "undisturbed"], default="all")
     args = ap.parse_args()
     tables = [per_demo(p, args.split, args.condition) for p in args.runs]

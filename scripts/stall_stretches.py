@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """How long do a DDT policy's episodes go without progress along the demo? The stall signal of `stall_end=N`.
 
-Usage: scripts/stall_stretches.py RUN_FILE CRITICS_DIR [--split new_demo] [--patience 5 10 15 20 30] [--option k=v]
+Usage: scripts/stall_stretches.py RUN_FILE CRITICS_DIR [--split val_demo] [--patience 5 10 15 20 30] [--option k=v]
 
 RUN_FILE is a run's seed_<k>.json (VPAM); CRITICS_DIR a training checkpoint (seed_<k>.ckpt, or a committed
 seed_<k>.critics), which `osil-bench render --q-probe` needs for its per-step CSV (its nearest_demo_step column is
@@ -36,7 +36,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("run_file")
     ap.add_argument("critics_dir")
-    ap.add_argument("--split", default="new_demo")
+    ap.add_argument("--split", default="val_demo")
     ap.add_argument("--patience", type=int, nargs="+", default=[5, 10, 15, 20, 30])
     ap.add_argument("--option", action="append", default=[], help="--learner-option for the render")
     a = ap.parse_args()
