@@ -190,6 +190,8 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("--budget", budget, "Budget")->capture_default_str();
   plan_cmd->add_option("--out", out, "Output folder the run would use");
   plan_cmd->add_option("--splits", splits, "Splits the run would score (as run's --splits)")->capture_default_str();
+  plan_cmd->add_option("--learner-option", learner_options, "Learner hyper-parameter override key=value; repeatable");
+  plan_cmd->add_option("--first-seed", first_seed, "First run seed")->capture_default_str()->check(CLI::Range(0, 1000000));
 
   std::vector<std::string> inputs;
   auto* lb = app.add_subcommand("leaderboard", "Merge run files into a table (mean ± s.e. and IQM with bootstrap CI)");
@@ -310,13 +312,17 @@ int main(int argc, char** argv) {
       return failed ? 1 : 0;
     }
     if (plan_cmd->parsed()) {
-      const auto cells = osil::plan(base_request());
+      RunRequest req = base_request();
+      req.learner_options = parse_learner_options(learner_options);
+      const auto cells = osil::plan(req);
       for (size_t i = 0; i < cells.size(); ++i)
         std::cout << json{{"index", i},
                           {"suite", cells[i].suite},
                           {"setting", cells[i].setting},
                           {"learner", cells[i].learner},
                           {"seed", cells[i].seed},
+                          {"learner_config_hash", cells[i].learner_config_hash},
+                          {"splits", cells[i].splits},
                           {"cell_id", cells[i].cell_id},
                           {"path", cells[i].path}}
                          .dump()

@@ -787,15 +787,29 @@ TEST(DdtLearner, RecipeEqualsItsOptionsAndLaterOptionsOverrideIt) {
   EXPECT_THROW(bad.set_options({{"recipe", "mazes"}}), InputError);
 }
 
-// Each recipe still trains what its committed three-seed result trained: the config recorded in those run files (the
-// one their cell ids hash, position dims filled only at setup) equals the recipe's at the standard budget, so a later
-// change of a preset or a default that would alter the recipe's runs fails here, not in a 3-hour rerun.
+// The position prior's dims are resolved at setup from the observation space: the config a run file records (after
+// setup) names the coordinates [8, 9] the obstacle models were trained with.
+TEST(DdtLearner, ConfigAfterSetupNamesThePositionDims) {
+  Fixture f("single-map/obstacles/coords");
+  DdtLearner l;
+  l.set_budget(Budget{"standard"});
+  l.set_options({{"recipe", "obstacles-bc"}});
+  EXPECT_EQ(l.config()["actor"]["position_prior"]["dims"], json::array());
+  auto env = f.suite.make_env(f.setting, f.data);
+  l.setup({env->observation_space(), env->action_space(), env->horizon()});
+  EXPECT_EQ(l.config()["actor"]["position_prior"]["dims"], json::array({8, 9}));
+}
+
+// Each recipe still trains what its committed three-seed development-set result trained: those protocol-1 run files
+// recorded the config before setup (position dims empty; protocol-2 run files record it after setup, as trained),
+// which equals the recipe's at the standard budget, so a later change of a preset or a default that would alter the
+// recipe's runs fails here, not in a 3-hour rerun.
 TEST(DdtLearner, RecipesResolveToTheConfigOfTheirCommittedRuns) {
   const std::vector<std::pair<std::string, std::string>> committed = {
       {"obstacles",
        "/results/ddt-sweeps/s12-obstacles-standard-prior-n-step-5-mean-rollouts-0.25-mc/vpam/single-map/obstacles/"
        "coords/ddt/seed_"},
-      {"obstacles-bc", "/results/vpam/single-map/obstacles/coords/ddt/seed_"}};
+      {"obstacles-bc", "/results/development/vpam/single-map/obstacles/coords/ddt/seed_"}};
   for (const auto& [recipe, prefix] : committed) {
     DdtLearner l;
     l.set_budget(Budget{"standard"});
