@@ -157,7 +157,8 @@ json build_leaderboard(const LoadedRuns& loaded, const BootstrapDef& bootstrap) 
   using Group = std::map<uint64_t, std::map<std::string, size_t>>;
   std::map<std::tuple<std::string, std::string, std::string>, Group> groups;
   json failed = json::array(), copies = json::array(), excluded = json::array();
-  std::set<std::string> present;  // suite|setting|learner|config|seed of every ok run
+  std::set<std::string> present;      // suite|setting|learner|config|seed of every ok run
+  std::set<std::string> present_any;  // suite|setting|learner||seed of ok runs that do not name their plan config
   for (size_t i = 0; i < loaded.runs.size(); ++i) {
     const json& r = loaded.runs[i];
     const json& s = r["spec"];
@@ -174,10 +175,13 @@ json build_leaderboard(const LoadedRuns& loaded, const BootstrapDef& bootstrap) 
       failed.push_back({{"path", loaded.paths[i]}, {"status", r["status"]}, {"error", r.value("error", "")}});
       continue;
     }
-    // Plans name a cell by the config its options resolve to before setup (plan_config_hash).
-    present.insert(std::get<0>(key) + "|" + std::get<1>(key) + "|" + s["learner"].get<std::string>() + "|" +
-                   s.value("plan_config_hash", s.value("learner_config_hash", std::string("?"))) + "|" +
-                   std::to_string(seed));
+    // Plans name a cell by the config its options resolve to before setup (plan_config_hash); a run file that
+    // does not record it (written before the field) fills any configuration of its learner.
+    const std::string base = std::get<0>(key) + "|" + std::get<1>(key) + "|" + s["learner"].get<std::string>() + "|";
+    if (s.contains("plan_config_hash"))
+      present.insert(base + s["plan_config_hash"].get<std::string>() + "|" + std::to_string(seed));
+    else
+      present_any.insert(base + "|" + std::to_string(seed));
     bool copy = false;
     for (const auto& [split, scores] : r["metrics"].items()) {
       auto& slot = groups[key][seed];
@@ -291,9 +295,9 @@ json build_leaderboard(const LoadedRuns& loaded, const BootstrapDef& bootstrap) 
   for (const json& c : loaded.planned) {
     const std::string base = c.value("suite", "") + "|" + c.value("setting", "") + "|" + c.value("learner", "") + "|";
     const std::string seed = "|" + std::to_string(c.value("seed", 0));
-    bool found = false;
+    bool found = present_any.count(base + seed) > 0;
     if (c.contains("learner_config_hash"))
-      found = present.count(base + c["learner_config_hash"].get<std::string>() + seed) > 0;
+      found |= present.count(base + c["learner_config_hash"].get<std::string>() + seed) > 0;
     else
       for (const std::string& p : present) found |= p.rfind(base, 0) == 0 && p.size() >= seed.size() &&
                                                     p.compare(p.size() - seed.size(), seed.size(), seed) == 0;
