@@ -256,7 +256,7 @@ int run(const RunRequest& req, std::string* table_out) {
   }
 
   make_dirs(req.out_dir);
-  json plan_json = {{"kind", "osil-bench-plan"}, {"cells", json::array()}};
+  json plan_json = {{"kind", "osil-bench-plan"}, {"protocol_version", kProtocolVersion}, {"cells", json::array()}};
   for (const Cell& c : all_cells)
     plan_json["cells"].push_back({{"suite", c.suite},
                                   {"setting", c.setting},

@@ -81,7 +81,9 @@ LoadedRuns load_runs(const std::vector<std::string>& inputs) {
           const json plan = read_json_file(p);
           if (!plan.contains("cells") || !plan["cells"].is_array())
             throw InputError("plan file '" + p + "' has no 'cells' array");
-          for (const json& c : plan["cells"]) out.planned.push_back(c);
+          // A plan of an older protocol names cells that protocol no longer has.
+          if (plan.value("protocol_version", 1) >= kProtocolVersion)
+            for (const json& c : plan["cells"]) out.planned.push_back(c);
         } else if (name.rfind("seed_", 0) == 0 && it->path().extension() == ".json") {
           found.push_back(p);
         }

@@ -23,7 +23,7 @@ void validate_run(const json& run, const std::string& source);
 struct LoadedRuns {
   std::vector<json> runs;
   std::vector<std::string> paths;
-  std::vector<json> planned;  ///< Cells listed by plan.json files found in the folders.
+  std::vector<json> planned;  ///< Cells listed by plan.json files (of this protocol) found in the folders.
 };
 /// Files are read as run files; folders are searched recursively for run files (kind "osil-bench-run") and
 /// plan.json files. Anything unreadable or invalid is an InputError naming the file.
