@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The learner API. A Learner trains on the `seen` demos of a setting (choosing what it may on the val demos) and
-// then binds to one demonstration at a time: Learner::imitator(demo) does the per-demo work once (DDT: encode the demo, project keys and values) and
-// returns an Imitator whose act() runs only the per-step path.
+// then binds to one demonstration at a time: Learner::imitator(demo) does the per-demo work once (DDT: encode the demo,
+// project keys and values) and returns an Imitator whose act() runs only the per-step path.
 //
 // Registration is one line per learner: OSIL_REGISTER_LEARNER(MyLearner, "name", "one-line description").
 // External learners: a shared library exporting `osil_plugin_abi` and `osil_register_plugin` (see

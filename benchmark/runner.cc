@@ -118,8 +118,8 @@ std::vector<std::string> parse_splits(const std::string& spec) {
     bool known = false;
     for (const std::string& s : split_names()) known |= s == a;
     if (!known)
-      throw InputError("--splits '" + spec + "': unknown split '" + a + "'; expected val, test, all or a list of: " +
-                       join(split_names()));
+      throw InputError("--splits '" + spec + "': unknown split '" + a +
+                       "'; expected val, test, all or a list of: " + join(split_names()));
   }
   for (const std::string& s : split_names())
     for (const std::string& a : asked)

@@ -47,8 +47,8 @@ std::vector<std::string> parse_splits(const std::string& spec);
 struct Cell {
   std::string suite, setting, learner;
   int seed = 0;
-  std::string path;     ///< Run file.
-  std::string cell_id;  ///< Hash of everything that determines the result.
+  std::string path;                 ///< Run file.
+  std::string cell_id;              ///< Hash of everything that determines the result.
   std::string learner_config_hash;  ///< Of the learner's config before setup (what the options resolve to).
   std::vector<std::string> splits;  ///< The splits the cell scores.
 };

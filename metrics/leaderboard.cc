@@ -2,8 +2,8 @@
 #include "metrics/leaderboard.h"
 
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <map>
@@ -301,8 +301,9 @@ json build_leaderboard(const LoadedRuns& loaded, const BootstrapDef& bootstrap) 
     if (c.contains("learner_config_hash"))
       found |= present.count(base + c["learner_config_hash"].get<std::string>() + seed) > 0;
     else
-      for (const std::string& p : present) found |= p.rfind(base, 0) == 0 && p.size() >= seed.size() &&
-                                                    p.compare(p.size() - seed.size(), seed.size(), seed) == 0;
+      for (const std::string& p : present)
+        found |= p.rfind(base, 0) == 0 && p.size() >= seed.size() &&
+                 p.compare(p.size() - seed.size(), seed.size(), seed) == 0;
     if (!found && seen_missing.insert(base + c.value("learner_config_hash", std::string()) + seed).second)
       missing.push_back(c);
   }
@@ -362,8 +363,8 @@ std::string format_leaderboard(const json& lb, const std::string& format) {
     const json& s = (*e)["success"];
     std::string out = fixed(s["mean"].get<double>()) + " ± " + fixed(s["se"].get<double>());
     if (s.contains("seed_demo_ci_low"))
-      out += " [" + fixed(s["seed_demo_ci_low"].get<double>()) + ", " + fixed(s["seed_demo_ci_high"].get<double>()) +
-             "]";
+      out +=
+          " [" + fixed(s["seed_demo_ci_low"].get<double>()) + ", " + fixed(s["seed_demo_ci_high"].get<double>()) + "]";
     return out + " (n=" + std::to_string((*e)["n_seeds"].get<int>()) + ")";
   };
   std::ostringstream out;
@@ -388,9 +389,8 @@ std::string format_leaderboard(const json& lb, const std::string& format) {
       table.push_back(row);
     }
     out << (first ? "" : "\n")
-        << (std::string(role) == "val"
-                ? "Training and validation splits (where a configuration is chosen)"
-                : "Test splits (scored once a configuration is fixed)")
+        << (std::string(role) == "val" ? "Training and validation splits (where a configuration is chosen)"
+                                       : "Test splits (scored once a configuration is fixed)")
         << ": success rate, mean ± standard error over seeds [95% range resampling seeds and demos] (n seeds):\n\n";
     print(table);
     first = false;

@@ -191,7 +191,9 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("--out", out, "Output folder the run would use");
   plan_cmd->add_option("--splits", splits, "Splits the run would score (as run's --splits)")->capture_default_str();
   plan_cmd->add_option("--learner-option", learner_options, "Learner hyper-parameter override key=value; repeatable");
-  plan_cmd->add_option("--first-seed", first_seed, "First run seed")->capture_default_str()->check(CLI::Range(0, 1000000));
+  plan_cmd->add_option("--first-seed", first_seed, "First run seed")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
 
   std::vector<std::string> inputs;
   auto* lb = app.add_subcommand("leaderboard", "Merge run files into a table (mean ± s.e. and IQM with bootstrap CI)");

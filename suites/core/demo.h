@@ -73,8 +73,8 @@ struct Dataset {
   int expert_version = 1;
   size_t obs_dim = 0, act_dim = 0, sim_dim = 0;
   size_t full_state_dim = 0;  ///< 0: the demos carry no full simulator states (VPAM).
-  json generator;  ///< Suite-defined generator configuration (recorded for provenance).
-  json worlds;     ///< Suite-defined array of worlds (VPAM: maps as wall segments).
+  json generator;             ///< Suite-defined generator configuration (recorded for provenance).
+  json worlds;                ///< Suite-defined array of worlds (VPAM: maps as wall segments).
   std::vector<Demo> demos;
   std::map<std::string, std::vector<int>> splits;  ///< Split name -> demo ids.
 

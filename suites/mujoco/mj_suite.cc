@@ -38,8 +38,8 @@ MjSuite::MjSuite(std::string family) : family_(std::move(family)) {
 
 std::string MjSuite::description() const {
   if (family_ == "gymnasium")
-    return "Gymnasium MuJoCo Reacher-v5 and Pusher-v5 (own MJCF models): 60 seen / 240 new / 60 val demos from scripted "
-           "experts; disturbance = a push on the arm";
+    return "Gymnasium MuJoCo Reacher-v5 and Pusher-v5 (own MJCF models): 60 seen / 240 new / 60 val demos from "
+           "scripted experts; disturbance = a push on the arm";
   return "Meta-World-like manipulation (a mocap-driven floating gripper, own MJCF models): shelf-place, "
          "peg-insert-side, pick-place-hole, sweep; disturbance = forced drop or random actions (paper App. E.4)";
 }

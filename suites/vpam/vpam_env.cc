@@ -89,8 +89,7 @@ VpamConfig parse_setting(const std::string& setting) {
       if (value != "pass" && value != "block")
         throw InputError("setting '" + setting + "': collinear_rays=" + value + " must be one of: pass, block");
       c.collinear_rays_block = value == "block";
-    }
-    else if (key == "obstacle_probability") {
+    } else if (key == "obstacle_probability") {
       if (!c.obstacles) throw InputError("setting '" + setting + "': obstacle_probability needs an obstacles setting");
       c.obstacle.probability = parse_number(setting, key, value, 0, 1);
     } else if (key == "obstacle_max")

@@ -41,10 +41,10 @@ struct VpamConfig {
   bool collinear_rays_block = false;
   int min_demo_length = 10;  ///< Demo lengths kept [steps] (paper Table 14: 10-54).
   int max_demo_length = 54;
-  int train_maps = 240;     ///< Multi-map: maps with seen / new_demo demos.
-  int new_maps = 10;        ///< Multi-map: held-out maps (new_map split, test).
-  int val_maps = 10;        ///< Multi-map: held-out maps of their own (val_map split), neither training nor new_map.
-  int demos_per_map = 10;   ///< Multi-map: demos drawn per map (seen / new_demo on training maps).
+  int train_maps = 240;       ///< Multi-map: maps with seen / new_demo demos.
+  int new_maps = 10;          ///< Multi-map: held-out maps (new_map split, test).
+  int val_maps = 10;          ///< Multi-map: held-out maps of their own (val_map split), neither training nor new_map.
+  int demos_per_map = 10;     ///< Multi-map: demos drawn per map (seen / new_demo on training maps).
   int val_demos_per_map = 1;  ///< Multi-map: one more goal per training map (val_demo split).
   /// Share of a training map's demos in `seen` and `val_demo`; the rest are `new_demo`. Single map: val_demo takes
   /// as many demos as new_demo, from the training side.

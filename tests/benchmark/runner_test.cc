@@ -170,8 +170,9 @@ TEST(Runner, ALearnerCannotReachATestDemoThroughItsContext) {
   }
   const json run_file = read_json_file(plan(r)[0].path);
   EXPECT_EQ(run_file["spec"]["learner_config"], (json{{"obs_dims", 10}}));  // after setup
-  EXPECT_EQ(run_file["protocol"]["splits_scored"],
-            (json{{"seen", "train"}, {"val_demo", "val"}, {"val_map", "val"}, {"new_demo", "test"}, {"new_map", "test"}}));
+  EXPECT_EQ(
+      run_file["protocol"]["splits_scored"],
+      (json{{"seen", "train"}, {"val_demo", "val"}, {"val_map", "val"}, {"new_demo", "test"}, {"new_map", "test"}}));
 }
 
 // Screening on val, then scoring the same model on the test splits, gives what one run of all splits gives: the

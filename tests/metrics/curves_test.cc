@@ -27,8 +27,7 @@ fs::path fresh_dir(const std::string& name) {
 void write_curve(const fs::path& file, const std::vector<std::array<double, 3>>& points) {
   std::string s;
   for (const auto& p : points)
-    s += json{{"env_steps", p[0]}, {"updates", p[0] / 4}, {"seen_success", p[1]}, {"val_success", p[2]}}.dump() +
-         "\n";
+    s += json{{"env_steps", p[0]}, {"updates", p[0] / 4}, {"seen_success", p[1]}, {"val_success", p[2]}}.dump() + "\n";
   fs::create_directories(file.parent_path());
   write_file_atomic(file.string(), s);
 }

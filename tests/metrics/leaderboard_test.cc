@@ -28,8 +28,7 @@ json fake_run(const std::string& setting, const std::string& learner, int seed, 
 }
 
 // A run of `split` with per-episode outcomes: demo d succeeds in its episodes where ok(d, episode).
-json episode_run(int seed, const std::string& split, int demos, int per_demo,
-                 const std::function<bool(int, int)>& ok) {
+json episode_run(int seed, const std::string& split, int demos, int per_demo, const std::function<bool(int, int)>& ok) {
   json r = fake_run("a/b/c", "ddt", seed, 0, 0);
   r["metrics"] = json::object();
   json e = {{"split", json::array()}, {"demo", json::array()}, {"success", json::array()}};
@@ -187,8 +186,9 @@ TEST(Leaderboard, APlannedCellOfAnotherConfigurationIsMissing) {
   r["spec"]["plan_config_hash"] = "aaaa";
   runs.runs = {r};
   runs.paths = {"r.json"};
-  runs.planned = {{{"suite", "vpam"}, {"setting", "a/b/c"}, {"learner", "ddt"}, {"seed", 0}, {"learner_config_hash", "aaaa"}},
-                  {{"suite", "vpam"}, {"setting", "a/b/c"}, {"learner", "ddt"}, {"seed", 0}, {"learner_config_hash", "bbbb"}}};
+  runs.planned = {
+      {{"suite", "vpam"}, {"setting", "a/b/c"}, {"learner", "ddt"}, {"seed", 0}, {"learner_config_hash", "aaaa"}},
+      {{"suite", "vpam"}, {"setting", "a/b/c"}, {"learner", "ddt"}, {"seed", 0}, {"learner_config_hash", "bbbb"}}};
   BootstrapDef def;
   def.reps = 100;
   const json lb = build_leaderboard(runs, def);

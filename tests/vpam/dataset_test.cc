@@ -60,7 +60,8 @@ TEST(Dataset, PaperSizedSplits) {
   // One val goal on every training map, none a goal of another split of that map.
   std::set<std::pair<int, std::vector<double>>> goals;
   for (const auto& [name, ids] : multi.splits)
-    for (int id : ids) EXPECT_TRUE(goals.insert({world(id), multi.demos[static_cast<size_t>(id)].variant.params}).second);
+    for (int id : ids)
+      EXPECT_TRUE(goals.insert({world(id), multi.demos[static_cast<size_t>(id)].variant.params}).second);
   std::set<int> val_worlds;
   for (int id : multi.splits.at("val_demo")) val_worlds.insert(world(id));
   EXPECT_EQ(val_worlds.size(), 240u);
