@@ -655,7 +655,7 @@ void DdtLearner::train(const TrainContext& ctx) {
     S.stats.updates = st["updates"];
     S.stats.rounds = st["rounds"];
     S.update_debt = st["update_debt"];
-    if (st.contains("time_s")) {  // absent in checkpoints before session 7: timing then restarts at the resume
+    if (st.contains("time_s")) {  // absent in older checkpoints: timing then restarts at the resume
       S.stats.update_s = st["time_s"].value("update", 0.0);
       S.stats.act_s = st["time_s"].value("act", 0.0);
       S.stats.env_s = st["time_s"].value("env", 0.0);
@@ -670,8 +670,8 @@ void DdtLearner::train(const TrainContext& ctx) {
     if (S.outcomes.size() != static_cast<size_t>(n_demos))
       throw InputError("checkpoint '" + ckpt + "' does not match the dataset (curriculum record)");
     S.curve = st["curve"];
-    if (st.contains("train_outcomes")) S.train_outcomes.from_json(st["train_outcomes"]);  // absent before session 8
-    if (st.contains("mean_outcomes")) S.mean_outcomes.from_json(st["mean_outcomes"]);     // absent before session 11
+    if (st.contains("train_outcomes")) S.train_outcomes.from_json(st["train_outcomes"]);  // absent in older checkpoints
+    if (st.contains("mean_outcomes")) S.mean_outcomes.from_json(st["mean_outcomes"]);     // absent in older checkpoints
     const std::string bpath = (fs::path(ckpt) / "buffers.bin").string();
     std::ifstream in(bpath, std::ios::binary);
     if (!in) throw InputError("checkpoint '" + ckpt + "' has no buffers.bin");
@@ -1242,13 +1242,13 @@ bool DdtLearner::q_values(const Demo& demo, const float* obs, const std::vector<
 }
 
 std::vector<std::pair<std::string, std::string>> ddt_recipe(const std::string& name) {
-  // The best three-seed configuration of single-map/obstacles/coords (sessions 11-13, docs/results-vpam.md): the
+  // The best three-seed configuration of single-map/obstacles/coords (development set, docs/results-vpam.md): the
   // position prior, 5-step returns, and a quarter of the episodes acting with the evaluated mean action and learning
-  // its Monte Carlo returns. The authors' failure-rate sampler is not in it: no gain over three seeds (session 17).
+  // its Monte Carlo returns. The authors' failure-rate sampler is not in it: no gain over three seeds.
   const std::vector<std::pair<std::string, std::string>> obstacles = {
       {"position_prior", "1"}, {"n_step", "5"}, {"mean_rollouts", "0.25"}, {"mean_rollout_n_step", "100"}};
   if (name == "obstacles") return obstacles;
-  // The first configuration to reach the obstacle target over three seeds (sessions 24-26): the end-of-demo mark
+  // The first configuration to reach the obstacle target over three seeds (development set): the end-of-demo mark
   // and Q-filtered cloning of every batch row toward the nearest demo step's action.
   if (name == "obstacles-bc") {
     auto options = obstacles;
