@@ -142,9 +142,9 @@ struct DdtConfig {
 
 /// The named budget presets (smoke, quick, standard, paper) for an observation/action size.
 DdtConfig ddt_preset(const std::string& budget, int64_t obs_dim, int64_t act_dim);
-/// A named bundle of options (`--learner-option recipe=NAME`): "obstacles" (the prior, n-step and Monte Carlo options) and "obstacles-bc" (it
-/// plus end_flag=1 bc_weight=1 bc_rows=nearest, the configuration that reaches single-map/obstacles/coords' target;
-/// docs/ddt.md). Throws InputError for an unknown name.
+/// A named bundle of options (`--learner-option recipe=NAME`): "obstacles" (the prior, n-step and Monte Carlo options)
+/// and "obstacles-bc" (it plus end_flag=1 bc_weight=1 bc_rows=nearest, the configuration that reaches
+/// single-map/obstacles/coords' target; docs/ddt.md). Throws InputError for an unknown name.
 std::vector<std::pair<std::string, std::string>> ddt_recipe(const std::string& name);
 
 class DdtLearner : public Learner {
