@@ -3,6 +3,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -21,12 +23,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-std::string hex(uint64_t h) {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
 
 // A one-line progress bar on stderr, redrawn at most 10 times a second.
 class ProgressBar : public ProgressSink {
@@ -178,7 +174,22 @@ std::vector<metrics::EpisodeRecord> evaluate(const Suite& suite, const std::stri
   return records;
 }
 
+std::string learner_label(const std::string& learner, const std::string& variant) {
+  return variant.empty() ? learner : learner + "+" + variant;
+}
+
+void validate_variant(const std::string& variant) {
+  const bool ok =
+      variant.size() <= 64 && std::all_of(variant.begin(), variant.end(), [](char ch) {
+        return std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '_' || ch == '-' || ch == '=';
+      });
+  if (!ok || variant == "." || variant == "..")
+    throw InputError("--variant '" + variant +
+                     "' must be at most 64 letters, digits, '.', '_', '-' or '=' (it names a folder)");
+}
+
 std::vector<Cell> plan(const RunRequest& req) {
+  validate_variant(req.variant);
   std::unique_ptr<Suite> suite = SuiteRegistry::instance().create(req.suite);
   std::unique_ptr<Learner> learner = LearnerRegistry::instance().create(req.learner);
   const Budget budget = parse_budget(req.budget);
@@ -198,23 +209,25 @@ std::vector<Cell> plan(const RunRequest& req) {
       c.suite = req.suite;
       c.setting = setting;
       c.learner = req.learner;
+      c.variant = req.variant;
       c.seed = seed;
-      c.path = (std::filesystem::path(req.out_dir) / req.suite / setting_path(setting) / req.learner /
-                ("seed_" + std::to_string(seed) + ".json"))
+      c.path = (std::filesystem::path(req.out_dir) / req.suite / setting_path(setting) /
+                learner_label(req.learner, req.variant) / ("seed_" + std::to_string(seed) + ".json"))
                    .string();
-      const json id = {{"suite", c.suite},
-                       {"setting", setting},
-                       {"setting_config", setting_config},
-                       {"learner", c.learner},
-                       {"learner_config", learner->config()},
-                       {"seed", seed},
-                       {"budget", budget.to_json()},
-                       {"protocol", kProtocolVersion},
-                       {"splits", splits},
-                       {"dataset", req.dataset_path.empty() ? json(req.dataset_seed) : json(req.dataset_path)},
-                       {"code", git_commit()}};
-      c.cell_id = hex(fnv1a64(req.model_dir.empty() ? id.dump() : (id.dump() + "model:" + req.model_dir)));
-      c.learner_config_hash = hex(fnv1a64(learner->config().dump()));
+      json id = {{"suite", c.suite},
+                 {"setting", setting},
+                 {"setting_config", setting_config},
+                 {"learner", c.learner},
+                 {"learner_config", learner->config()},
+                 {"seed", seed},
+                 {"budget", budget.to_json()},
+                 {"protocol", kProtocolVersion},
+                 {"splits", splits},
+                 {"dataset", req.dataset_path.empty() ? json(req.dataset_seed) : json(req.dataset_path)},
+                 {"code", git_commit()}};
+      if (!req.variant.empty()) id["variant"] = req.variant;  // no field without one: older cell ids stay valid
+      c.cell_id = hex64(fnv1a64(req.model_dir.empty() ? id.dump() : (id.dump() + "model:" + req.model_dir)));
+      c.learner_config_hash = hex64(fnv1a64(learner->config().dump()));
       c.splits = splits;
       cells.push_back(c);
     }
@@ -261,15 +274,16 @@ int run(const RunRequest& req, std::string* table_out) {
     plan_json["cells"].push_back({{"suite", c.suite},
                                   {"setting", c.setting},
                                   {"learner", c.learner},
+                                  {"variant", c.variant},
                                   {"seed", c.seed},
                                   {"learner_config_hash", c.learner_config_hash},
                                   {"splits", c.splits},
                                   {"cell_id", c.cell_id},
                                   {"path", c.path}});
-  write_json_file(
-      (std::filesystem::path(req.out_dir) / "plans" / (req.suite + "-" + req.learner + "-" + req.budget + ".plan.json"))
-          .string(),
-      plan_json);
+  write_json_file((std::filesystem::path(req.out_dir) / "plans" /
+                   (req.suite + "-" + learner_label(req.learner, req.variant) + "-" + req.budget + ".plan.json"))
+                      .string(),
+                  plan_json);
 
   std::vector<Cell> cells;
   for (size_t i = 0; i < all_cells.size(); ++i)
@@ -330,7 +344,7 @@ int run(const RunRequest& req, std::string* table_out) {
     ++index;
     PreparedSetting& p = prepare(c.setting);
     bar.set_label("cell " + std::to_string(index) + "/" + std::to_string(todo.size()) + " " + c.setting + " " +
-                  c.learner + " seed " + std::to_string(c.seed));
+                  learner_label(c.learner, c.variant) + " seed " + std::to_string(c.seed));
     const auto t0 = Clock::now();
     json run_json;
     run_json["schema_version"] = metrics::kRunSchemaVersion;
@@ -344,11 +358,12 @@ int run(const RunRequest& req, std::string* table_out) {
                         {"setting_config", suite->setting_config(c.setting)},
                         {"learner", c.learner},
                         {"learner_config", learner->config()},
-                        {"learner_config_hash", hex(fnv1a64(learner->config().dump()))},
+                        {"learner_config_hash", hex64(fnv1a64(learner->config().dump()))},
                         {"plan_config_hash", c.learner_config_hash},
                         {"seed", c.seed},
                         {"budget", budget.to_json()},
                         {"splits", scored}};
+    if (!c.variant.empty()) run_json["spec"]["variant"] = c.variant;
     run_json["dataset"] = {{"source", p.source},     {"seed", p.dataset.seed},     {"scale", p.dataset.scale},
                            {"checksum", p.checksum}, {"expert", p.dataset.expert}, {"demos", p.dataset.demos.size()}};
     for (const auto& [name, ids] : p.dataset.splits) run_json["dataset"]["splits"][name] = ids.size();
@@ -359,7 +374,7 @@ int run(const RunRequest& req, std::string* table_out) {
       learner->setup({probe->observation_space(), probe->action_space(), probe->horizon()});
       // What the model is trained with, as used: setup may resolve options from the spaces (DDT's position prior).
       run_json["spec"]["learner_config"] = learner->config();
-      run_json["spec"]["learner_config_hash"] = hex(fnv1a64(learner->config().dump()));
+      run_json["spec"]["learner_config_hash"] = hex64(fnv1a64(learner->config().dump()));
       // The learner's view: copies of the training and val demos. The test demos stay here.
       std::deque<Demo> training_demos;
       const auto copies = [&](const std::string& split) {
@@ -395,7 +410,7 @@ int run(const RunRequest& req, std::string* table_out) {
             const json saved = read_json_file(cfg.string());
             const json trained = saved.contains("config") ? saved["config"] : saved;  // a checkpoint nests it
             run_json["spec"]["learner_config"] = trained;
-            run_json["spec"]["learner_config_hash"] = hex(fnv1a64(trained.dump()));
+            run_json["spec"]["learner_config_hash"] = hex64(fnv1a64(trained.dump()));
             if (saved.contains("env_steps")) model["env_steps"] = saved["env_steps"];
             if (saved.contains("updates")) model["updates"] = saved["updates"];
             break;

@@ -22,6 +22,9 @@ struct RunRequest {
   std::string suite = "vpam";
   std::vector<std::string> settings;  ///< Empty: every setting of the suite.
   std::string learner = "match";
+  /// A name for what the learner options change (e.g. "obstacles-bc"): runs go to <learner>+<variant>/ and the
+  /// leaderboard shows them as that row. Empty: the learner's defaults (or an unnamed configuration).
+  std::string variant;
   int seeds = 3;  ///< Run seeds first_seed .. first_seed + seeds - 1.
   int first_seed = 0;
   std::string budget = "quick";
@@ -44,8 +47,13 @@ struct RunRequest {
 /// InputError naming a bad one.
 std::vector<std::string> parse_splits(const std::string& spec);
 
+/// "<learner>" or "<learner>+<variant>": the folder and leaderboard row of a configuration.
+std::string learner_label(const std::string& learner, const std::string& variant);
+/// Throws InputError unless `variant` is empty or 1..64 of letters, digits, '.', '_', '-', '='.
+void validate_variant(const std::string& variant);
+
 struct Cell {
-  std::string suite, setting, learner;
+  std::string suite, setting, learner, variant;
   int seed = 0;
   std::string path;                 ///< Run file.
   std::string cell_id;              ///< Hash of everything that determines the result.

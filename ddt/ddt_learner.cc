@@ -40,7 +40,7 @@ NetDef net(int64_t obs, int64_t act, int64_t d, int64_t heads, int64_t ff, int64
 }
 
 // What the quick and standard presets change from the paper to learn within their budgets on one core, each chosen
-// by 3-seed runs at the quick budget (docs/results-vpam.md, docs/fidelity.md): tied-distance attention scores (a
+// by 3-seed runs at the quick budget (docs/ddt-experiments.md, docs/fidelity.md): tied-distance attention scores (a
 // nearest-neighbour prior: 0.83 / 0.79 against 0.70 / 0.61), Adam at 1e-3, and the twin critics on one trunk (1.4-1.65x
 // the updates in the same time).
 void one_core_deviations(DdtConfig& c) {
@@ -55,7 +55,7 @@ DdtConfig ddt_preset(const std::string& budget, int64_t obs, int64_t act) {
   DdtConfig c;
   c.preset = budget;
   // The authors' reward (plain distances, terminal progress bonus, /10) in every preset: at the quick budget it
-  // doubles success over Eq. 3 (docs/results-vpam.md, 3 seeds each); `reward=paper` gives Eq. 3.
+  // doubles success over Eq. 3 (docs/ddt-experiments.md, 3 seeds each); `reward=paper` gives Eq. 3.
   c.reward.variant = RewardVariant::kAuthors;
   if (budget == "paper") {
     c.actor = net(obs, act, 128, 4, 256, 3, 6);
@@ -723,11 +723,7 @@ void DdtLearner::train(const TrainContext& ctx) {
       if (!out) throw InputError("cannot write checkpoint buffers in '" + tmp.string() + "'");
     }
     json rng = json::array();
-    char hex[17];
-    for (uint64_t v : S.rng.state()) {
-      std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(v));
-      rng.push_back(hex);
-    }
+    for (uint64_t v : S.rng.state()) rng.push_back(hex64(v));
     json st = {{"config", c.to_json()},
                {"env_steps", S.stats.env_steps},
                {"updates", S.stats.updates},
@@ -1242,7 +1238,7 @@ bool DdtLearner::q_values(const Demo& demo, const float* obs, const std::vector<
 }
 
 std::vector<std::pair<std::string, std::string>> ddt_recipe(const std::string& name) {
-  // The best three-seed configuration of single-map/obstacles/coords (development set, docs/results-vpam.md): the
+  // The best three-seed configuration of single-map/obstacles/coords (development set, docs/ddt-experiments.md): the
   // position prior, 5-step returns, and a quarter of the episodes acting with the evaluated mean action and learning
   // its Monte Carlo returns. The authors' failure-rate sampler is not in it: no gain over three seeds.
   const std::vector<std::pair<std::string, std::string>> obstacles = {

@@ -41,25 +41,25 @@ struct DdtConfig {
   /// Time-outs in the TD target: false bootstraps them (the issue's rule, a time-out is not a failure); true treats
   /// them as terminal, as the authors' code does (option timeouts=terminal). With the bootstrap, a critic that
   /// cannot tell a blocked place from the same place without obstacle keeps the blocked place's value high, since
-  /// nothing ever ends there (docs/results-vpam.md, development set).
+  /// nothing ever ends there (docs/ddt-experiments.md).
   bool timeouts_terminal = false;
   /// Stall-triggered exploration in training rollouts (a deviation, default 0 = off): when an episode's nearest
   /// demo step (the OSIL reward's i*) has not advanced past its best for this many steps, the next this-many actions
   /// are drawn uniformly from the action box instead of from the policy. SAC is off-policy, so the transitions are
   /// learned from as any other. For the obstacle stall: the policy's own noise (sigma ~0.09 world units) never
-  /// reaches a detour's 0.35-1.0 sidestep (docs/results-vpam.md, development set).
+  /// reaches a detour's 0.35-1.0 sidestep (docs/ddt-experiments.md).
   int stall_explore = 0;
   /// Stalls end as failures in training rollouts (a deviation, default 0 = off): an episode whose furthest nearest
   /// demo step has not advanced for this many steps ends there, its last transition stored as a death (task reward
   /// -1, terminal, no bootstrap). The evaluated policy loses most new-demo obstacle episodes by waiting or cycling
-  /// in front of the obstacle until the time limit (docs/results-vpam.md, development set); with the wait bootstrapped,
+  /// in front of the obstacle until the time limit (docs/ddt-experiments.md); with the wait bootstrapped,
   /// nothing in a time-out's rows says it failed. Tallied as time-outs, with `stall_ends` beside them.
   int stall_end = 0;
   /// Exploring starts at disturbances in training rollouts (a deviation, default 0 = off): this share of training
   /// episodes asks the env to start one demo step before the last demo state in front of one of its obstacles
   /// (EpisodeSpec::start_before_disturbance), with uniform noise of half-width `disturbance_start_noise` [world
   /// units] per coordinate, so that starts spread across the corridor, some into the obstacle's free gap. For the
-  /// obstacle stall: the critic sees too few passes of an obstacle to value a detour (docs/results-vpam.md).
+  /// obstacle stall: the critic sees too few passes of an obstacle to value a detour (docs/ddt-experiments.md).
   double disturbance_starts = 0;
   double disturbance_start_noise = 0.5;
   /// Probe-action actor improvement (a deviation, default 0 = off): per batch state, this many actions drawn
@@ -67,7 +67,7 @@ struct DdtConfig {
   /// where the best beats the actor's deterministic action by more than `actor_probe_margin` (in Q units) the
   /// actor's mean is also pulled toward it, `actor_probe_weight` times the squared distance. SAC's own actor step
   /// follows dQ/da at the policy's action only, which cannot leave a place where Q is flat in the action
-  /// (docs/results-vpam.md, development set).
+  /// (docs/ddt-experiments.md).
   int actor_probes = 0;
   double actor_probe_margin = 0.5;
   double actor_probe_weight = 1.0;
@@ -80,13 +80,13 @@ struct DdtConfig {
   /// n-step returns in the replay rows (a deviation, default 1 = SAC's one-step target): y = sum_{i<n} gamma^i
   /// r_{t+i} + gamma^n (min Q'(s_{t+n}, a') - alpha log pi), shorter at an episode's end (NStepQueue). Off-policy
   /// without correction, as in Rainbow/R2D2-style agents; it carries a detour's value n steps back per backup
-  /// where one-step targets through slow target critics take ~n times longer (docs/results-vpam.md, development set).
+  /// where one-step targets through slow target critics take ~n times longer (docs/ddt-experiments.md).
   int n_step = 1;
   /// Mean-action rollouts (a deviation, default 0 = off): this share of training episodes acts with the
   /// deterministic action scale * tanh(mu) -- the evaluation policy -- instead of policy samples. SAC's critic only
   /// sees the stochastic policy's states and actions, so the mean action's own closed loop (its limit cycles in
   /// front of obstacles, rated far above what they earn) is never corrected by a TD target; these episodes put its
-  /// states and actions into the replay buffers (docs/results-vpam.md, development set). Their outcomes are logged
+  /// states and actions into the replay buffers (docs/ddt-experiments.md). Their outcomes are logged
   /// apart in the learning curve ("train_mean").
   double mean_rollouts = 0;
   /// The n of the n-step returns stored from mean-action episodes (0 = n_step). Bootstrapped targets value an
@@ -97,20 +97,20 @@ struct DdtConfig {
   /// this weight times min Q(s, scale tanh(mu)), so the mean action -- the evaluated policy -- climbs the critic
   /// directly, as TD3's actor does. SAC trains only the samples mu + sigma eps; where Q has good actions on both
   /// sides of mu (a tight turn), their pulls on mu cancel and the mean keeps an action no sample is rated for
-  /// (docs/results-vpam.md, development set).
+  /// (docs/ddt-experiments.md).
   double mean_action_q = 0;
   /// Behaviour cloning on the batch's demo rows (a deviation, default 0 = SAC's actor loss): the actor loss adds
   /// this weight times the mean over each group's demo rows (the demo's own transitions, demo_share of its rows) of
   /// |scale tanh(mu(s_i)) - a_i|^2, kept only where the critics rate the demo action a_i at least as high as the
   /// mean action (the Q-filter of Nair et al., ICRA 2018, as in DDPGfD-style agents). SAC's actor learns "follow
   /// the demo" only through dQ/da; the demo rows give it that function as a supervised target on all training
-  /// demos, for the new demos whose mean action does not take a demo's turn (demo 44, docs/results-vpam.md).
+  /// demos, for the new demos whose mean action does not take a demo's turn (demo 44, docs/ddt-experiments.md).
   double bc_weight = 0;
   /// Which rows `bc_weight` clones: false = the demo rows toward their own actions (the default); true
   /// (`bc_rows=nearest`) = every row of the batch, rollout rows included, toward the action of the demo step nearest
   /// to the row's position (the OSIL reward's a-bar; VPAM's `coords` settings), under the same Q-filter. The demo
   /// rows never show a blocked state, so cloning them also pulls the actor into obstacles; on rollout rows the filter
-  /// can refuse the pull where the critics rate the demo's action below the mean action (docs/results-vpam.md,
+  /// can refuse the pull where the critics rate the demo's action below the mean action (docs/ddt-experiments.md,
   /// development set).
   bool bc_nearest_rows = false;
   /// An exponential moving average of the actor's weights as the evaluated policy (a deviation, default 0 = the
@@ -118,20 +118,20 @@ struct DdtConfig {
   /// move by tau), and the imitator, the saved model and the learning curve's scores use the average. Training is
   /// untouched: rollouts (also the mean-action ones) and updates use the live actor, so a run with the average
   /// trains bitwise as one without it, and its checkpoint's actor.pt (the live actor) scores the same run without
-  /// it. For the checkpoint-to-checkpoint swings of the held-out score (docs/results-vpam.md, development set).
+  /// it. For the checkpoint-to-checkpoint swings of the held-out score (docs/ddt-experiments.md).
   double actor_ema = 0;
   /// What a transition stores as "terminal" (no bootstrap) for an env step that ended this way.
   bool stores_terminal(bool terminated, bool truncated) const { return terminated || (timeouts_terminal && truncated); }
   /// How the imitator acts at evaluation (an evaluation-only option; checkpoints resume across it): false = the
   /// deterministic action scale * tanh(mu) (SAC's usual evaluation, the default); true = a policy sample, its noise
   /// seeded per demo and episode, so a rerun gives the same numbers (eval_policy=sample; a diagnostic of how much
-  /// of the training policy's behaviour its mean keeps, docs/results-vpam.md, development set).
+  /// of the training policy's behaviour its mean keeps, docs/ddt-experiments.md).
   bool eval_sample = false;
   /// eval_policy=q-select (an evaluation-only deviation; needs the critics: after training, or `run --model` of a
   /// checkpoint): the imitator's action is the actor's mean action unless one of 32 probe moves (16 directions x
   /// 0.5 and 1 world unit, as `render --q-probe`) has a min-over-twins Q above the mean action's by more than
   /// q_select_margin; then that probe. For the new demos' stalls one step short of the goal, where the critic ranks
-  /// the step into the goal first and the actor does not take it (docs/results-vpam.md, development set).
+  /// the step into the goal first and the actor does not take it (docs/ddt-experiments.md).
   bool eval_q_select = false;
   double q_select_margin = 0.5;
   int eval_every_rounds = 50;  ///< Learning-curve point every this many rounds (0: never).

@@ -60,7 +60,7 @@ struct NetDef {
   double dropout = 0;
   /// true: every value token [s_i, a_i] gets a third part, 1 on the demo's last step and 0 elsewhere, so that the
   /// network can tell "the goal is one action past this state" from "the demo goes on from here" (a deviation,
-  /// `end_flag=1`, for the new demos' stalls one step short of their goal: docs/results-vpam.md, session 20; the
+  /// `end_flag=1`, for the new demos' stalls one step short of their goal: docs/ddt-experiments.md, D; the
   /// authors' critic reads the last demo row as a goal input, their actor does not).
   bool end_flag = false;
   /// > 0: this many post-norm self-attention layers over the demo's value tokens, after the value encoder, so that

@@ -28,7 +28,7 @@ struct OsilRewardDef {
   double progress_bonus = 20.0;
   /// Whether a time-out pays the progress bonus. The authors' code pays it at every episode end and treats the
   /// time-out as terminal; with truncation bootstrapped (as here), a bonus on time-outs is a reward that recurs in
-  /// whatever states the agent waits in, so it pays to wait (docs/results-vpam.md, session 5).
+  /// whatever states the agent waits in, so it pays to wait (docs/ddt-experiments.md, C).
   /// false (`progress_bonus_at=termination`): only success and death pay it.
   bool bonus_on_timeout = true;
   bool pays_bonus(bool terminated, bool truncated) const { return terminated || (truncated && bonus_on_timeout); }

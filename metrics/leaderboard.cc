@@ -22,11 +22,7 @@ namespace {
   throw InputError("run file '" + source + "': " + what);
 }
 
-std::string hex_of(const std::string& text) {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a64(text)));
-  return buf;
-}
+std::string hex_of(const std::string& text) { return hex64(fnv1a64(text)); }
 
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);
@@ -142,17 +138,21 @@ std::map<int, std::pair<int, int>> per_demo_success(const json& run, const std::
 json build_leaderboard(const LoadedRuns& loaded, const BootstrapDef& bootstrap) {
   // A learner run with several configurations (e.g. DDT with and without an option) is shown as one row per
   // configuration, labelled "learner@<first 6 hex digits of its config key>"; with one configuration, by its name.
+  // A named variant (run --variant) is its own row, "learner+variant".
+  const auto named = [](const json& s) {
+    const std::string learner = s["learner"].get<std::string>();
+    return s.contains("variant") ? learner + "+" + s["variant"].get<std::string>() : learner;
+  };
   std::map<std::pair<std::string, std::string>, std::set<std::string>> configs;
   for (size_t i = 0; i < loaded.runs.size(); ++i) {
     const json& r = loaded.runs[i];
     if (protocol_version(r) < kProtocolVersion) continue;
-    configs[{r["spec"]["suite"].get<std::string>(), r["spec"]["learner"].get<std::string>()}].insert(
-        config_key(r["spec"]));
+    configs[{r["spec"]["suite"].get<std::string>(), named(r["spec"])}].insert(config_key(r["spec"]));
   }
   const auto label = [&](const json& s) {
-    const std::string learner = s["learner"].get<std::string>();
-    if (configs[{s["suite"].get<std::string>(), learner}].size() < 2) return learner;
-    return learner + "@" + config_key(s).substr(0, 6);
+    const std::string name = named(s);
+    if (configs[{s["suite"].get<std::string>(), name}].size() < 2) return name;
+    return name + "@" + config_key(s).substr(0, 6);
   };
   // (suite, setting, learner label) -> seed -> split -> the run that scored it. A cell's split is scored by one run:
   // byte-equal scores from two files (a copy) count once; different scores are an error naming both files.
@@ -179,7 +179,7 @@ json build_leaderboard(const LoadedRuns& loaded, const BootstrapDef& bootstrap) 
     }
     // Plans name a cell by the config its options resolve to before setup (plan_config_hash); a run file that
     // does not record it (written before the field) fills any configuration of its learner.
-    const std::string base = std::get<0>(key) + "|" + std::get<1>(key) + "|" + s["learner"].get<std::string>() + "|";
+    const std::string base = std::get<0>(key) + "|" + std::get<1>(key) + "|" + named(s) + "|";
     if (s.contains("plan_config_hash"))
       present.insert(base + s["plan_config_hash"].get<std::string>() + "|" + std::to_string(seed));
     else
@@ -295,7 +295,9 @@ json build_leaderboard(const LoadedRuns& loaded, const BootstrapDef& bootstrap) 
   json missing = json::array();
   std::set<std::string> seen_missing;
   for (const json& c : loaded.planned) {
-    const std::string base = c.value("suite", "") + "|" + c.value("setting", "") + "|" + c.value("learner", "") + "|";
+    const std::string variant = c.value("variant", "");
+    const std::string base = c.value("suite", "") + "|" + c.value("setting", "") + "|" + c.value("learner", "") +
+                             (variant.empty() ? "" : "+" + variant) + "|";
     const std::string seed = "|" + std::to_string(c.value("seed", 0));
     bool found = present_any.count(base + seed) > 0;
     if (c.contains("learner_config_hash"))

@@ -166,6 +166,10 @@ int main(int argc, char** argv) {
   run->add_flag("--force", force, "Rerun cells that already have a result");
   std::vector<std::string> learner_options;
   run->add_option("--learner-option", learner_options, "Learner hyper-parameter override key=value; repeatable");
+  std::string variant;
+  run->add_option("--variant", variant,
+                  "Name what the learner options change (e.g. obstacles-bc): runs go to <learner>+<variant>/ and "
+                  "form that leaderboard row");
   std::string run_model;
   run->add_option("--model", run_model,
                   "Evaluate this trained model folder (seed_<k>.model or a checkpoint seed_<k>.ckpt) instead of "
@@ -191,6 +195,7 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("--out", out, "Output folder the run would use");
   plan_cmd->add_option("--splits", splits, "Splits the run would score (as run's --splits)")->capture_default_str();
   plan_cmd->add_option("--learner-option", learner_options, "Learner hyper-parameter override key=value; repeatable");
+  plan_cmd->add_option("--variant", variant, "Variant name (as run's --variant)");
   plan_cmd->add_option("--first-seed", first_seed, "First run seed")
       ->capture_default_str()
       ->check(CLI::Range(0, 1000000));
@@ -286,6 +291,7 @@ int main(int argc, char** argv) {
       req.suite = suite_name;
       req.settings = settings;
       req.learner = learner_name;
+      req.variant = variant;
       req.seeds = seeds;
       req.first_seed = first_seed;
       req.budget = budget;
@@ -322,6 +328,7 @@ int main(int argc, char** argv) {
                           {"suite", cells[i].suite},
                           {"setting", cells[i].setting},
                           {"learner", cells[i].learner},
+                          {"variant", cells[i].variant},
                           {"seed", cells[i].seed},
                           {"learner_config_hash", cells[i].learner_config_hash},
                           {"splits", cells[i].splits},

@@ -71,11 +71,11 @@ BENCHMARK(BM_DdtTrunkNaive)->Arg(6)->Arg(1)->Unit(benchmark::kMillisecond)->Iter
 
 namespace {
 
-// One full SAC update (both critics, targets, actor, temperature), batch 256, demos of 40 steps, at each preset;
-// `variant` changes the preset's configuration (an option's cost).
+// One full SAC update (both critics, targets, actor, temperature), the batch's rows the benchmark's argument, demos of
+// `demo_steps` steps (40 unless said), at each preset; `variant` changes the preset's configuration (an option's cost).
 using ConfigVariant = void (*)(osil::ddt::DdtConfig&);
 void BM_DdtSacUpdate(benchmark::State& state, const std::string& preset, int demos_per_batch,
-                     ConfigVariant variant = nullptr) {
+                     ConfigVariant variant = nullptr, int demo_steps = 40) {
   use_one_thread();
   osil::ddt::DdtLearner learner;
   osil::ddt::DdtConfig c = osil::ddt::ddt_preset(preset, 10, 2);
@@ -89,7 +89,7 @@ void BM_DdtSacUpdate(benchmark::State& state, const std::string& preset, int dem
   spaces.action.low.assign(2, -1.0f);
   spaces.action.high.assign(2, 1.0f);
   learner.setup(spaces);
-  learner.prepare_synthetic(demos_per_batch, 40, 1);
+  learner.prepare_synthetic(demos_per_batch, demo_steps, 1);
   for (auto _ : state) learner.update_once();
 }
 BENCHMARK_CAPTURE(BM_DdtSacUpdate, paper_6demos, std::string("paper"), 6)
@@ -100,6 +100,16 @@ BENCHMARK_CAPTURE(BM_DdtSacUpdate, paper_1demo, std::string("paper"), 1)
     ->Arg(256)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(5);
+// The paper size at the authors' row counts and demo length, for a like-for-like comparison with their update:
+// 256 rows per task plus its demo rows (298 per task, 1,788 at 6 tasks; 512 at 1) and demos of 60 steps.
+BENCHMARK_CAPTURE(BM_DdtSacUpdate, paper_6demos_authors_rows, std::string("paper"), 6, nullptr, 60)
+    ->Arg(1788)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_DdtSacUpdate, paper_1demo_authors_rows, std::string("paper"), 1, nullptr, 60)
+    ->Arg(512)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 BENCHMARK_CAPTURE(BM_DdtSacUpdate, standard, std::string("standard"), 8)
     ->Arg(256)
     ->Unit(benchmark::kMillisecond)
@@ -123,7 +133,7 @@ BENCHMARK_CAPTURE(BM_DdtSacUpdate, quick, std::string("quick"), 4)
     ->Arg(512)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(20);
-// The quick preset with critic_trunk=separate (its default before session 4 shared the twin critics' trunk).
+// The quick preset with critic_trunk=separate (the presets share the twin critics' trunk).
 BENCHMARK_CAPTURE(BM_DdtSacUpdate, quick_separate_critic_trunks, std::string("quick"), 4,
                   [](osil::ddt::DdtConfig& c) { c.critic.shared_trunk = false; })
     ->Arg(256)

@@ -89,11 +89,7 @@ std::vector<const Demo*> Dataset::split(const std::string& name) const {
   return out;
 }
 
-std::string dataset_checksum(const json& j) {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a64(j.dump())));
-  return buf;
-}
+std::string dataset_checksum(const json& j) { return hex64(fnv1a64(j.dump())); }
 
 json dataset_to_json(const Dataset& d) {
   json j;

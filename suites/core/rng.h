@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <string_view>
 
 namespace osil {
@@ -25,6 +26,14 @@ inline uint64_t fnv1a64(std::string_view bytes, uint64_t h = 0xCBF29CE484222325u
     h *= 0x100000001B3ull;
   }
   return h;
+}
+
+/// 16 lowercase hex digits of a 64-bit hash: the form of every id, config hash and checksum in run files.
+inline std::string hex64(uint64_t h) {
+  static constexpr char kDigits[] = "0123456789abcdef";
+  std::string s(16, '0');
+  for (int i = 15; i >= 0; --i, h >>= 4) s[static_cast<size_t>(i)] = kDigits[h & 0xF];
+  return s;
 }
 
 /// Derives an independent seed from a base seed, a label and up to three indices.

@@ -115,6 +115,32 @@ TEST(Runner, BadRequestsFailBeforeWriting) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// A named variant is a folder and a leaderboard row of its own beside the learner's defaults; a name that is not a
+// plain folder name is refused before anything is written.
+TEST(Runner, AVariantIsItsOwnFolderAndLeaderboardRow) {
+  const std::string out = fresh_dir("variant");
+  RunRequest base = smoke_request(out);
+  base.seeds = 1;
+  RunRequest named = base;
+  named.variant = "ray-length=1.5";
+  ASSERT_EQ(run(base), 0);
+  ASSERT_EQ(run(named), 0);
+  const Cell cell = plan(named).front();
+  EXPECT_EQ(fs::path(cell.path).parent_path().filename(), "match+ray-length=1.5");
+  EXPECT_EQ(read_json_file(cell.path)["spec"]["variant"], "ray-length=1.5");
+  EXPECT_FALSE(read_json_file(plan(base).front().path)["spec"].contains("variant"));
+  const json lb = metrics::build_leaderboard(metrics::load_runs({out}), {});
+  std::set<std::string> rows;
+  for (const json& e : lb["entries"]) rows.insert(e["learner"].get<std::string>());
+  EXPECT_EQ(rows, (std::set<std::string>{"match", "match+ray-length=1.5"}));
+  for (const std::string& bad : std::vector<std::string>{"a/b", "..", "x y", std::string(65, 'v')}) {
+    RunRequest r = smoke_request(fresh_dir("variant-bad"));
+    r.variant = bad;
+    EXPECT_THROW(run(r), InputError) << bad;
+    EXPECT_FALSE(fs::exists(r.out_dir)) << bad;
+  }
+}
+
 // A learner that records what its training context shows it, and whose config is resolved at setup (as DDT's
 // position prior is).
 struct ContextProbe : Learner {

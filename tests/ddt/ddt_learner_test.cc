@@ -800,25 +800,17 @@ TEST(DdtLearner, ConfigAfterSetupNamesThePositionDims) {
   EXPECT_EQ(l.config()["actor"]["position_prior"]["dims"], json::array({8, 9}));
 }
 
-// Each recipe still trains what its committed three-seed development-set result trained: those protocol-1 run files
-// recorded the config before setup (position dims empty; protocol-2 run files record it after setup, as trained),
-// which equals the recipe's at the standard budget, so a later change of a preset or a default that would alter the
-// recipe's runs fails here, not in a 3-hour rerun.
+// Each recipe still trains what its three-seed development-set result trained: those protocol-1 run files
+// (results/development/vpam/single-map/obstacles/coords/ddt+standard+obstacles{,-bc}/) recorded the config before
+// setup as these hashes, so a later change of a preset or a default that would alter a recipe's runs fails here, not
+// in a 3-hour rerun. The hashes are written out rather than read from results/, which tests never read.
 TEST(DdtLearner, RecipesResolveToTheConfigOfTheirCommittedRuns) {
-  const std::vector<std::pair<std::string, std::string>> committed = {
-      {"obstacles",
-       "/results/ddt-sweeps/s12-obstacles-standard-prior-n-step-5-mean-rollouts-0.25-mc/vpam/single-map/obstacles/"
-       "coords/ddt/seed_"},
-      {"obstacles-bc", "/results/development/vpam/single-map/obstacles/coords/ddt/seed_"}};
-  for (const auto& [recipe, prefix] : committed) {
+  for (const auto& [recipe, hash] : std::vector<std::pair<std::string, std::string>>{
+           {"obstacles", "cdaf346a377dcb2f"}, {"obstacles-bc", "e3cc681a2e0e47da"}}) {
     DdtLearner l;
     l.set_budget(Budget{"standard"});
     l.set_options({{"recipe", recipe}});
-    for (int seed = 0; seed < 3; ++seed) {
-      const json run =
-          osil::read_json_file(std::string(OSIL_SOURCE_DIR_FOR_TESTS) + prefix + std::to_string(seed) + ".json");
-      EXPECT_EQ(l.config(), run["spec"]["learner_config"]) << recipe << ", seed " << seed;
-    }
+    EXPECT_EQ(hex64(fnv1a64(l.config().dump())), hash) << recipe;
   }
 }
 
