@@ -152,22 +152,14 @@ json DdtConfig::to_json() const {
          {"reward", reward_json},
          {"curriculum", curriculum ? "failure-rate" : "uniform"}};
   if (timeouts_terminal) j["timeouts"] = "terminal";          // absent = bootstrapped: older configs keep their hashes
-  if (stall_explore > 0) j["stall_explore"] = stall_explore;  // absent = off
   if (stall_end > 0) j["stall_end"] = stall_end;              // absent = off
   if (n_step > 1) j["n_step"] = n_step;                       // absent = one-step targets
   if (mean_rollouts > 0) j["mean_rollouts"] = mean_rollouts;  // absent = every training episode samples
   if (mean_rollouts > 0 && mean_rollout_n_step > 0) j["mean_rollout_n_step"] = mean_rollout_n_step;  // absent = n_step
-  if (mean_action_q > 0) j["mean_action_q"] = mean_action_q;                     // absent = SAC's actor loss
   if (bc_weight > 0) j["bc_weight"] = {{"weight", bc_weight}, {"filter", "q"}};  // absent = SAC's actor loss
   if (bc_weight > 0 && bc_nearest_rows) j["bc_weight"]["rows"] = "nearest";      // absent = the demo rows
-  if (actor_ema > 0) j["actor_ema"] = actor_ema;                                 // absent = the last actor is evaluated
   if (eval_sample) j["eval_policy"] = "sample";  // absent = the deterministic mean action
   if (eval_q_select) j["eval_policy"] = {{"name", "q-select"}, {"margin", q_select_margin}};
-  if (noise_correlation > 0) j["noise_correlation"] = noise_correlation;  // absent = off (white noise)
-  if (actor_probes > 0)                                                   // absent = off
-    j["actor_probes"] = {{"count", actor_probes}, {"margin", actor_probe_margin}, {"weight", actor_probe_weight}};
-  if (disturbance_starts > 0)  // absent = off
-    j["disturbance_starts"] = {{"share", disturbance_starts}, {"steps_before", 1}, {"noise", disturbance_start_noise}};
   return j;
 }
 
@@ -264,9 +256,6 @@ std::unique_ptr<Imitator> make_imitator(const Actor& actor, const Demo& demo, bo
 
 struct DdtLearner::State {
   Actor actor{nullptr};
-  Actor actor_ema{nullptr};  ///< The average of the actor's weights (c.actor_ema > 0), in eval mode.
-  /// The policy that is scored: the average where there is one.
-  const Actor& evaluated() const { return actor_ema ? actor_ema : actor; }
   Critic critics{nullptr}, critics_target{nullptr};  ///< The twin critics as one two-member ensemble, and targets.
   torch::Tensor log_alpha;
   std::unique_ptr<torch::optim::Optimizer> actor_opt, critic_opt, alpha_opt;
@@ -328,16 +317,6 @@ struct DdtLearner::State {
     }
     alpha_opt =
         std::make_unique<torch::optim::Adam>(std::vector<torch::Tensor>{log_alpha}, torch::optim::AdamOptions(c.lr));
-    if (c.actor_ema > 0) {
-      // Built without touching the global generator's stream (its initial weights are overwritten anyway), so the
-      // live networks train exactly as in a run without the average.
-      at::Generator global = at::detail::getDefaultCPUGenerator();
-      const torch::Tensor global_state = global.get_state();
-      actor_ema = Actor(c.actor);
-      global.set_state(global_state);
-      hard_update(*actor_ema, *actor);
-      actor_ema->eval();
-    }
   }
 };
 
@@ -352,7 +331,6 @@ void DdtLearner::set_config(const DdtConfig& c) {
 }
 
 Actor DdtLearner::actor() const { return state_ ? state_->actor : Actor(nullptr); }
-Actor DdtLearner::evaluated_actor() const { return state_ ? state_->evaluated() : Actor(nullptr); }
 
 const DdtLearner::Stats& DdtLearner::stats() const {
   static const Stats empty;
@@ -500,8 +478,6 @@ void sac_update(DdtLearner::State& S, const DdtConfig& c, size_t od, size_t ad, 
     const torch::Tensor q = S.critics->head(features, ps.action).amin(0);
     const torch::Tensor actor_loss = (alpha * ps.log_prob - q).mean();
     torch::Tensor actor_total = actor_loss;
-    if (c.mean_action_q > 0)  // the evaluated (mean) action climbs the critic too
-      actor_total = actor_total - c.mean_action_q * S.critics->head(features, ps.mean_action).amin(0).mean();
     // Behaviour cloning where the critics agree (Q-filter): the demo rows toward their own actions, or
     // (bc_rows=nearest) every row toward the action of the demo step nearest to its position.
     const int64_t bc_rows = c.bc_nearest_rows ? M : m_demo;
@@ -528,26 +504,10 @@ void sac_update(DdtLearner::State& S, const DdtConfig& c, size_t od, size_t ad, 
       const torch::Tensor err = (rows(ps.mean_action) - target).pow(2).sum(-1);
       actor_total = actor_total + c.bc_weight * (keep * err).mean();
     }
-    if (c.actor_probes > 0) {  // probe-action improvement: pull the mean toward a clearly better probe action
-      const int64_t P = c.actor_probes, A = static_cast<int64_t>(ad);
-      torch::Tensor best, better;
-      {
-        torch::NoGradGuard guard;
-        const torch::Tensor probes = torch::rand({K, M * P, A}, S.gen) * 2 - 1;  // [G, M*P, act], P per state
-        const torch::Tensor qp =
-            S.critics->head(features.repeat_interleave(P, 2), probes).amin(0).view({K, M, P});  // [G, M, P]
-        const auto [q_best, at] = qp.max(2);
-        best = probes.view({K, M, P, A}).gather(2, at.view({K, M, 1, 1}).expand({K, M, 1, A})).squeeze(2);
-        const torch::Tensor q_mean = S.critics->head(features, ps.mean_action.detach()).amin(0);
-        better = (q_best > q_mean + c.actor_probe_margin).to(torch::kFloat);  // [G, M]
-      }
-      actor_total = actor_total + c.actor_probe_weight * (better * (ps.mean_action - best).pow(2).sum(-1)).mean();
-    }
     S.actor_opt->zero_grad();
     actor_total.backward();
     S.actor_opt->step();
     S.critic_opt->zero_grad();  // the actor loss left gradients in the critics' heads; they are not applied
-    if (S.actor_ema) soft_update(*S.actor_ema, *S.actor, c.actor_ema);
 
     // Temperature: target entropy -|A|.
     const torch::Tensor alpha_loss = -(S.log_alpha * (ps.log_prob.detach() + target_entropy)).mean();
@@ -637,7 +597,6 @@ void DdtLearner::train(const TrainContext& ctx) {
       torch::load(*S.alpha_opt, (fs::path(ckpt) / "alpha_opt.pt").string());
       torch::load(la, (fs::path(ckpt) / "log_alpha.pt").string());
       torch::load(gen_state, (fs::path(ckpt) / "generator.pt").string());
-      if (S.actor_ema) torch::load(S.actor_ema, (fs::path(ckpt) / "actor_ema.pt").string());
     } catch (const c10::Error& e) {
       throw InputError("checkpoint '" + ckpt + "' cannot be read (" + std::string(e.what_without_backtrace()) +
                        "); remove it to start over");
@@ -693,7 +652,7 @@ void DdtLearner::train(const TrainContext& ctx) {
   };
   const auto save_checkpoint = [&]() {
     if (ckpt.empty()) return;
-    if (!all_finite(*S.actor) || !all_finite(*S.critics) || (S.actor_ema && !all_finite(*S.actor_ema)))
+    if (!all_finite(*S.actor) || !all_finite(*S.critics))
       throw std::runtime_error("DDT: a parameter became NaN or Inf at update " + std::to_string(S.stats.updates) +
                                "; the last good checkpoint is kept in " + ckpt);
     const fs::path tmp = ckpt + ".tmp";
@@ -707,7 +666,6 @@ void DdtLearner::train(const TrainContext& ctx) {
     torch::save(*S.alpha_opt, (tmp / "alpha_opt.pt").string());
     torch::save(S.log_alpha.detach().clone(), (tmp / "log_alpha.pt").string());
     torch::save(S.gen.get_state(), (tmp / "generator.pt").string());
-    if (S.actor_ema) torch::save(S.actor_ema, (tmp / "actor_ema.pt").string());
     {
       std::ofstream out(tmp / "buffers.bin", std::ios::binary);
       for (const DemoBuffer& b : S.buffers) {
@@ -775,7 +733,7 @@ void DdtLearner::train(const TrainContext& ctx) {
                           derive_seed(ctx.seed, "curve-val", static_cast<uint64_t>(i)));
       return std::make_pair(seen_n ? double(seen_ok) / seen_n : 0.0, new_n ? double(new_ok) / new_n : 0.0);
     };
-    const auto [seen_success, val_success] = scores(S.evaluated());
+    const auto [seen_success, val_success] = scores(S.actor);
     S.curve.push_back({{"env_steps", S.stats.env_steps},
                        {"updates", S.stats.updates},
                        {"seen_success", seen_success},
@@ -788,10 +746,6 @@ void DdtLearner::train(const TrainContext& ctx) {
                        {"env_s", S.stats.env_s},
                        {"train", S.train_outcomes.to_json(c.stall_end > 0)}});
     if (c.mean_rollouts > 0) S.curve.back()["train_mean"] = S.mean_outcomes.to_json(c.stall_end > 0);
-    if (S.actor_ema) {  // the live actor on the same episodes: the average's effect, paired
-      const auto [live_seen, live_new] = scores(S.actor);
-      S.curve.back()["live_actor"] = {{"seen_success", live_seen}, {"val_success", live_new}};
-    }
     S.train_outcomes = {};
     S.mean_outcomes = {};
     if (!ckpt.empty()) {
@@ -806,22 +760,15 @@ void DdtLearner::train(const TrainContext& ctx) {
   std::vector<std::unique_ptr<Env>> envs;
   for (int e = 0; e < c.num_envs; ++e) envs.push_back(ctx.make_env());
   auto last_ckpt = Clock::now();
-  std::vector<float> obs_batch, act_out, random_action(ad);
+  std::vector<float> obs_batch, act_out;
   while (S.stats.env_steps < c.env_steps) {
     std::vector<int> demo_of(static_cast<size_t>(c.num_envs));
     std::vector<std::vector<float>> obs(static_cast<size_t>(c.num_envs));
     std::vector<bool> active(static_cast<size_t>(c.num_envs), true);
     const size_t n_envs = static_cast<size_t>(c.num_envs);
-    // Stall-triggered exploration (c.stall_explore): per episode, its progress along the demo since the last
-    // exploration, and the random actions still to take.
-    std::vector<ProgressWatch> explore_watch(n_envs, ProgressWatch(std::max(1, c.stall_explore)));
-    std::vector<int> explore_left(n_envs, 0);
     // For the training-outcome log: each episode's nearest demo step at its start and the furthest it reached.
     std::vector<int> start_nearest(n_envs, -1), reached(n_envs, -1);
-    // Correlated exploration noise (c.noise_correlation): each episode's AR(1) state, started at its first draw.
-    std::vector<float> noise_state(n_envs * ad, 0.0f);
     std::vector<NStepQueue> queues(n_envs, NStepQueue(c.n_step, c.gamma, od, ad));
-    std::vector<bool> noise_started(n_envs, false);
     std::vector<bool> acts_mean(n_envs, false);  // c.mean_rollouts: this episode acts with the mean
     // c.stall_end: each episode's progress along its demo.
     std::vector<ProgressWatch> progress_watch(n_envs, ProgressWatch(std::max(1, c.stall_end)));
@@ -834,12 +781,8 @@ void DdtLearner::train(const TrainContext& ctx) {
       }
       demo_of[static_cast<size_t>(e)] = di;
       const Demo& d = *tasks[static_cast<size_t>(di)];
-      EpisodeSpec spec{&d, static_cast<int>(S.rng.index(static_cast<uint64_t>(d.length))), c.start_noise, S.rng.next(),
-                       true};
-      if (c.disturbance_starts > 0 && S.rng.bernoulli(c.disturbance_starts)) {  // no draw when off: same stream
-        spec.start_before_disturbance = 1;
-        spec.disturbance_start_noise = c.disturbance_start_noise;
-      }
+      const EpisodeSpec spec{&d, static_cast<int>(S.rng.index(static_cast<uint64_t>(d.length))), c.start_noise,
+                             S.rng.next(), true};
       if (c.mean_rollouts > 0)
         acts_mean[static_cast<size_t>(e)] = S.rng.bernoulli(c.mean_rollouts);  // no draw when off
       if (acts_mean[static_cast<size_t>(e)] && c.mean_rollout_n_step > 0)
@@ -866,25 +809,7 @@ void DdtLearner::train(const TrainContext& ctx) {
         const DemoBatch db = stack_demos(group);
         const DemoMemory mem = S.actor->trunk->encode_demo(db.states, db.actions, db.pad);
         const torch::Tensor obs_t = torch::from_blob(obs_batch.data(), {A, 1, static_cast<int64_t>(od)});
-        PolicySample ps;
-        if (c.noise_correlation > 0) {
-          // The same standard-normal draws as white noise, filtered per episode: eps = rho eps + sqrt(1-rho^2) xi.
-          const torch::Tensor xi = torch::randn({A, 1, static_cast<int64_t>(ad)}, S.gen).contiguous();
-          const float rho = static_cast<float>(c.noise_correlation), keep = std::sqrt(1.0f - rho * rho);
-          float* x = xi.data_ptr<float>();  // filtered in place: row j becomes episode idx[j]'s noise
-          for (int64_t j = 0; j < A; ++j) {
-            const size_t e = static_cast<size_t>(idx[static_cast<size_t>(j)]);
-            for (size_t k = 0; k < ad; ++k) {
-              float& z = noise_state[e * ad + k];
-              float& xk = x[static_cast<size_t>(j) * ad + k];
-              xk = z = noise_started[e] ? rho * z + keep * xk : xk;
-            }
-            noise_started[e] = true;
-          }
-          ps = S.actor->sample_with_noise(obs_t, mem, xi);
-        } else {
-          ps = S.actor->sample(obs_t, mem, S.gen);
-        }
+        const PolicySample ps = S.actor->sample(obs_t, mem, S.gen);
         action = ps.action.contiguous();
         mean_action = ps.mean_action.contiguous();
         // Mean-action episodes act as the evaluated policy does, so with dropout they need a forward without it
@@ -908,12 +833,6 @@ void DdtLearner::train(const TrainContext& ctx) {
         const size_t es = static_cast<size_t>(e);
         // The noise is drawn for every episode either way, so the other episodes' streams do not depend on the choice.
         const float* a = (acts_mean[es] ? mean_action.data_ptr<float>() : act) + j * static_cast<int64_t>(ad);
-        if (explore_left[es] > 0) {  // a uniform action from the box instead of the policy's
-          --explore_left[es];
-          for (size_t k = 0; k < ad; ++k)
-            random_action[k] = static_cast<float>(S.rng.uniform(spaces_.action.low[k], spaces_.action.high[k]));
-          a = random_action.data();
-        }
         const StepResult& r = env.step(a);
         bool end = r.terminated || r.truncated;
         OsilRewardTerms rw = osil_reward(c.reward, d, sim_dim, ad, sim.data(), a, r.reward,
@@ -932,10 +851,6 @@ void DdtLearner::train(const TrainContext& ctx) {
                         });
         if (start_nearest[es] < 0) start_nearest[es] = rw.nearest;
         reached[es] = std::max(reached[es], rw.nearest);
-        if (c.stall_explore > 0 && explore_watch[es].stalled_after(rw.nearest) && explore_left[es] == 0) {
-          explore_left[es] = c.stall_explore;
-          explore_watch[es].restart();  // the next exploration after another stall_explore steps without progress
-        }
         obs[static_cast<size_t>(e)].assign(r.obs, r.obs + od);
         if (end) {
           active[static_cast<size_t>(e)] = false;
@@ -1130,15 +1045,15 @@ std::unique_ptr<Imitator> DdtLearner::imitator(const Demo& demo) const {
           "ddt option eval_policy=q-select needs the critics: a training checkpoint (seed_<k>.ckpt) as "
           "--model, not a model folder");
     state_->critics->eval();
-    return std::make_unique<QSelectImitator>(state_->evaluated(), state_->critics, demo, config_.q_select_margin);
+    return std::make_unique<QSelectImitator>(state_->actor, state_->critics, demo, config_.q_select_margin);
   }
-  return make_imitator(state_->evaluated(), demo, config_.eval_sample);
+  return make_imitator(state_->actor, demo, config_.eval_sample);
 }
 
 void DdtLearner::save(const std::string& dir) const {
   if (!state_) throw InputError("DDT: nothing to save before train() or load()");
   make_dirs(dir);
-  torch::save(state_->evaluated(), (fs::path(dir) / "actor.pt.tmp").string());  // the model is what is scored
+  torch::save(state_->actor, (fs::path(dir) / "actor.pt.tmp").string());  // the model is what is scored
   fs::rename(fs::path(dir) / "actor.pt.tmp", fs::path(dir) / "actor.pt");
   write_json_file((fs::path(dir) / "config.json").string(), config_.to_json());
 }
@@ -1200,8 +1115,7 @@ void DdtLearner::load(const std::string& dir) {
     throw InputError("DDT model '" + dir + "' has an unreadable network configuration: " + e.what());
   }
   state_ = std::make_unique<State>(config_, 0);
-  state_->actor_ema = nullptr;  // a loaded model is the one actor in its actor.pt (a checkpoint's: the live one)
-  state_->actor->eval();        // a loaded model acts (imitator, render, Q probes): no dropout, as the authors evaluate
+  state_->actor->eval();  // a loaded model acts (imitator, render, Q probes): no dropout, as the authors evaluate
   state_->critics->eval();
   try {
     torch::load(state_->actor, weights.string());  // a size mismatch (other obs/action dims) throws here
@@ -1322,8 +1236,6 @@ void DdtLearner::apply_options() {
       if (v != "bootstrap" && v != "terminal")
         throw InputError("ddt option timeouts=" + v + " must be bootstrap (the default) or terminal (the authors')");
       c.timeouts_terminal = v == "terminal";
-    } else if (k == "stall_explore") {
-      c.stall_explore = static_cast<int>(integer(k, v, 0, 1000));
     } else if (k == "stall_end") {
       c.stall_end = static_cast<int>(integer(k, v, 0, 1000));
     } else if (k == "eval_policy") {
@@ -1335,22 +1247,10 @@ void DdtLearner::apply_options() {
       c.q_select_margin = number(k, v, 0, 1e6);
     } else if (k == "n_step") {
       c.n_step = static_cast<int>(integer(k, v, 1, 100));
-    } else if (k == "noise_correlation") {
-      c.noise_correlation = number(k, v, 0, 0.99);
     } else if (k == "mean_rollouts") {
       c.mean_rollouts = number(k, v, 0, 1);
     } else if (k == "mean_rollout_n_step") {
       c.mean_rollout_n_step = static_cast<int>(integer(k, v, 0, 100000));
-    } else if (k == "actor_probes") {
-      c.actor_probes = static_cast<int>(integer(k, v, 0, 1024));
-    } else if (k == "actor_probe_margin") {
-      c.actor_probe_margin = number(k, v, 0, 1e6);
-    } else if (k == "actor_probe_weight") {
-      c.actor_probe_weight = number(k, v, 0, 1e6);
-    } else if (k == "disturbance_starts") {
-      c.disturbance_starts = number(k, v, 0, 1);
-    } else if (k == "disturbance_start_noise") {
-      c.disturbance_start_noise = number(k, v, 0, 0.5);  // demo states keep >= 1 from walls
     } else if (k == "optimizer") {
       if (v != "adam" && v != "rmsprop") throw InputError("ddt option optimizer=" + v + " must be adam or rmsprop");
       c.optimizer = v;
@@ -1384,15 +1284,11 @@ void DdtLearner::apply_options() {
       c.critic.value_attention_layers = integer(k, v, 0, 64);
     } else if (k == "position_prior") {
       c.actor.position_prior = c.critic.position_prior = number(k, v, 0, 1e4);
-    } else if (k == "mean_action_q") {
-      c.mean_action_q = number(k, v, 0, 100);
     } else if (k == "bc_weight") {
       c.bc_weight = number(k, v, 0, 1e4);
     } else if (k == "bc_rows") {
       if (v != "demo" && v != "nearest") throw InputError("ddt option bc_rows=" + v + " must be demo or nearest");
       c.bc_nearest_rows = v == "nearest";
-    } else if (k == "actor_ema") {
-      c.actor_ema = number(k, v, 0, 1);
     } else if (k == "dropout") {
       c.actor.dropout = c.critic.dropout = number(k, v, 0, 0.9);
     } else if (k == "obs_norm") {
@@ -1409,9 +1305,8 @@ void DdtLearner::apply_options() {
           "num_envs, warmup_steps, buffer_per_demo, gamma, alpha, eta, reward, optimizer, curriculum, "
           "eval_every_rounds, d_model, heads, ff, attention_layers, encoder_layers, checkpoint_every_s, "
           "architecture, attention_scores, critic_trunk, target_entropy, start_noise, obs_norm, "
-          "progress_bonus_at, position_prior, timeouts, stall_explore, stall_end, disturbance_starts, "
-          "disturbance_start_noise, actor_probes, actor_probe_margin, actor_probe_weight, noise_correlation, n_step, "
-          "mean_rollouts, mean_rollout_n_step, mean_action_q, actor_ema, eval_policy, q_select_margin, dropout, "
+          "progress_bonus_at, position_prior, timeouts, stall_end, n_step, mean_rollouts, mean_rollout_n_step, "
+          "eval_policy, q_select_margin, dropout, "
           "end_flag, critic_value_attention, bc_weight, bc_rows, recipe");
   }
   if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");

@@ -43,40 +43,12 @@ struct DdtConfig {
   /// cannot tell a blocked place from the same place without obstacle keeps the blocked place's value high, since
   /// nothing ever ends there (docs/ddt-experiments.md).
   bool timeouts_terminal = false;
-  /// Stall-triggered exploration in training rollouts (a deviation, default 0 = off): when an episode's nearest
-  /// demo step (the OSIL reward's i*) has not advanced past its best for this many steps, the next this-many actions
-  /// are drawn uniformly from the action box instead of from the policy. SAC is off-policy, so the transitions are
-  /// learned from as any other. For the obstacle stall: the policy's own noise (sigma ~0.09 world units) never
-  /// reaches a detour's 0.35-1.0 sidestep (docs/ddt-experiments.md).
-  int stall_explore = 0;
   /// Stalls end as failures in training rollouts (a deviation, default 0 = off): an episode whose furthest nearest
   /// demo step has not advanced for this many steps ends there, its last transition stored as a death (task reward
   /// -1, terminal, no bootstrap). The evaluated policy loses most new-demo obstacle episodes by waiting or cycling
   /// in front of the obstacle until the time limit (docs/ddt-experiments.md); with the wait bootstrapped,
   /// nothing in a time-out's rows says it failed. Tallied as time-outs, with `stall_ends` beside them.
   int stall_end = 0;
-  /// Exploring starts at disturbances in training rollouts (a deviation, default 0 = off): this share of training
-  /// episodes asks the env to start one demo step before the last demo state in front of one of its obstacles
-  /// (EpisodeSpec::start_before_disturbance), with uniform noise of half-width `disturbance_start_noise` [world
-  /// units] per coordinate, so that starts spread across the corridor, some into the obstacle's free gap. For the
-  /// obstacle stall: the critic sees too few passes of an obstacle to value a detour (docs/ddt-experiments.md).
-  double disturbance_starts = 0;
-  double disturbance_start_noise = 0.5;
-  /// Probe-action actor improvement (a deviation, default 0 = off): per batch state, this many actions drawn
-  /// uniformly from [-1, 1]^|A| (the box the actor's 1.2 tanh is clipped to) are scored by the critics' min Q, and
-  /// where the best beats the actor's deterministic action by more than `actor_probe_margin` (in Q units) the
-  /// actor's mean is also pulled toward it, `actor_probe_weight` times the squared distance. SAC's own actor step
-  /// follows dQ/da at the policy's action only, which cannot leave a place where Q is flat in the action
-  /// (docs/ddt-experiments.md).
-  int actor_probes = 0;
-  double actor_probe_margin = 0.5;
-  double actor_probe_weight = 1.0;
-  /// Temporally correlated exploration (a deviation, default 0 = white noise, SAC's): in training rollouts the
-  /// Gaussian noise of the policy's sample follows, per episode and action dimension, the AR(1) process
-  /// eps_t = rho eps_{t-1} + sqrt(1 - rho^2) xi_t (unit variance; correlation time ~1/(1 - rho) steps), so that a
-  /// noise of sigma per step drifts ~sigma/(1 - rho) instead of ~sigma sqrt(t) -- colored-noise exploration
-  /// (Eberhard et al., ICLR 2023). SAC's update never uses the rollout's log-probability, so nothing else changes.
-  double noise_correlation = 0;
   /// n-step returns in the replay rows (a deviation, default 1 = SAC's one-step target): y = sum_{i<n} gamma^i
   /// r_{t+i} + gamma^n (min Q'(s_{t+n}, a') - alpha log pi), shorter at an episode's end (NStepQueue). Off-policy
   /// without correction, as in Rainbow/R2D2-style agents; it carries a detour's value n steps back per backup
@@ -93,12 +65,6 @@ struct DdtConfig {
   /// action as "then the stochastic policy", which escapes the mean's cycles, so a long n (e.g. the horizon: a
   /// Monte Carlo return) is what makes those rows price the mean action's own closed loop.
   int mean_rollout_n_step = 0;
-  /// A deterministic-policy term in the actor loss (a deviation, default 0 = SAC's loss): the loss also subtracts
-  /// this weight times min Q(s, scale tanh(mu)), so the mean action -- the evaluated policy -- climbs the critic
-  /// directly, as TD3's actor does. SAC trains only the samples mu + sigma eps; where Q has good actions on both
-  /// sides of mu (a tight turn), their pulls on mu cancel and the mean keeps an action no sample is rated for
-  /// (docs/ddt-experiments.md).
-  double mean_action_q = 0;
   /// Behaviour cloning on the batch's demo rows (a deviation, default 0 = SAC's actor loss): the actor loss adds
   /// this weight times the mean over each group's demo rows (the demo's own transitions, demo_share of its rows) of
   /// |scale tanh(mu(s_i)) - a_i|^2, kept only where the critics rate the demo action a_i at least as high as the
@@ -113,13 +79,6 @@ struct DdtConfig {
   /// can refuse the pull where the critics rate the demo's action below the mean action (docs/ddt-experiments.md,
   /// development set).
   bool bc_nearest_rows = false;
-  /// An exponential moving average of the actor's weights as the evaluated policy (a deviation, default 0 = the
-  /// last actor): after every actor step the average moves by this rate toward the actor (as the critics' targets
-  /// move by tau), and the imitator, the saved model and the learning curve's scores use the average. Training is
-  /// untouched: rollouts (also the mean-action ones) and updates use the live actor, so a run with the average
-  /// trains bitwise as one without it, and its checkpoint's actor.pt (the live actor) scores the same run without
-  /// it. For the checkpoint-to-checkpoint swings of the held-out score (docs/ddt-experiments.md).
-  double actor_ema = 0;
   /// What a transition stores as "terminal" (no bootstrap) for an env step that ended this way.
   bool stores_terminal(bool terminated, bool truncated) const { return terminated || (timeouts_terminal && truncated); }
   /// How the imitator acts at evaluation (an evaluation-only option; checkpoints resume across it): false = the
@@ -175,8 +134,7 @@ class DdtLearner : public Learner {
   /// Preset override (tests, benchmarks); call before setup().
   void set_config(const DdtConfig& c);
   const DdtConfig& ddt_config() const { return config_; }
-  Actor actor() const;            ///< The live actor (the one trained).
-  Actor evaluated_actor() const;  ///< The scored and saved one: the weight average with actor_ema, else actor().
+  Actor actor() const;  ///< The trained actor (also the scored and saved one).
   struct Stats {
     int64_t env_steps = 0, updates = 0, rounds = 0;
     double last_critic_loss = 0, last_actor_loss = 0, alpha = 0;

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The stall signal of training rollouts (DdtConfig::stall_end, stall_explore): how long an episode has gone without
+// The stall signal of training rollouts (DdtConfig::stall_end): how long an episode has gone without
 // reaching a demo step further along than any it reached before.
 #pragma once
 
@@ -23,8 +23,6 @@ class ProgressWatch {
     }
     return ++since_advance_ >= patience_;
   }
-  /// Counts the steps without progress from zero again, keeping the furthest step (stall_explore re-arms so).
-  void restart() { since_advance_ = 0; }
   int furthest() const { return furthest_; }
 
  private:

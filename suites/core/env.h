@@ -20,12 +20,6 @@ struct EpisodeSpec {
   double start_noise = -1.0;   ///< Half-width of the uniform start noise per coordinate; < 0: the setting's.
   uint64_t seed = 0;
   bool disturb = true;  ///< Apply the setting's disturbance (false: the world exactly as demonstrated).
-  /// Trainers' exploring starts: when k > 0 and the env placed a disturbance it can locate on the demo (VPAM: an
-  /// obstacle), the episode starts k demo steps before the last demo state in front of one of them (drawn from
-  /// `seed`) instead, with uniform noise of half-width `disturbance_start_noise` per coordinate; with none placed
-  /// (or the new start too close to one), the start as drawn. Envs without such disturbances ignore it.
-  int start_before_disturbance = 0;
-  double disturbance_start_noise = 0.0;  ///< [world units]
 };
 
 struct StepInfo {

@@ -237,22 +237,8 @@ const float* VpamEnv::reset(const EpisodeSpec& spec) {
     auto& slot = *map_cache_[static_cast<size_t>(map_)];
     if (!slot.placer) slot.placer = std::make_unique<ObstaclePlacer>(slot.world->walls());
     const double start[2] = {x_, y_};
-    std::vector<int>& steps = obstacle_steps_;
     obstacles = slot.placer->place(demo->sim_states.data(), demo->actions.data(), demo->length, start, goal_,
-                                   config_.obstacle, rng, &stats_, &steps);
-    // Exploring start: k demo steps before a drawn obstacle, which stays ahead (its stretch is straight from step
-    // i on). Obstacles behind the new start stay where they are; a start too close to any is not taken.
-    if (spec.start_before_disturbance > 0 && !steps.empty()) {
-      const size_t pick = rng.index(steps.size());
-      const int at = std::max(0, steps[pick] + 1 - spec.start_before_disturbance);
-      const double* s = demo->sim_states.data() + 2 * at;
-      const double h = spec.disturbance_start_noise;
-      const double nx = s[0] + rng.uniform(-h, h), ny = s[1] + rng.uniform(-h, h);
-      bool clear = true;
-      for (const Rect& r : obstacles)
-        clear = clear && ObstaclePlacer::rect_point_distance(r, nx, ny) >= config_.obstacle.clearance;
-      if (clear) x_ = nx, y_ = ny;
-    }
+                                   config_.obstacle, rng, &stats_, &obstacle_steps_);
   }
   if (!obstacles.empty() || !world().obstacles().empty()) world_mut().set_obstacles(obstacles);
   t_ = 0;

@@ -521,42 +521,12 @@ TEST(DdtLearner, DefaultOffOptionsChangeTrainingDeterministically) {
     std::vector<std::pair<std::string, std::string>> bad;
   };
   const std::vector<Case> cases = {
-      // Uniform actions after a stall along the demo.
-      {"stall_explore",
-       "single-map/no-obstacles/coords",
-       [](DdtConfig& c) { c.stall_explore = 3; },
-       [](const json& j) { EXPECT_EQ(j.value("stall_explore", 0), 3); },
-       {{"stall_explore", "-1"}, {"stall_explore", "often"}}},
       // Stalled episodes end as deaths.
       {"stall_end",
        "single-map/no-obstacles/coords",
        [](DdtConfig& c) { c.stall_end = 3; },
        [](const json& j) { EXPECT_EQ(j.value("stall_end", 0), 3); },
        {{"stall_end", "-1"}, {"stall_end", "1001"}, {"stall_end", "soon"}}},
-      // Starts next to an obstacle: needs an obstacle setting to act.
-      {"disturbance_starts",
-       "single-map/obstacles/coords:obstacle_probability=0.5",
-       [](DdtConfig& c) { c.disturbance_starts = 1; },
-       [](const json& j) {
-         EXPECT_DOUBLE_EQ(j["disturbance_starts"].value("share", 0.0), 1.0);
-         EXPECT_DOUBLE_EQ(j["disturbance_starts"].value("noise", 0.0), 0.5);
-       },
-       {{"disturbance_starts", "1.5"}, {"disturbance_start_noise", "0.8"}}},
-      // A pull of the actor's mean toward clearly better probe actions.
-      {"actor_probes",
-       "single-map/no-obstacles/coords",
-       [](DdtConfig& c) {
-         c.actor_probes = 8;
-         c.actor_probe_margin = 0;
-       },
-       [](const json& j) { EXPECT_EQ(j["actor_probes"].value("count", 0), 8); },
-       {{"actor_probes", "-2"}, {"actor_probe_margin", "-1"}}},
-      // The rollouts' exploration noise through an AR(1) filter.
-      {"noise_correlation",
-       "single-map/no-obstacles/coords",
-       [](DdtConfig& c) { c.noise_correlation = 0.9; },
-       [](const json& j) { EXPECT_DOUBLE_EQ(j.value("noise_correlation", 0.0), 0.9); },
-       {{"noise_correlation", "1"}, {"noise_correlation", "-0.5"}}},
       // A share of the training episodes acting with the mean action.
       {"mean_rollouts",
        "single-map/no-obstacles/coords",
@@ -572,12 +542,6 @@ TEST(DdtLearner, DefaultOffOptionsChangeTrainingDeterministically) {
          EXPECT_DOUBLE_EQ(j["critic"].value("dropout", 0.0), 0.1);
        },
        {{"dropout", "1"}, {"dropout", "-0.1"}, {"dropout", "much"}}},
-      // The mean action's own Q in the actor loss.
-      {"mean_action_q",
-       "single-map/no-obstacles/coords",
-       [](DdtConfig& c) { c.mean_action_q = 1; },
-       [](const json& j) { EXPECT_DOUBLE_EQ(j.value("mean_action_q", 0.0), 1.0); },
-       {{"mean_action_q", "-1"}, {"mean_action_q", "lots"}}},
       // The demo's last step marked in every value token; a network's setting, so it sits in "actor"/"critic".
       {"end_flag",
        "single-map/no-obstacles/coords",
@@ -814,63 +778,18 @@ TEST(DdtLearner, RecipesResolveToTheConfigOfTheirCommittedRuns) {
   }
 }
 
-// actor_ema: the saved and scored actor is an average of the actor's weights, moved by the rate toward the actor
-// after each actor step; the live actor trains exactly as without it; the checkpoint keeps both; a resumed run
-// ends with the same average; the learning curve also scores the live actor on the same episodes.
-TEST(DdtLearner, ActorAverageIsScoredAndSavedAndLeavesTrainingAlone) {
-  Fixture f;
-  DdtConfig c = tiny(400);
-  c.eval_every_rounds = 2;
-  c.eval_demos = 1;
-  auto plain = f.learner(c);
-  plain->train(f.ctx(5, tmp("ema-plain")));
-  DdtConfig avg = c;
-  avg.actor_ema = 0.05;
-  const std::string ckpt = tmp("ema");
-  auto averaged = f.learner(avg);
-  averaged->train(f.ctx(5, ckpt));
-  EXPECT_EQ(params_hash(averaged->actor()), params_hash(plain->actor()));  // training untouched
-  EXPECT_NE(params_hash(averaged->evaluated_actor()), params_hash(averaged->actor()));
-  EXPECT_EQ(params_hash(plain->evaluated_actor()), params_hash(plain->actor()));
-  EXPECT_DOUBLE_EQ(averaged->config().value("actor_ema", 0.0), 0.05);
-  EXPECT_FALSE(plain->config().contains("actor_ema"));
-
-  // One more update moves the average by the rate toward the updated actor.
-  std::vector<torch::Tensor> before;
-  for (const auto& p : averaged->evaluated_actor()->parameters()) before.push_back(p.detach().clone());
-  averaged->update_once();
-  const auto live = averaged->actor()->parameters(), mean = averaged->evaluated_actor()->parameters();
-  for (size_t i = 0; i < before.size(); ++i)
-    EXPECT_TRUE(torch::allclose(mean[i], 0.95 * before[i] + 0.05 * live[i], 1e-5, 1e-6)) << "parameter " << i;
-
-  // The saved model is the average; the checkpoint's actor.pt is the live actor (run --model <ckpt> scores it).
-  const std::string model = tmp("ema-model");
-  averaged->save(model);
-  DdtLearner from_model, from_ckpt;
-  from_model.load(model);
-  from_ckpt.load(ckpt);
-  EXPECT_EQ(params_hash(from_model.actor()), params_hash(averaged->evaluated_actor()));
-  EXPECT_EQ(params_hash(from_ckpt.actor()), params_hash(plain->actor()));
-  expect_same_actions(from_model, *averaged, f.data.demos[0]);
-
-  // Curve points carry the live actor's scores beside the average's.
-  const std::vector<json> points = curve_points(ckpt);
-  ASSERT_FALSE(points.empty());
-  for (const json& p : points) {
-    ASSERT_TRUE(p.contains("live_actor"));
-    EXPECT_GE(p["live_actor"].value("seen_success", -1.0), 0.0);
-  }
-  for (const json& p : curve_points(tmp_path("ema-plain"))) EXPECT_FALSE(p.contains("live_actor"));
-
-  // Resume: the checkpoint carries the average.
-  auto resumed = f.resumed(avg, tmp("ema-resume"));
-  auto straight = f.learner(avg);
-  straight->train(f.ctx(5, ""));
-  EXPECT_EQ(params_hash(resumed->evaluated_actor()), params_hash(straight->evaluated_actor()));
-
-  for (const char* bad : {"-0.1", "1.5", "slow"}) {
+// Options the development set rejected and no preset or recipe uses were removed; naming one is an error that
+// names it, never a silent no-op.
+TEST(DdtLearner, RemovedOptionsAreRefusedByName) {
+  for (const char* key : {"stall_explore", "noise_correlation", "actor_probes", "disturbance_starts", "mean_action_q",
+                          "actor_ema", "prefix_tasks"}) {
     DdtLearner l;
-    EXPECT_THROW(l.set_options({{"actor_ema", bad}}), InputError) << bad;
+    try {
+      l.set_options({{key, "1"}});
+      ADD_FAILURE() << key << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("'") + key + "'"), std::string::npos) << e.what();
+    }
   }
 }
 

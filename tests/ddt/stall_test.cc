@@ -18,18 +18,6 @@ TEST(ProgressWatch, AStallIsPatienceStepsWithoutANewFurthestDemoStep) {
   EXPECT_TRUE(w.stalled_after(4));   // a two-state limit cycle stalls as waiting in place does
 }
 
-TEST(ProgressWatch, RestartCountsAgainFromZeroAndKeepsTheFurthestStep) {
-  ProgressWatch w(2);
-  EXPECT_FALSE(w.stalled_after(3));
-  EXPECT_FALSE(w.stalled_after(3));
-  EXPECT_TRUE(w.stalled_after(1));
-  EXPECT_TRUE(w.stalled_after(2));  // still stalled until it advances
-  w.restart();
-  EXPECT_FALSE(w.stalled_after(3));  // not past 3: counts 1 again
-  EXPECT_TRUE(w.stalled_after(2));
-  EXPECT_EQ(w.furthest(), 3);
-}
-
 TEST(ProgressWatch, PatienceOneStallsOnTheFirstStepThatDoesNotAdvance) {
   ProgressWatch w(1);
   EXPECT_FALSE(w.stalled_after(0));

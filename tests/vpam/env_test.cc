@@ -98,56 +98,6 @@ TEST(VpamEnv, StartNoiseIsUniformWithinItsHalfWidth) {
   EXPECT_GT(hi, 0.095);
 }
 
-// Exploring starts: the obstacles are those of the plain reset (the restart draws come after placement), and the
-// episode starts on the demo one step before the last demo state in front of one of them (noise 0: 1.4-1.6 from
-// its near face, the obstacle lying 0.4-0.6 past the next demo state); without obstacles, the start as drawn.
-TEST(VpamEnv, DisturbanceStartsBeginOneStepBeforeAnObstacle) {
-  VpamEnv env(parse_setting("single-map/obstacles/coords:obstacle_probability=0.5"), corridor());
-  const Demo demo = straight_demo(24);
-  int moved = 0, without = 0;
-  for (uint64_t s = 0; s < 200; ++s) {
-    const int start = s % 4 == 3 ? 20 : 0;  // from step 20 no obstacle fits ahead
-    EpisodeSpec plain{&demo, start, 0.0, s};
-    env.reset(plain);
-    const std::vector<Rect> placed = env.world().obstacles();
-    EpisodeSpec spec = plain;
-    spec.start_before_disturbance = 1;
-    env.reset(spec);
-    const std::vector<Rect>& again = env.world().obstacles();
-    ASSERT_EQ(again.size(), placed.size());
-    for (size_t k = 0; k < placed.size(); ++k) EXPECT_EQ(std::memcmp(&again[k], &placed[k], sizeof(Rect)), 0);
-    if (placed.empty()) {
-      ++without;
-      EXPECT_DOUBLE_EQ(env.x(), start);
-      continue;
-    }
-    ++moved;
-    EXPECT_DOUBLE_EQ(env.y(), 0.0);
-    EXPECT_DOUBLE_EQ(env.x(), std::round(env.x()));  // a demo state
-    double nearest_ahead = 1e9;
-    for (const Rect& r : placed)
-      if (r.cx > env.x()) nearest_ahead = std::min(nearest_ahead, r.cx - r.hx - env.x());
-    EXPECT_GE(nearest_ahead, 1.4 - 1e-9);
-    EXPECT_LE(nearest_ahead, 1.6 + 1e-9);
-  }
-  EXPECT_GT(moved, 50);
-  EXPECT_GT(without, 0);
-  // With noise, starts spread across the corridor around that demo state.
-  double lo = 1, hi = -1;
-  for (uint64_t s = 0; s < 200; ++s) {
-    EpisodeSpec spec{&demo, 0, 0.0, s};
-    spec.start_before_disturbance = 1;
-    spec.disturbance_start_noise = 0.5;
-    env.reset(spec);
-    if (env.disturbances() == 0) continue;
-    EXPECT_LE(std::abs(env.y()), 0.5);
-    lo = std::min(lo, env.y());
-    hi = std::max(hi, env.y());
-  }
-  EXPECT_LT(lo, -0.4);
-  EXPECT_GT(hi, 0.4);
-}
-
 TEST(VpamEnv, ObservationLayoutFollowsTheSetting) {
   const auto maps = corridor();
   VpamEnv with(parse_setting("single-map/obstacles/coords"), maps);
