@@ -174,10 +174,6 @@ std::vector<metrics::EpisodeRecord> evaluate(const Suite& suite, const std::stri
   return records;
 }
 
-std::string learner_label(const std::string& learner, const std::string& variant) {
-  return variant.empty() ? learner : learner + "+" + variant;
-}
-
 void validate_variant(const std::string& variant) {
   const bool ok =
       variant.size() <= 64 && std::all_of(variant.begin(), variant.end(), [](char ch) {
@@ -212,7 +208,7 @@ std::vector<Cell> plan(const RunRequest& req) {
       c.variant = req.variant;
       c.seed = seed;
       c.path = (std::filesystem::path(req.out_dir) / req.suite / setting_path(setting) /
-                learner_label(req.learner, req.variant) / ("seed_" + std::to_string(seed) + ".json"))
+                metrics::learner_label(req.learner, req.variant) / ("seed_" + std::to_string(seed) + ".json"))
                    .string();
       json id = {{"suite", c.suite},
                  {"setting", setting},
@@ -280,10 +276,11 @@ int run(const RunRequest& req, std::string* table_out) {
                                   {"splits", c.splits},
                                   {"cell_id", c.cell_id},
                                   {"path", c.path}});
-  write_json_file((std::filesystem::path(req.out_dir) / "plans" /
-                   (req.suite + "-" + learner_label(req.learner, req.variant) + "-" + req.budget + ".plan.json"))
-                      .string(),
-                  plan_json);
+  write_json_file(
+      (std::filesystem::path(req.out_dir) / "plans" /
+       (req.suite + "-" + metrics::learner_label(req.learner, req.variant) + "-" + req.budget + ".plan.json"))
+          .string(),
+      plan_json);
 
   std::vector<Cell> cells;
   for (size_t i = 0; i < all_cells.size(); ++i)
@@ -344,7 +341,7 @@ int run(const RunRequest& req, std::string* table_out) {
     ++index;
     PreparedSetting& p = prepare(c.setting);
     bar.set_label("cell " + std::to_string(index) + "/" + std::to_string(todo.size()) + " " + c.setting + " " +
-                  learner_label(c.learner, c.variant) + " seed " + std::to_string(c.seed));
+                  metrics::learner_label(c.learner, c.variant) + " seed " + std::to_string(c.seed));
     const auto t0 = Clock::now();
     json run_json;
     run_json["schema_version"] = metrics::kRunSchemaVersion;
@@ -391,11 +388,16 @@ int run(const RunRequest& req, std::string* table_out) {
       ctx.budget = budget;
       ctx.seed = derive_seed(static_cast<uint64_t>(c.seed), "train/" + c.learner);
       ctx.progress = &bar;
-      ctx.checkpoint_dir = c.path.substr(0, c.path.size() - 5) + ".ckpt";
+      const std::string stem = c.path.substr(0, c.path.size() - 5);  // <run>/seed_<k>
+      ctx.checkpoint_dir = stem + ".ckpt";
       const auto tt = Clock::now();
       if (req.model_dir.empty()) {
         learner->train(ctx);
-        learner->save(c.path.substr(0, c.path.size() - 5) + ".model");  // parameter-free learners write nothing
+        learner->save(stem + ".model");  // parameter-free learners write nothing
+        // A finished training's learning curve beside its run file; the checkpoint's copy is the live one, which a
+        // rerun or a resume rewrites (and results/ does not keep).
+        const std::string live_curve = ctx.checkpoint_dir + ".curve.jsonl";
+        if (std::filesystem::exists(live_curve)) write_file_atomic(stem + ".curve.jsonl", read_file(live_curve));
       } else {
         learner->load(req.model_dir);  // evaluation only
         // The model was trained with its own configuration, not the command line's: that one is the run's

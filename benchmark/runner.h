@@ -47,8 +47,6 @@ struct RunRequest {
 /// InputError naming a bad one.
 std::vector<std::string> parse_splits(const std::string& spec);
 
-/// "<learner>" or "<learner>+<variant>": the folder and leaderboard row of a configuration.
-std::string learner_label(const std::string& learner, const std::string& variant);
 /// Throws InputError unless `variant` is empty or 1..64 of letters, digits, '.', '_', '-', '='.
 void validate_variant(const std::string& variant);
 

@@ -197,7 +197,7 @@ struct PolicySample {
 struct ActorImpl : torch::nn::Module {
   explicit ActorImpl(const NetDef& def);
   PolicySample sample(const torch::Tensor& obs, const DemoMemory& memory, at::Generator& gen);
-  /// The same with the standard-normal noise given ([G, M, act]), e.g. temporally correlated across steps.
+  /// The same with the standard-normal noise given ([G, M, act]): the reference FastActor::sample is checked against.
   PolicySample sample_with_noise(const torch::Tensor& obs, const DemoMemory& memory, const torch::Tensor& eps);
   torch::Tensor deterministic(const torch::Tensor& obs, const DemoMemory& memory);
   /// features [1, G, M, d] (the trunk's output) -> mu, log std [G, M, act].

@@ -102,6 +102,10 @@ LoadedRuns load_runs(const std::vector<std::string>& inputs) {
   return out;
 }
 
+std::string learner_label(const std::string& learner, const std::string& variant) {
+  return variant.empty() ? learner : learner + "+" + variant;
+}
+
 namespace {
 
 int protocol_version(const json& run) {
@@ -140,8 +144,7 @@ json build_leaderboard(const LoadedRuns& loaded, const BootstrapDef& bootstrap) 
   // configuration, labelled "learner@<first 6 hex digits of its config key>"; with one configuration, by its name.
   // A named variant (run --variant) is its own row, "learner+variant".
   const auto named = [](const json& s) {
-    const std::string learner = s["learner"].get<std::string>();
-    return s.contains("variant") ? learner + "+" + s["variant"].get<std::string>() : learner;
+    return learner_label(s["learner"].get<std::string>(), s.value("variant", std::string()));
   };
   std::map<std::pair<std::string, std::string>, std::set<std::string>> configs;
   for (size_t i = 0; i < loaded.runs.size(); ++i) {
@@ -295,9 +298,8 @@ json build_leaderboard(const LoadedRuns& loaded, const BootstrapDef& bootstrap) 
   json missing = json::array();
   std::set<std::string> seen_missing;
   for (const json& c : loaded.planned) {
-    const std::string variant = c.value("variant", "");
-    const std::string base = c.value("suite", "") + "|" + c.value("setting", "") + "|" + c.value("learner", "") +
-                             (variant.empty() ? "" : "+" + variant) + "|";
+    const std::string base = c.value("suite", "") + "|" + c.value("setting", "") + "|" +
+                             learner_label(c.value("learner", ""), c.value("variant", "")) + "|";
     const std::string seed = "|" + std::to_string(c.value("seed", 0));
     bool found = present_any.count(base + seed) > 0;
     if (c.contains("learner_config_hash"))

@@ -10,6 +10,7 @@
 
 #include "metrics/schema.h"
 #include "suites/core/demo.h"
+#include "suites/core/io.h"
 
 namespace {
 
@@ -183,6 +184,8 @@ TEST(Cli, DdtTrainsAndScoresAtSmokeSize) {
   EXPECT_TRUE(fs::exists(cell + ".model/actor.pt"));
   EXPECT_TRUE(fs::exists(cell + ".ckpt/state.json"));
   EXPECT_TRUE(fs::exists(cell + ".ckpt.curve.jsonl"));
+  EXPECT_EQ(osil::read_file(cell + ".curve.jsonl"),
+            osil::read_file(cell + ".ckpt.curve.jsonl"));  // the finished run's curve
   // The run file records what training cost (the learner's own counts), apart from the evaluation's steps.
   const osil::json run = osil::read_json_file(cell + ".json");
   EXPECT_GT(run["timing"]["updates"].get<long>(), 0);
