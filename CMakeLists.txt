@@ -65,12 +65,19 @@ add_library(osil_baselines OBJECT baselines/replay/replay.cc baselines/match/mat
 target_link_libraries(osil_baselines PUBLIC osil_runner)
 
 # ddt: the DDT learner (LibTorch).
-add_library(osil_ddt OBJECT ddt/osil_reward.cc ddt/networks.cc ddt/fast_actor.cc ddt/ddt_learner.cc)
+# The trainer kit (networks, batches, imitators, curve, checkpoints, options) lives in ddt/ with DDT's trainer.
+add_library(osil_ddt OBJECT ddt/osil_reward.cc ddt/networks.cc ddt/fast_actor.cc ddt/imitator.cc ddt/curve.cc
+                            ddt/options.cc ddt/ddt_learner.cc)
 target_link_libraries(osil_ddt PUBLIC osil_runner ${TORCH_LIBRARIES})
 target_include_directories(osil_ddt PUBLIC /usr/include/eigen3)
 
+# The paper's learned baselines, on the kit.
+add_library(osil_learned_baselines OBJECT baselines/dcrl/dcrl.cc baselines/cbmrl/cbmrl.cc
+                                          baselines/trans4osil/trans4osil.cc)
+target_link_libraries(osil_learned_baselines PUBLIC osil_ddt)
+
 set(OSIL_REGISTERED $<TARGET_OBJECTS:osil_vpam> $<TARGET_OBJECTS:osil_mujoco> $<TARGET_OBJECTS:osil_baselines>
-                    $<TARGET_OBJECTS:osil_ddt>)
+                    $<TARGET_OBJECTS:osil_ddt> $<TARGET_OBJECTS:osil_learned_baselines>)
 
 add_executable(osil-bench benchmark/cli/main.cc ${OSIL_REGISTERED})
 target_link_libraries(osil-bench PRIVATE osil_runner ${TORCH_LIBRARIES} Threads::Threads)
@@ -87,19 +94,27 @@ if(OSIL_BUILD_TESTS)
   target_compile_definitions(osil_tests PRIVATE OSIL_TESTDATA_DIR="${CMAKE_SOURCE_DIR}/tests/testdata"
                              OSIL_CLI_PATH="$<TARGET_FILE:osil-bench>"
                              OSIL_TEST_PLUGIN_PATH="$<TARGET_FILE:osil_test_plugin>"
+                             OSIL_TEST_KIT_PLUGIN_PATH="$<TARGET_FILE:osil_test_kit_plugin>"
                              OSIL_SOURCE_DIR_FOR_TESTS="${CMAKE_SOURCE_DIR}")
-  add_dependencies(osil_tests osil-bench osil_test_plugin)
+  add_dependencies(osil_tests osil-bench osil_test_plugin osil_test_kit_plugin)
   # A tiny learner built as a separate shared library, loaded with --plugin in a test.
   add_library(osil_test_plugin MODULE tests/benchmark/plugin/tiny_learner.cc)
   target_include_directories(osil_test_plugin PRIVATE ${CMAKE_SOURCE_DIR})
   target_link_libraries(osil_test_plugin PRIVATE nlohmann_json::nlohmann_json)
+  # A learner on the trainer kit as an outside researcher would build one: dcrl's file as a plugin; the kit's symbols
+  # come from the executable.
+  add_library(osil_test_kit_plugin MODULE baselines/dcrl/dcrl.cc)
+  target_compile_definitions(osil_test_kit_plugin PRIVATE OSIL_AS_PLUGIN)
+  target_include_directories(osil_test_kit_plugin PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_libraries(osil_test_kit_plugin PRIVATE ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
   include(GoogleTest)
   gtest_discover_tests(osil_tests DISCOVERY_TIMEOUT 60)
 endif()
 
 if(OSIL_BUILD_PERF)
   find_package(benchmark REQUIRED)
-  add_executable(osil_perf benchmark/perf/vpam_perf.cc benchmark/perf/ddt_perf.cc benchmark/perf/mujoco_perf.cc
+  add_executable(osil_perf benchmark/perf/vpam_perf.cc benchmark/perf/ddt_perf.cc benchmark/perf/baselines_perf.cc
+                        benchmark/perf/mujoco_perf.cc
                         ${OSIL_REGISTERED})
   target_link_libraries(osil_perf PRIVATE osil_runner ${TORCH_LIBRARIES} benchmark::benchmark Threads::Threads)
 endif()

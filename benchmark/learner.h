@@ -73,6 +73,11 @@ class Imitator {
   virtual bool attention(std::vector<float>* weights) const { return false; }
 };
 
+/// One option a learner takes (`--learner-option name=value`), for `osil-bench list --options <learner>`.
+struct LearnerOption {
+  std::string name, values, help;
+};
+
 class Learner {
  public:
   virtual ~Learner() = default;
@@ -81,6 +86,8 @@ class Learner {
   /// Overrides from the command line (--learner-option key=value), applied after set_budget. Learners without
   /// options refuse any; a learner with options throws InputError naming an unknown key or a bad value.
   virtual void set_options(const std::vector<std::pair<std::string, std::string>>& options);
+  /// The options set_options takes, for `list --options`; empty for a learner without any.
+  virtual std::vector<LearnerOption> options() const { return {}; }
   /// Hyper-parameters, recorded in run files and hashed into the cell id.
   virtual json config() const { return json::object(); }
   /// Called once before train / imitator / load.
@@ -135,8 +142,9 @@ class LearnerRegistry {
       name, description, [] { return std::unique_ptr<::osil::Learner>(new Class()); })
 
 /// Bumped whenever a class above changes layout; plugins built against another version are refused.
-// 2: Learner::evaluation_actions; 3: Suite::prefix_demo; 4: TrainContext holds demos only (val splits, no suite)
-inline constexpr int kPluginAbiVersion = 4;
+// 2: Learner::evaluation_actions; 3: Suite::prefix_demo; 4: TrainContext holds demos only (val splits, no suite);
+// 5: Learner::options
+inline constexpr int kPluginAbiVersion = 5;
 
 /// Loads a plugin shared library and runs its registration; throws InputError naming the file on failure.
 void load_plugin(const std::string& path);

@@ -10,9 +10,13 @@
 #include <filesystem>
 #include <fstream>
 
+#include "ddt/batch.h"
+#include "ddt/checkpoint.h"
 #include "ddt/curriculum.h"
-#include "ddt/fast_actor.h"
+#include "ddt/curve.h"
+#include "ddt/imitator.h"
 #include "ddt/n_step.h"
+#include "ddt/options.h"
 #include "ddt/stall.h"
 #include "suites/core/error.h"
 #include "suites/core/rng.h"
@@ -115,8 +119,16 @@ json DdtConfig::to_json() const {
            {"encoder_layers", d.encoder_layers},
            {"attention_layers", d.attention_layers},
            {"action_scale", d.action_scale},
-           {"architecture", d.demo_keys ? "demonstration-transformer" : "standard-transformer"},
+           {"architecture", d.trunk != Trunk::kDemoTransformer ? to_string(d.trunk)
+                            : d.demo_keys                      ? "demonstration-transformer"
+                                                               : "standard-transformer"},
            {"attention_scores", d.tied_distance ? "tied-distance" : "dot-product"}};
+    if (d.trunk == Trunk::kTransformer) j["demo_tokens"] = to_string(d.demo_tokens);
+    if (d.trunk == Trunk::kGru) {  // no attention; K GRU layers of width ff, a query encoder of K - 1 blocks
+      j.erase("heads");
+      j.erase("attention_layers");
+      j.erase("attention_scores");
+    }
     if (d.normalize_obs) j["observations"] = "box-normalised";  // absent = raw: older configs keep their hashes
     if (d.position_prior > 0) j["position_prior"] = {{"weight", d.position_prior}, {"dims", d.position_dims}};
     if (d.dropout > 0) j["dropout"] = d.dropout;  // absent = none: older configs keep their hashes
@@ -127,6 +139,11 @@ json DdtConfig::to_json() const {
   json critic_json = n(critic);
   if (critic.shared_trunk) critic_json["trunk"] = "shared";  // absent = separate: older configs keep their hashes
   json reward_json{{"variant", to_string(reward.variant)}, {"eta", reward.eta}, {"alpha", reward.alpha}};
+  if (reward.variant == RewardVariant::kTaskAuthors)
+    reward_json = {{"variant", to_string(reward.variant)},
+                   {"goal", reward.goal_reward},
+                   {"death", reward.death_reward},
+                   {"scale", reward.scale}};
   if (!reward.bonus_on_timeout) reward_json["progress_bonus_at"] = "termination";  // absent = every end
   json j{{"preset", preset},
          {"network_format", kNetworkFormat},
@@ -160,6 +177,16 @@ json DdtConfig::to_json() const {
   if (bc_weight > 0 && bc_nearest_rows) j["bc_weight"]["rows"] = "nearest";      // absent = the demo rows
   if (eval_sample) j["eval_policy"] = "sample";  // absent = the deterministic mean action
   if (eval_q_select) j["eval_policy"] = {{"name", "q-select"}, {"margin", q_select_margin}};
+  if (method != kDdt) j["method"] = method_name(method);  // absent = ddt: older configs keep their hashes
+  if (method == kTrans4osil) {  // offline: no critic, environment, reward or replay; its updates are ddt's
+    for (const char* k : {"critic", "demo_share", "gamma", "tau", "init_alpha", "target_entropy", "buffer_per_demo",
+                          "total_buffer", "warmup_steps", "num_envs", "start", "start_noise", "reward", "curriculum"})
+      j.erase(k);
+    j["updates"] = std::llround(static_cast<double>(env_steps) * updates_per_step);
+    j["bc_target"] = bc_sample_target ? "sample" : "mean";
+    j["curve_points"] = curve_points;
+    if (weight_decay > 0) j["weight_decay"] = weight_decay;
+  }
   return j;
 }
 
@@ -208,9 +235,8 @@ struct DemoBuffer {
 };
 
 // The demonstration's own transitions, labelled with the same reward (the paper's 20% of each batch).
-struct DemoTransitions {
+struct DemoTransitions : DemoTensors {
   DemoBuffer rows;
-  torch::Tensor states, actions;  // [T, obs], [T, act]
 };
 
 // The first `n` values of v (a buffer's filled rows: checkpoints do not carry the empty tail).
@@ -248,11 +274,6 @@ bool all_finite(const torch::nn::Module& m) {
 
 // ---------------------------------------------------------------------------------------------------------------
 // Learner state.
-
-namespace {
-/// The imitator of one actor on one demo (defined with DdtImitator, below).
-std::unique_ptr<Imitator> make_imitator(const Actor& actor, const Demo& demo, bool sample);
-}  // namespace
 
 struct DdtLearner::State {
   Actor actor{nullptr};
@@ -321,6 +342,7 @@ struct DdtLearner::State {
 };
 
 DdtLearner::DdtLearner() = default;
+DdtLearner::DdtLearner(Method method) : method_(method) { apply_method_preset(config_, method_); }
 DdtLearner::~DdtLearner() = default;
 
 json DdtLearner::config() const { return config_.to_json(); }
@@ -374,31 +396,6 @@ void DdtLearner::setup(const TaskSpaces& spaces) {
   }
 }
 
-namespace {
-
-// Demo tensors of a group of demos, padded to the longest: states [G, L, obs], actions [G, L, act], pad [G, L].
-struct DemoBatch {
-  torch::Tensor states, actions, pad;
-};
-
-DemoBatch stack_demos(const std::vector<const DemoTransitions*>& demos) {
-  int64_t L = 0;
-  for (const auto* d : demos) L = std::max(L, d->states.size(0));
-  std::vector<torch::Tensor> s, a, p;
-  bool any_pad = false;
-  for (const auto* d : demos) {
-    const int64_t T = d->states.size(0);
-    s.push_back(torch::constant_pad_nd(d->states, {0, 0, 0, L - T}));
-    a.push_back(torch::constant_pad_nd(d->actions, {0, 0, 0, L - T}));
-    torch::Tensor pad = torch::zeros({L}, torch::kBool);
-    if (T < L) pad.slice(0, T, L).fill_(true), any_pad = true;
-    p.push_back(pad);
-  }
-  return {torch::stack(s), torch::stack(a), any_pad ? torch::stack(p) : torch::Tensor()};
-}
-
-}  // namespace
-
 // One SAC update on a batch grouped by demo (paper App. D.2; reference notes §7.2).
 void sac_update(DdtLearner::State& S, const DdtConfig& c, size_t od, size_t ad, const std::string& ckpt) {
   const float target_entropy =
@@ -417,7 +414,7 @@ void sac_update(DdtLearner::State& S, const DdtConfig& c, size_t od, size_t ad, 
     const int64_t m_demo = static_cast<int64_t>(std::llround(c.demo_share * static_cast<double>(M)));
     std::vector<float> o(static_cast<size_t>(K * M) * od), a(static_cast<size_t>(K * M) * ad),
         r(static_cast<size_t>(K * M)), n(static_cast<size_t>(K * M) * od), t(static_cast<size_t>(K * M));
-    std::vector<const DemoTransitions*> group;
+    std::vector<const DemoTensors*> group;
     for (int k = 0; k < K; ++k) {
       const int di = with_data[static_cast<size_t>(k)];
       group.push_back(&S.demo_rows[static_cast<size_t>(di)]);
@@ -445,9 +442,7 @@ void sac_update(DdtLearner::State& S, const DdtConfig& c, size_t od, size_t ad, 
     // The actor's demo memory, with gradients: its weights do not change during the critic step, so its detached
     // copy serves the target computation exactly.
     const DemoMemory am = S.actor->trunk->encode_demo(db.states, db.actions, db.pad);
-    DemoMemory am_fixed = am;
-    for (auto& k : am_fixed.keys) k = k.detach();
-    for (auto& v : am_fixed.values) v = v.detach();
+    const DemoMemory am_fixed = am.detached();
 
     // Critic: y = r + gamma (1 - terminated) (min Q_target(s', a') - alpha log pi(a' | s')). Truncation bootstraps
     // (unless timeouts=terminal, the authors' rule: then the buffers store time-outs as terminal).
@@ -521,7 +516,8 @@ void sac_update(DdtLearner::State& S, const DdtConfig& c, size_t od, size_t ad, 
     S.stats.last_actor_loss = actor_loss.item<double>();
     S.stats.alpha = alpha.item<double>();
     if (!std::isfinite(S.stats.last_critic_loss) || !std::isfinite(S.stats.last_actor_loss))
-      throw std::runtime_error("DDT: non-finite loss at update " + std::to_string(S.stats.updates) + " (critic " +
+      throw std::runtime_error(std::string(method_name(c.method)) + ": non-finite loss at update " +
+                               std::to_string(S.stats.updates) + " (critic " +
                                std::to_string(S.stats.last_critic_loss) + ", actor " +
                                std::to_string(S.stats.last_actor_loss) + "); the last good checkpoint is kept in " +
                                (ckpt.empty() ? std::string("(none)") : ckpt));
@@ -535,7 +531,7 @@ void DdtLearner::train(const TrainContext& ctx) {
   const DdtConfig& c = config_;
   const size_t od = spaces_.observation.dim(), ad = spaces_.action.dim();
   const std::vector<const Demo*>& demos = ctx.seen;  // the training demos: the learning curve scores these
-  if (demos.empty()) throw InputError("DDT needs at least one training demo");
+  if (demos.empty()) throw InputError(std::string(method_name(method_)) + " needs at least one training demo");
   const std::vector<const Demo*>& tasks = demos;
   state_ = std::make_unique<State>(c, ctx.seed);
   state_->position_index = torch::tensor(observation_position_dims(spaces_), torch::kLong);
@@ -556,8 +552,7 @@ void DdtLearner::train(const TrainContext& ctx) {
     S.buffers[static_cast<size_t>(i)].init(cap, od, ad);
     DemoTransitions& dt = S.demo_rows[static_cast<size_t>(i)];
     dt.rows.init(d.length, od, ad);
-    dt.states = torch::from_blob(const_cast<float*>(d.states.data()), {d.length, static_cast<int64_t>(od)}).clone();
-    dt.actions = torch::from_blob(const_cast<float*>(d.actions.data()), {d.length, static_cast<int64_t>(ad)}).clone();
+    static_cast<DemoTensors&>(dt) = DemoTensors(d, static_cast<int64_t>(od), static_cast<int64_t>(ad));
     EpisodeSpec spec{&d, 0, 0.0, 0, false};
     const float* first = probe->reset(spec);
     std::vector<float> obs(first, first + od);
@@ -586,7 +581,8 @@ void DdtLearner::train(const TrainContext& ctx) {
     // The run length may grow between a checkpoint and its resume; nothing else may change.
     check_network_format(st.value("config", json()), "checkpoint '" + ckpt + "'");
     if (comparable(st.value("config", json())) != comparable(c.to_json()))
-      throw InputError("checkpoint '" + ckpt + "' was written with another DDT configuration; remove it to start over");
+      throw InputError("checkpoint '" + ckpt + "' was written with another " + std::string(method_name(method_)) +
+                       " configuration; remove it to start over");
     torch::Tensor la, gen_state;
     try {
       torch::load(S.actor, (fs::path(ckpt) / "actor.pt").string());
@@ -607,9 +603,7 @@ void DdtLearner::train(const TrainContext& ctx) {
     }
     S.stats.alpha = S.log_alpha.exp().item<double>();
     S.gen.set_state(gen_state);
-    std::array<uint64_t, 4> rs;
-    for (size_t k = 0; k < 4; ++k) rs[k] = std::stoull(st["rng"][k].get<std::string>(), nullptr, 16);
-    S.rng.set_state(rs);
+    rng_from_json(st["rng"], S.rng);
     S.stats.env_steps = st["env_steps"];
     S.stats.updates = st["updates"];
     S.stats.rounds = st["rounds"];
@@ -653,54 +647,46 @@ void DdtLearner::train(const TrainContext& ctx) {
   const auto save_checkpoint = [&]() {
     if (ckpt.empty()) return;
     if (!all_finite(*S.actor) || !all_finite(*S.critics))
-      throw std::runtime_error("DDT: a parameter became NaN or Inf at update " + std::to_string(S.stats.updates) +
-                               "; the last good checkpoint is kept in " + ckpt);
-    const fs::path tmp = ckpt + ".tmp";
-    fs::remove_all(tmp);
-    fs::create_directories(tmp);
-    torch::save(S.actor, (tmp / "actor.pt").string());
-    torch::save(S.critics, (tmp / "critics.pt").string());
-    torch::save(S.critics_target, (tmp / "critics_target.pt").string());
-    torch::save(*S.actor_opt, (tmp / "actor_opt.pt").string());
-    torch::save(*S.critic_opt, (tmp / "critic_opt.pt").string());
-    torch::save(*S.alpha_opt, (tmp / "alpha_opt.pt").string());
-    torch::save(S.log_alpha.detach().clone(), (tmp / "log_alpha.pt").string());
-    torch::save(S.gen.get_state(), (tmp / "generator.pt").string());
-    {
-      std::ofstream out(tmp / "buffers.bin", std::ios::binary);
-      for (const DemoBuffer& b : S.buffers) {
-        const int64_t meta[3] = {b.capacity, b.size, b.head};
-        out.write(reinterpret_cast<const char*>(meta), sizeof meta);
-        const size_t rows = static_cast<size_t>(b.size);  // rows [0, size) are filled; the ring wraps only when full
-        write_binary(out, b.obs, rows * od);
-        write_binary(out, b.act, rows * ad);
-        write_binary(out, b.rew, rows);
-        write_binary(out, b.next, rows * od);
-        write_binary(out, b.term, rows);
+      throw std::runtime_error(std::string(method_name(method_)) + ": a parameter became NaN or Inf at update " +
+                               std::to_string(S.stats.updates) + "; the last good checkpoint is kept in " + ckpt);
+    write_checkpoint_dir(ckpt, [&](const fs::path& tmp) {
+      torch::save(S.actor, (tmp / "actor.pt").string());
+      torch::save(S.critics, (tmp / "critics.pt").string());
+      torch::save(S.critics_target, (tmp / "critics_target.pt").string());
+      torch::save(*S.actor_opt, (tmp / "actor_opt.pt").string());
+      torch::save(*S.critic_opt, (tmp / "critic_opt.pt").string());
+      torch::save(*S.alpha_opt, (tmp / "alpha_opt.pt").string());
+      torch::save(S.log_alpha.detach().clone(), (tmp / "log_alpha.pt").string());
+      torch::save(S.gen.get_state(), (tmp / "generator.pt").string());
+      {
+        std::ofstream out(tmp / "buffers.bin", std::ios::binary);
+        for (const DemoBuffer& b : S.buffers) {
+          const int64_t meta[3] = {b.capacity, b.size, b.head};
+          out.write(reinterpret_cast<const char*>(meta), sizeof meta);
+          const size_t rows = static_cast<size_t>(b.size);  // rows [0, size) are filled; the ring wraps only when full
+          write_binary(out, b.obs, rows * od);
+          write_binary(out, b.act, rows * ad);
+          write_binary(out, b.rew, rows);
+          write_binary(out, b.next, rows * od);
+          write_binary(out, b.term, rows);
+        }
+        if (!out) throw InputError("cannot write checkpoint buffers in '" + tmp.string() + "'");
       }
-      if (!out) throw InputError("cannot write checkpoint buffers in '" + tmp.string() + "'");
-    }
-    json rng = json::array();
-    for (uint64_t v : S.rng.state()) rng.push_back(hex64(v));
-    json st = {{"config", c.to_json()},
-               {"env_steps", S.stats.env_steps},
-               {"updates", S.stats.updates},
-               {"rounds", S.stats.rounds},
-               {"update_debt", S.update_debt},
-               {"rng", rng},
-               {"outcomes", S.outcomes},
-               {"curve", S.curve},
-               {"train_outcomes", S.train_outcomes.to_json(c.stall_end > 0)},
-               // Time spent so far, so that a resumed run's timing covers all of its training.
-               {"time_s", {{"update", S.stats.update_s}, {"act", S.stats.act_s}, {"env", S.stats.env_s}}},
-               {"last_losses", {{"critic", S.stats.last_critic_loss}, {"actor", S.stats.last_actor_loss}}}};
-    if (c.mean_rollouts > 0) st["mean_outcomes"] = S.mean_outcomes.to_json(c.stall_end > 0);
-    write_json_file((tmp / "state.json").string(), st);  // written last: its presence marks a complete checkpoint
-    const fs::path old = ckpt + ".old";
-    fs::remove_all(old);
-    if (fs::exists(ckpt)) fs::rename(ckpt, old);
-    fs::rename(tmp, ckpt);
-    fs::remove_all(old);
+      json st = {{"config", c.to_json()},
+                 {"env_steps", S.stats.env_steps},
+                 {"updates", S.stats.updates},
+                 {"rounds", S.stats.rounds},
+                 {"update_debt", S.update_debt},
+                 {"rng", rng_to_json(S.rng)},
+                 {"outcomes", S.outcomes},
+                 {"curve", S.curve},
+                 {"train_outcomes", S.train_outcomes.to_json(c.stall_end > 0)},
+                 // Time spent so far, so that a resumed run's timing covers all of its training.
+                 {"time_s", {{"update", S.stats.update_s}, {"act", S.stats.act_s}, {"env", S.stats.env_s}}},
+                 {"last_losses", {{"critic", S.stats.last_critic_loss}, {"actor", S.stats.last_actor_loss}}}};
+      if (c.mean_rollouts > 0) st["mean_outcomes"] = S.mean_outcomes.to_json(c.stall_end > 0);
+      write_json_file((tmp / "state.json").string(), st);  // written last: its presence marks a complete checkpoint
+    });
   };
   load_checkpoint();
 
@@ -708,36 +694,12 @@ void DdtLearner::train(const TrainContext& ctx) {
 
   // Learning curve: deterministic success on a few seen and validation demos, fixed episode seeds. Never a test
   // demo: the curve is what a user watches and stops on.
-  const std::vector<const Demo*>& held_out = ctx.val_demo;
   const auto learning_curve_point = [&]() {
-    std::unique_ptr<Env> env = ctx.make_env();
-    const auto run_one = [&](const Actor& actor, const Demo& d, uint64_t seed) {
-      auto im = make_imitator(actor, d, c.eval_sample);
-      const float* obs = env->reset({&d, 0, -1, seed, true});  // the setting's own start noise, as in evaluation
-      std::vector<float> a(ad);
-      while (true) {
-        im->act(obs, a.data());
-        const StepResult& r = env->step(a.data());
-        obs = r.obs;
-        if (r.terminated || r.truncated) return r.info.success;
-      }
-    };
-    // Success rates of one actor on the first eval_demos seen and val demos, same episodes for every actor.
-    const auto scores = [&](const Actor& actor) {
-      int seen_ok = 0, seen_n = 0, new_ok = 0, new_n = 0;
-      for (int i = 0; i < std::min<int>(c.eval_demos, static_cast<int>(demos.size())); ++i, ++seen_n)
-        seen_ok +=
-            run_one(actor, *demos[static_cast<size_t>(i)], derive_seed(ctx.seed, "curve", static_cast<uint64_t>(i)));
-      for (int i = 0; i < std::min<int>(c.eval_demos, static_cast<int>(held_out.size())); ++i, ++new_n)
-        new_ok += run_one(actor, *held_out[static_cast<size_t>(i)],
-                          derive_seed(ctx.seed, "curve-val", static_cast<uint64_t>(i)));
-      return std::make_pair(seen_n ? double(seen_ok) / seen_n : 0.0, new_n ? double(new_ok) / new_n : 0.0);
-    };
-    const auto [seen_success, val_success] = scores(S.actor);
+    const CurveScores scores = curve_success(ctx, S.actor, c.eval_demos, c.eval_sample);
     S.curve.push_back({{"env_steps", S.stats.env_steps},
                        {"updates", S.stats.updates},
-                       {"seen_success", seen_success},
-                       {"val_success", val_success},
+                       {"seen_success", scores.seen_success},
+                       {"val_success", scores.val_success},
                        {"critic_loss", S.stats.last_critic_loss},
                        {"actor_loss", S.stats.last_actor_loss},
                        {"alpha", S.stats.alpha},
@@ -748,11 +710,7 @@ void DdtLearner::train(const TrainContext& ctx) {
     if (c.mean_rollouts > 0) S.curve.back()["train_mean"] = S.mean_outcomes.to_json(c.stall_end > 0);
     S.train_outcomes = {};
     S.mean_outcomes = {};
-    if (!ckpt.empty()) {
-      std::string lines;
-      for (const json& p : S.curve) lines += p.dump() + "\n";
-      write_file_atomic(ckpt + ".curve.jsonl", lines);
-    }
+    write_curve_file(ckpt, S.curve);
   };
 
   // Rounds: num_envs episodes stepped together with one batched actor forward; a round ends when all have ended,
@@ -793,7 +751,7 @@ void DdtLearner::train(const TrainContext& ctx) {
     int n_active = c.num_envs;
     while (n_active > 0) {
       std::vector<int> idx;
-      std::vector<const DemoTransitions*> group;
+      std::vector<const DemoTensors*> group;
       obs_batch.clear();
       for (int e = 0; e < c.num_envs; ++e)
         if (active[static_cast<size_t>(e)]) {
@@ -929,60 +887,14 @@ void DdtLearner::update_once() { sac_update(*state_, config_, spaces_.observatio
 
 namespace {
 
-// The per-step path runs on FastActor (Eigen); the torch path computes the same numbers (fast_actor_test.cc).
-class DdtImitator : public Imitator {
- public:
-  DdtImitator(Actor actor, const Demo& demo, bool sample)
-      : fast_(*actor, demo.states.data(), demo.actions.data(), demo.length),
-        sample_(sample),
-        demo_id_(static_cast<uint64_t>(demo.id)),
-        noise_(static_cast<size_t>(actor->def.act_dim)) {}
-  void reset() override {
-    // eval_policy=sample: the noise stream is a function of (demo, episode index of this imitator) only.
-    rng_ = mix64(demo_id_ * 0x9E3779B97F4A7C15ULL + episode_++);
-  }
-  void act(const float* obs, float* action) override {
-    if (!sample_) return fast_.act(obs, action, &attention_);
-    for (float& e : noise_) e = standard_normal();
-    fast_.sample(obs, noise_.data(), action, &attention_);
-  }
-  bool attention(std::vector<float>* weights) const override {
-    *weights = attention_;
-    return true;
-  }
-
- private:
-  double uniform01() {   // (0, 1], 53 bits
-    rng_ = mix64(rng_);  // SplitMix64 stream
-    return (static_cast<double>(rng_ >> 11) + 1.0) * 0x1.0p-53;
-  }
-  float standard_normal() {  // Box-Muller, written out so every standard library draws the same numbers
-    const double r = std::sqrt(-2.0 * std::log(uniform01())), t = 2.0 * M_PI * uniform01();
-    return static_cast<float>(r * std::cos(t));
-  }
-  FastActor fast_;
-  bool sample_;
-  uint64_t demo_id_, episode_ = 0, rng_ = 0;
-  std::vector<float> noise_;
-  std::vector<float> attention_;
-};
-
-// A demo's memory in `critics`, exactly as training builds it for one demo: states [1, T, obs], actions [1, T, act],
-// no padding. For q-select and q_values().
-DemoMemory critic_memory(Critic critics, const Demo& demo) {  // a module holder: a shared handle
-  torch::NoGradGuard no_grad;
-  const int64_t od = critics->def.obs_dim, ad = critics->def.act_dim;
-  const auto f = torch::kFloat32;
-  const torch::Tensor ds = torch::from_blob(const_cast<float*>(demo.states.data()), {1, demo.length, od}, f).clone();
-  const torch::Tensor da = torch::from_blob(const_cast<float*>(demo.actions.data()), {1, demo.length, ad}, f).clone();
-  return critics->trunk->encode_demo(ds, da, torch::Tensor());
-}
+// A demo's memory in `critics`, exactly as training builds it for one demo. For q-select and q_values().
+DemoMemory critic_memory(Critic critics, const Demo& demo) { return encode_one_demo(*critics->trunk, demo); }
 
 // eval_policy=q-select: the mean action, or the best probe move where the critics rate it clearly higher.
 class QSelectImitator : public Imitator {
  public:
   QSelectImitator(Actor actor, Critic critics, const Demo& demo, double margin)
-      : base_(actor, demo, false), critics_(std::move(critics)), margin_(margin) {
+      : base_(make_imitator(actor, demo, false)), critics_(std::move(critics)), margin_(margin) {
     TORCH_CHECK(critics_->def.act_dim == 2, "q-select probes planar moves (2 action dims)");
     memory_ = critic_memory(critics_, demo);
     // Row 0: the mean action (filled per step); rows 1..32: the planar probe moves.
@@ -991,9 +903,9 @@ class QSelectImitator : public Imitator {
     candidates_.insert(candidates_.end(), probes.begin(), probes.end());
     obs_dim_ = critics_->def.obs_dim;
   }
-  void reset() override { base_.reset(); }
+  void reset() override { base_->reset(); }
   void act(const float* obs, float* action) override {
-    base_.act(obs, action);
+    base_->act(obs, action);
     candidates_[0] = action[0], candidates_[1] = action[1];
     torch::NoGradGuard no_grad;
     const auto f = torch::kFloat32;
@@ -1007,10 +919,10 @@ class QSelectImitator : public Imitator {
     if (best > 0 && qv[best] > qv[0] + margin_)
       action[0] = candidates_[2 * best], action[1] = candidates_[2 * best + 1];
   }
-  bool attention(std::vector<float>* weights) const override { return base_.attention(weights); }
+  bool attention(std::vector<float>* weights) const override { return base_->attention(weights); }
 
  private:
-  DdtImitator base_;
+  std::unique_ptr<Imitator> base_;
   Critic critics_;
   double margin_;
   DemoMemory memory_;
@@ -1018,15 +930,32 @@ class QSelectImitator : public Imitator {
   int64_t obs_dim_ = 0;
 };
 
-std::unique_ptr<Imitator> make_imitator(const Actor& actor, const Demo& demo, bool sample) {
-  return std::make_unique<DdtImitator>(actor, demo, sample);
+}  // namespace
+
+void DdtLearner::set_trained_actor(Actor actor, const Stats& stats) {
+  state_ = std::make_unique<State>(config_, 0);
+  state_->actor = std::move(actor);
+  state_->stats = stats;
+  critics_loaded_ = false;
 }
 
+namespace {
+int64_t parameter_count(const torch::nn::Module& m) {
+  int64_t n = 0;
+  for (const auto& p : m.parameters()) n += p.numel();
+  return n;
+}
 }  // namespace
 
 json DdtLearner::training_summary() const {
   const Stats& s = stats();
-  return {{"env_steps", s.env_steps},
+  json parameters = json::object();
+  if (state_) {
+    parameters["actor"] = parameter_count(*state_->actor);
+    if (method_ != kTrans4osil) parameters["critics"] = parameter_count(*state_->critics);
+  }
+  return {{"parameters", parameters},
+          {"env_steps", s.env_steps},
           {"updates", s.updates},
           {"rounds", s.rounds},
           {"update_s", s.update_s},
@@ -1038,7 +967,7 @@ json DdtLearner::training_summary() const {
 }
 
 std::unique_ptr<Imitator> DdtLearner::imitator(const Demo& demo) const {
-  if (!state_) throw InputError("DDT: imitator() before train() or load()");
+  if (!state_) throw InputError(std::string(method_name(method_)) + ": imitator() before train() or load()");
   if (config_.eval_q_select) {
     if (!critics_loaded_)
       throw InputError(
@@ -1051,7 +980,7 @@ std::unique_ptr<Imitator> DdtLearner::imitator(const Demo& demo) const {
 }
 
 void DdtLearner::save(const std::string& dir) const {
-  if (!state_) throw InputError("DDT: nothing to save before train() or load()");
+  if (!state_) throw InputError(std::string(method_name(method_)) + ": nothing to save before train() or load()");
   make_dirs(dir);
   torch::save(state_->actor, (fs::path(dir) / "actor.pt.tmp").string());  // the model is what is scored
   fs::rename(fs::path(dir) / "actor.pt.tmp", fs::path(dir) / "actor.pt");
@@ -1063,12 +992,21 @@ namespace {
 // A network's sizes and options from its recorded configuration (DdtConfig::to_json's "actor" / "critic").
 void netdef_from_json(const json& a, NetDef& n) {
   n.d_model = a.at("d_model").get<int64_t>();
-  n.heads = a.at("heads").get<int64_t>();
+  n.heads = a.value("heads", int64_t{1});  // absent for the GRU trunk
   n.ff = a.at("ff").get<int64_t>();
   n.encoder_layers = a.at("encoder_layers").get<int64_t>();
-  n.attention_layers = a.at("attention_layers").get<int64_t>();
+  n.attention_layers = a.value("attention_layers", int64_t{1});
   n.action_scale = a.at("action_scale").get<double>();
-  n.demo_keys = a.value("architecture", std::string("demonstration-transformer")) == "demonstration-transformer";
+  const std::string architecture = a.value("architecture", std::string("demonstration-transformer"));
+  if (architecture != "demonstration-transformer" && architecture != "standard-transformer" &&
+      architecture != "transformer" && architecture != "gru")
+    throw InputError("its architecture '" + architecture + "' is none of osil-bench's");
+  n.trunk = architecture == "transformer" ? Trunk::kTransformer
+            : architecture == "gru"       ? Trunk::kGru
+                                          : Trunk::kDemoTransformer;
+  n.demo_keys = architecture == "demonstration-transformer";
+  n.demo_tokens = a.value("demo_tokens", std::string("state-goal")) == "state-action" ? DemoTokens::kStateAction
+                                                                                      : DemoTokens::kStateGoal;
   n.tied_distance = a.value("attention_scores", std::string("dot-product")) == "tied-distance";
   n.normalize_obs = a.value("observations", std::string("raw")) == "box-normalised";  // bounds: in the weights
   n.shared_trunk = a.value("trunk", std::string("separate")) == "shared";
@@ -1097,10 +1035,14 @@ void DdtLearner::load(const std::string& dir) {
   const fs::path cfg = fs::path(dir) / "config.json", st = fs::path(dir) / "state.json",
                  weights = fs::path(dir) / "actor.pt";
   if ((!fs::exists(cfg) && !fs::exists(st)) || !fs::exists(weights))
-    throw InputError("DDT model folder '" + dir + "' needs actor.pt and config.json (or a checkpoint's state.json)");
+    throw InputError(std::string(method_name(method_)) + " model folder '" + dir +
+                     "' needs actor.pt and config.json (or a checkpoint's state.json)");
   const json saved =
       fs::exists(cfg) ? read_json_file(cfg.string()) : read_json_file(st.string()).value("config", json());
-  check_network_format(saved, "DDT model '" + dir + "'");
+  check_network_format(saved, std::string(method_name(method_)) + " model '" + dir + "'");
+  if (saved.value("method", std::string("ddt")) != method_name(method_))
+    throw InputError("model '" + dir + "' was trained by " + saved.value("method", std::string("ddt")) + ", not " +
+                     method_name(method_) + "; run it with --learner " + saved.value("method", std::string("ddt")));
   // The imitator needs the actor only: take its network from the model's own configuration, so a model trained with
   // any options or budget loads without repeating them. A training checkpoint also carries the critics, which
   // q_values() reads (diagnostics).
@@ -1112,7 +1054,8 @@ void DdtLearner::load(const std::string& dir) {
       throw InputError("its actor has value self-attention, which only the critic supports");
     if (with_critics) netdef_from_json(saved.at("critic"), config_.critic);
   } catch (const std::exception& e) {
-    throw InputError("DDT model '" + dir + "' has an unreadable network configuration: " + e.what());
+    throw InputError(std::string(method_name(method_)) + " model '" + dir +
+                     "' has an unreadable network configuration: " + e.what());
   }
   state_ = std::make_unique<State>(config_, 0);
   state_->actor->eval();  // a loaded model acts (imitator, render, Q probes): no dropout, as the authors evaluate
@@ -1120,14 +1063,15 @@ void DdtLearner::load(const std::string& dir) {
   try {
     torch::load(state_->actor, weights.string());  // a size mismatch (other obs/action dims) throws here
   } catch (const c10::Error& e) {
-    throw InputError("DDT model '" + weights.string() + "' cannot be read: " + std::string(e.what_without_backtrace()));
+    throw InputError(std::string(method_name(method_)) + " model '" + weights.string() +
+                     "' cannot be read: " + std::string(e.what_without_backtrace()));
   }
   critics_loaded_ = false;
   if (with_critics) {
     try {
       torch::load(state_->critics, critic_weights.string());
     } catch (const c10::Error& e) {
-      throw InputError("DDT checkpoint critics '" + critic_weights.string() +
+      throw InputError(std::string(method_name(method_)) + " checkpoint critics '" + critic_weights.string() +
                        "' cannot be read: " + std::string(e.what_without_backtrace()));
     }
     critics_loaded_ = true;
@@ -1168,8 +1112,28 @@ std::vector<std::pair<std::string, std::string>> ddt_recipe(const std::string& n
   throw InputError("unknown ddt recipe '" + name + "'; expected: obstacles, obstacles-bc");
 }
 
+void apply_method_preset(DdtConfig& c, Method method) {
+  c.method = method;
+  if (method == kDdt) return;
+  // The baselines keep DDT's sizes, batches and optimiser at each budget, and none of DDT's own inductive biases:
+  // their trunks score attention by dot products, and the RL ones learn from the task reward alone
+  // (baselines-spec §5; docs/baselines.md).
+  for (NetDef* n : {&c.actor, &c.critic}) {
+    n->trunk = method == kCbmrl ? Trunk::kGru : Trunk::kTransformer;
+    n->tied_distance = false;
+  }
+  c.reward.variant = RewardVariant::kTaskAuthors;
+  if (method == kTrans4osil && c.preset == "paper") {  // the authors' BC_optim
+    c.optimizer = "adam";
+    c.weight_decay = 1e-4;
+  }
+}
+
 void DdtLearner::set_budget(const Budget& budget) {
-  if (!config_fixed_) config_ = ddt_preset(budget.name, config_.actor.obs_dim, config_.actor.act_dim);
+  if (!config_fixed_) {
+    config_ = ddt_preset(budget.name, config_.actor.obs_dim, config_.actor.act_dim);
+    apply_method_preset(config_, method_);
+  }
   apply_options();
 }
 
@@ -1179,142 +1143,32 @@ void DdtLearner::set_options(const std::vector<std::pair<std::string, std::strin
 }
 
 void DdtLearner::apply_options() {
-  const auto number = [](const std::string& k, const std::string& v, double lo, double hi) {
-    return parse_number_in("ddt option " + k, v, lo, hi);
-  };
-  const auto integer = [](const std::string& k, const std::string& v, double lo, double hi) {
-    return parse_integer_in("ddt option " + k, v, lo, hi);
-  };
   DdtConfig& c = config_;
   // A recipe stands for its options, in its place: options after it override it, and the resolved config (what the
   // run file records and its cell id hashes) is the one its options give one by one.
-  std::vector<std::pair<std::string, std::string>> expanded;
-  for (const auto& option : options_) {
-    if (option.first != "recipe") {
-      expanded.push_back(option);
+  for (const auto& [k, v] : options_) {
+    if (k == "recipe" && method_ == kDdt) {
+      for (const auto& [rk, rv] : ddt_recipe(v)) apply_kit_option(c, method_, rk, rv);
       continue;
     }
-    const auto recipe = ddt_recipe(option.second);
-    expanded.insert(expanded.end(), recipe.begin(), recipe.end());
+    apply_kit_option(c, method_, k, v);
   }
-  for (const auto& [k, v] : expanded) {
-    if (k == "env_steps")
-      c.env_steps = integer(k, v, 1, 1e10);
-    else if (k == "updates_per_step")
-      c.updates_per_step = number(k, v, 0, 64);
-    else if (k == "lr")
-      c.lr = number(k, v, 1e-7, 1);
-    else if (k == "batch")
-      c.batch = integer(k, v, 2, 65536);
-    else if (k == "demos_per_batch")
-      c.demos_per_batch = static_cast<int>(integer(k, v, 1, 1024));
-    else if (k == "demo_share")
-      c.demo_share = number(k, v, 0, 1);
-    else if (k == "num_envs")
-      c.num_envs = static_cast<int>(integer(k, v, 1, 4096));
-    else if (k == "warmup_steps")
-      c.warmup_steps = integer(k, v, 0, 1e9);
-    else if (k == "buffer_per_demo")
-      c.buffer_per_demo = integer(k, v, 16, 1e8);
-    else if (k == "start_noise")
-      c.start_noise = number(k, v, -1, 0.5);
-    else if (k == "target_entropy")
-      c.target_entropy = number(k, v, -100, 100);
-    else if (k == "gamma")
-      c.gamma = number(k, v, 0, 1);
-    else if (k == "alpha")
-      c.reward.alpha = number(k, v, 0, 1e6);
-    else if (k == "eta")
-      c.reward.eta = number(k, v, 0, 1e6);
-    else if (k == "reward")
-      c.reward.variant = parse_reward_variant(v);
-    else if (k == "progress_bonus_at") {
-      if (v != "end" && v != "termination")
-        throw InputError("ddt option progress_bonus_at=" + v + " must be end (every episode end) or termination");
-      c.reward.bonus_on_timeout = v == "end";
-    } else if (k == "timeouts") {
-      if (v != "bootstrap" && v != "terminal")
-        throw InputError("ddt option timeouts=" + v + " must be bootstrap (the default) or terminal (the authors')");
-      c.timeouts_terminal = v == "terminal";
-    } else if (k == "stall_end") {
-      c.stall_end = static_cast<int>(integer(k, v, 0, 1000));
-    } else if (k == "eval_policy") {
-      if (v != "mean" && v != "sample" && v != "q-select")
-        throw InputError("ddt option eval_policy=" + v + " must be mean, sample or q-select");
-      c.eval_sample = v == "sample";
-      c.eval_q_select = v == "q-select";
-    } else if (k == "q_select_margin") {
-      c.q_select_margin = number(k, v, 0, 1e6);
-    } else if (k == "n_step") {
-      c.n_step = static_cast<int>(integer(k, v, 1, 100));
-    } else if (k == "mean_rollouts") {
-      c.mean_rollouts = number(k, v, 0, 1);
-    } else if (k == "mean_rollout_n_step") {
-      c.mean_rollout_n_step = static_cast<int>(integer(k, v, 0, 100000));
-    } else if (k == "optimizer") {
-      if (v != "adam" && v != "rmsprop") throw InputError("ddt option optimizer=" + v + " must be adam or rmsprop");
-      c.optimizer = v;
-    } else if (k == "curriculum")
-      c.curriculum = integer(k, v, 0, 1) == 1;
-    else if (k == "eval_every_rounds")
-      c.eval_every_rounds = static_cast<int>(integer(k, v, 0, 1e9));
-    else if (k == "d_model")
-      c.actor.d_model = c.critic.d_model = integer(k, v, 4, 4096);
-    else if (k == "heads")
-      c.actor.heads = c.critic.heads = integer(k, v, 1, 256);
-    else if (k == "ff")
-      c.actor.ff = c.critic.ff = integer(k, v, 4, 16384);
-    else if (k == "attention_layers")
-      c.actor.attention_layers = c.critic.attention_layers = integer(k, v, 1, 64);
-    else if (k == "encoder_layers")
-      c.actor.encoder_layers = c.critic.encoder_layers = integer(k, v, 1, 64);
-    else if (k == "checkpoint_every_s")
-      c.checkpoint_every_s = number(k, v, 0, 1e9);
-    else if (k == "architecture") {
-      if (v != "demonstration-transformer" && v != "standard-transformer")
-        throw InputError("ddt option architecture=" + v + " must be demonstration-transformer or standard-transformer");
-      c.actor.demo_keys = c.critic.demo_keys = v == "demonstration-transformer";
-    } else if (k == "attention_scores") {
-      if (v != "dot-product" && v != "tied-distance")
-        throw InputError("ddt option attention_scores=" + v + " must be dot-product or tied-distance");
-      c.actor.tied_distance = c.critic.tied_distance = v == "tied-distance";
-    } else if (k == "end_flag") {
-      c.actor.end_flag = c.critic.end_flag = integer(k, v, 0, 1) == 1;
-    } else if (k == "critic_value_attention") {
-      c.critic.value_attention_layers = integer(k, v, 0, 64);
-    } else if (k == "position_prior") {
-      c.actor.position_prior = c.critic.position_prior = number(k, v, 0, 1e4);
-    } else if (k == "bc_weight") {
-      c.bc_weight = number(k, v, 0, 1e4);
-    } else if (k == "bc_rows") {
-      if (v != "demo" && v != "nearest") throw InputError("ddt option bc_rows=" + v + " must be demo or nearest");
-      c.bc_nearest_rows = v == "nearest";
-    } else if (k == "dropout") {
-      c.actor.dropout = c.critic.dropout = number(k, v, 0, 0.9);
-    } else if (k == "obs_norm") {
-      if (v != "raw" && v != "box") throw InputError("ddt option obs_norm=" + v + " must be raw or box");
-      c.actor.normalize_obs = c.critic.normalize_obs = v == "box";
-    } else if (k == "critic_trunk") {
-      if (v != "separate" && v != "shared")
-        throw InputError("ddt option critic_trunk=" + v + " must be separate or shared");
-      c.critic.shared_trunk = v == "shared";
-    } else
-      throw InputError(
-          "unknown ddt option '" + k +
-          "'; expected one of: env_steps, updates_per_step, lr, batch, demos_per_batch, demo_share, "
-          "num_envs, warmup_steps, buffer_per_demo, gamma, alpha, eta, reward, optimizer, curriculum, "
-          "eval_every_rounds, d_model, heads, ff, attention_layers, encoder_layers, checkpoint_every_s, "
-          "architecture, attention_scores, critic_trunk, target_entropy, start_noise, obs_norm, "
-          "progress_bonus_at, position_prior, timeouts, stall_end, n_step, mean_rollouts, mean_rollout_n_step, "
-          "eval_policy, q_select_margin, dropout, "
-          "end_flag, critic_value_attention, bc_weight, bc_rows, recipe");
-  }
-  if (c.actor.d_model % c.actor.heads != 0) throw InputError("ddt: d_model must be a multiple of heads");
+  const std::string who = method_name(method_);
+  if (c.actor.d_model % c.actor.heads != 0) throw InputError(who + ": d_model must be a multiple of heads");
   if (c.bc_nearest_rows && c.bc_weight <= 0)
     throw InputError("ddt option bc_rows chooses the rows bc_weight clones: set bc_weight > 0 too");
   if (c.mean_rollout_n_step > 0 && c.mean_rollouts <= 0)
-    throw InputError("ddt option mean_rollout_n_step acts on mean-action episodes only: set mean_rollouts > 0 too");
+    throw InputError(who + " option mean_rollout_n_step acts on mean-action episodes only: set mean_rollouts > 0 too");
+  for (const NetDef* n : {&c.actor, &c.critic})
+    if (n->trunk != Trunk::kDemoTransformer &&
+        (n->tied_distance || n->position_prior > 0 || n->end_flag || n->value_attention_layers > 0))
+      throw InputError(who +
+                       ": attention_scores=tied-distance, position_prior, end_flag and critic_value_attention "
+                       "belong to the demonstration transformer, not the " +
+                       to_string(n->trunk) + " trunk");
 }
+
+std::vector<LearnerOption> DdtLearner::options() const { return kit_option_list(method_); }
 
 OSIL_REGISTER_LEARNER(DdtLearner, "ddt", "Deep Demonstration Tracing: demonstration transformer + SAC + OSIL reward");
 

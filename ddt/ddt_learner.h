@@ -9,6 +9,7 @@
 
 #include "benchmark/learner.h"
 #include "ddt/networks.h"
+#include "ddt/options.h"
 #include "ddt/osil_reward.h"
 
 namespace osil::ddt {
@@ -19,6 +20,8 @@ constexpr int kNetworkFormat = 2;
 
 struct DdtConfig {
   std::string preset = "quick";
+  /// Which kit learner this configures (recorded when not ddt): its method preset set the trunks and the reward.
+  Method method = kDdt;
   NetDef actor, critic;
   int64_t batch = 256;      ///< Transitions per update, over all demos of the batch.
   int demos_per_batch = 6;  ///< Demo buffers per batch (paper: 5 plus the current one).
@@ -26,6 +29,7 @@ struct DdtConfig {
   double gamma = 0.99, tau = 0.005;
   std::string optimizer = "rmsprop";  ///< rmsprop (paper) or adam.
   double lr = 5e-5;
+  double weight_decay = 0;  ///< trans4osil: the optimiser's weight decay (the authors' BC_optim: 1e-4 at paper).
   double init_alpha = 0.2;  ///< Initial entropy temperature (the authors' log 0.2).
   /// SAC's target entropy [nats]; NaN means the paper's -|A|. Higher keeps the policy wider (more exploration).
   double target_entropy = std::numeric_limits<double>::quiet_NaN();
@@ -93,6 +97,9 @@ struct DdtConfig {
   /// the step into the goal first and the actor does not take it (docs/ddt-experiments.md).
   bool eval_q_select = false;
   double q_select_margin = 0.5;
+  /// trans4osil: the BC loss on a policy sample, as the authors' BCupdate (true), or on the evaluated mean action.
+  bool bc_sample_target = false;
+  int curve_points = 25;       ///< trans4osil: learning-curve points over its updates (ddt's quick run has ~26).
   int eval_every_rounds = 50;  ///< Learning-curve point every this many rounds (0: never).
   int eval_demos = 20;         ///< Per split, for the learning curve.
   double checkpoint_every_s = 300;
@@ -105,14 +112,20 @@ DdtConfig ddt_preset(const std::string& budget, int64_t obs_dim, int64_t act_dim
 /// and "obstacles-bc" (it plus end_flag=1 bc_weight=1 bc_rows=nearest, the configuration that reaches
 /// single-map/obstacles/coords' target; docs/ddt.md). Throws InputError for an unknown name.
 std::vector<std::pair<std::string, std::string>> ddt_recipe(const std::string& name);
+/// What makes a kit learner what it is, applied over a budget preset: dcrl and trans4osil get the transformer trunk,
+/// cbmrl the GRU trunk, all of them dot-product scores, and the RL ones the task reward on the authors' scale.
+void apply_method_preset(DdtConfig& c, Method method);
 
 class DdtLearner : public Learner {
  public:
   DdtLearner();
+  /// A kit learner with another method's preset (dcrl, cbmrl: SAC on their trunks; trans4osil overrides train()).
+  explicit DdtLearner(Method method);
   ~DdtLearner() override;
   json config() const override;
   void set_budget(const Budget& budget) override;
   void set_options(const std::vector<std::pair<std::string, std::string>>& options) override;
+  std::vector<LearnerOption> options() const override;
   void setup(const TaskSpaces& spaces) override;
   void train(const TrainContext& ctx) override;
   std::unique_ptr<Imitator> imitator(const Demo& demo) const override;
@@ -149,8 +162,15 @@ class DdtLearner : public Learner {
 
   struct State;  // opaque
 
+ protected:
+  /// For learners that train their actor their own way (trans4osil): the trained actor becomes the one saved,
+  /// scored and summarised.
+  void set_trained_actor(Actor actor, const Stats& stats);
+  Method method() const { return method_; }
+
  private:
   void apply_options();
+  Method method_ = kDdt;
   DdtConfig config_;
   bool config_fixed_ = false;
   std::vector<std::pair<std::string, std::string>> options_;

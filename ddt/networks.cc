@@ -33,6 +33,33 @@ torch::Tensor for_members(const torch::Tensor& x, int64_t members) {
 
 }  // namespace
 
+std::string to_string(Trunk t) {
+  switch (t) {
+    case Trunk::kTransformer:
+      return "transformer";
+    case Trunk::kGru:
+      return "gru";
+    default:
+      return "demonstration-transformer";
+  }
+}
+
+std::string to_string(DemoTokens t) { return t == DemoTokens::kStateGoal ? "state-goal" : "state-action"; }
+
+DemoMemory DemoMemory::detached() const {
+  DemoMemory m = *this;
+  for (auto& k : m.keys) k = k.detach();
+  for (auto& v : m.values) v = v.detach();
+  if (m.goal.defined()) m.goal = m.goal.detach();
+  if (m.context.defined()) m.context = m.context.detach();
+  return m;
+}
+
+torch::Tensor last_real_step(const torch::Tensor& pad, int64_t groups, int64_t length) {
+  if (!pad.defined()) return torch::full({groups}, length - 1, torch::kLong);
+  return pad.logical_not().sum(1).to(torch::kLong) - 1;  // padding only follows a demo's real steps
+}
+
 torch::Tensor DropoutSource::apply(const torch::Tensor& x, bool training) const {
   if (!training || p <= 0 || generator == nullptr) return x;  // no operator, no draw: bitwise the same as none
   // One 64-bit draw from the learner's generator seeds a SplitMix64 counter stream that fills the mask, 16 bits
@@ -186,6 +213,40 @@ DemoTransformerImpl::DemoTransformerImpl(const NetDef& d)
     obs_inv_half_range = register_buffer("obs_inv_half_range", inv);
   }
   if (def.position_prior > 0) position_index = torch::tensor(def.position_dims, torch::kLong);
+  const int64_t query_in = def.obs_dim + def.obs_dim + def.act_dim;  // [s, g]
+  if (def.trunk == Trunk::kTransformer) {
+    TORCH_CHECK(def.position_prior == 0 && !def.end_flag && def.value_attention_layers == 0,
+                "the transformer trunk has no position prior, end flag or value attention");
+    NetDef embedding = def;
+    embedding.encoder_layers = 2;  // Linear + LeakyReLU and one LN(x + FFN(x)) block: the authors' 2-layer MLP
+    NetDef dot = def;
+    dot.tied_distance = false;
+    if (def.demo_tokens == DemoTokens::kStateGoal) {
+      state_encoder = register_module("state_encoder", TokenEncoder(query_in, embedding, dropout));
+    } else {
+      value_encoder = register_module("value_encoder", TokenEncoder(def.obs_dim + def.act_dim, embedding, dropout));
+      query_encoder = register_module("query_encoder", TokenEncoder(query_in, embedding, dropout));
+    }
+    for (int64_t n = 0; n < def.encoder_layers; ++n)
+      value_layers.push_back(register_module("self_attention_" + std::to_string(n), DemoAttention(dot, dropout)));
+    memory_norm = register_module("memory_norm", LayerNormE(def.members, def.d_model));
+    for (int64_t n = 0; n < def.attention_layers; ++n)
+      layers.push_back(register_module("attention_" + std::to_string(n), DemoAttention(dot, dropout)));
+    final_norm = register_module("final_norm", LayerNormE(def.members, def.d_model));
+    return;
+  }
+  if (def.trunk == Trunk::kGru) {
+    TORCH_CHECK(def.position_prior == 0 && !def.end_flag && def.value_attention_layers == 0,
+                "the GRU trunk has no position prior, end flag or value attention");
+    query_encoder = register_module("query_encoder", TokenEncoder(query_in, def, dropout));
+    for (int64_t e = 0; e < def.members; ++e)
+      grus.push_back(register_module("gru_" + std::to_string(e),
+                                     torch::nn::GRU(torch::nn::GRUOptions(def.obs_dim + def.act_dim, def.ff)
+                                                        .num_layers(def.encoder_layers)
+                                                        .batch_first(true))));
+    context = register_module("context", LinearE(def.members, def.ff, def.d_model));
+    return;
+  }
   state_encoder = register_module("state_encoder", TokenEncoder(def.obs_dim, def, dropout));
   value_encoder =
       register_module("value_encoder", TokenEncoder(def.obs_dim + def.act_dim + (def.end_flag ? 1 : 0), def, dropout));
@@ -216,9 +277,68 @@ torch::Tensor DemoTransformerImpl::position_bias(const torch::Tensor& obs, const
   return -def.position_prior * squared_distances(positions(obs), demo_positions);
 }
 
-torch::Tensor DemoTransformerImpl::encode_query(const torch::Tensor& obs) {
-  const torch::Tensor x = for_members(prepare(obs), def.members);
+torch::Tensor DemoTransformerImpl::encode_query(const torch::Tensor& obs, const torch::Tensor& goal) {
+  torch::Tensor in = prepare(obs);
+  if (def.trunk != Trunk::kDemoTransformer) {  // the query is [s, g]
+    TORCH_CHECK(goal.defined(), "this trunk's query needs the demo's goal row");
+    in = torch::cat({in, goal.unsqueeze(1).expand({obs.size(0), obs.size(1), goal.size(1)})}, -1);
+  }
+  const torch::Tensor x = for_members(in, def.members);
+  if (def.trunk == Trunk::kTransformer) return state_encoder ? state_encoder(x) : query_encoder(x);
+  if (def.trunk == Trunk::kGru) return query_encoder(x);
   return def.demo_keys ? state_encoder(x) : query_encoder(x);
+}
+
+namespace {
+
+// Each demo's goal row [G, obs + act]: [s, a] of its last real step.
+torch::Tensor goal_rows(const torch::Tensor& states, const torch::Tensor& actions, const torch::Tensor& pad) {
+  const int64_t G = states.size(0), L = states.size(1);
+  const torch::Tensor rows = torch::cat({states, actions}, -1);
+  const torch::Tensor idx = last_real_step(pad, G, L).view({G, 1, 1}).expand({G, 1, rows.size(2)});
+  return rows.gather(1, idx).squeeze(1);
+}
+
+}  // namespace
+
+DemoMemory DemoTransformerImpl::encode_transformer(const torch::Tensor& states, const torch::Tensor& demo_actions,
+                                                   const torch::Tensor& pad) {
+  const int64_t G = states.size(0), L = states.size(1);
+  DemoMemory m;
+  m.pad = pad;
+  m.goal = goal_rows(states, demo_actions, pad);
+  torch::Tensor x;
+  if (def.demo_tokens == DemoTokens::kStateGoal)
+    x = state_encoder(
+        for_members(torch::cat({states, m.goal.unsqueeze(1).expand({G, L, m.goal.size(1)})}, -1), def.members));
+  else
+    x = value_encoder(for_members(torch::cat({states, demo_actions}, -1), def.members));
+  for (DemoAttention& layer : value_layers) {  // the encoder: every token attends to the real tokens of its demo
+    auto [kp, vp] = layer->project(x, x);
+    x = layer->forward(x, kp, vp, pad);
+  }
+  x = memory_norm(x);
+  for (DemoAttention& layer : layers) {  // the decoder's keys and values: the encoder's output
+    auto [kp, vp] = layer->project(x, x);
+    m.keys.push_back(kp);
+    m.values.push_back(vp);
+  }
+  return m;
+}
+
+DemoMemory DemoTransformerImpl::encode_gru(const torch::Tensor& states, const torch::Tensor& demo_actions,
+                                           const torch::Tensor& pad) {
+  const int64_t G = states.size(0), L = states.size(1);
+  DemoMemory m;
+  m.pad = pad;
+  m.goal = goal_rows(states, demo_actions, pad);
+  const torch::Tensor tokens = torch::cat({states, demo_actions}, -1);
+  // The GRU is causal and padding only follows the real steps: its output at the last real step is the demo's alone.
+  const torch::Tensor idx = last_real_step(pad, G, L).view({G, 1, 1}).expand({G, 1, def.ff});
+  std::vector<torch::Tensor> h;
+  for (torch::nn::GRU& gru : grus) h.push_back(std::get<0>(gru->forward(tokens)).gather(1, idx).squeeze(1));
+  m.context = torch::tanh(context(torch::stack(h)));  // [E, G, d]
+  return m;
 }
 
 torch::Tensor DemoTransformerImpl::value_tokens(const torch::Tensor& states, const torch::Tensor& demo_actions,
@@ -249,6 +369,8 @@ torch::Tensor DemoTransformerImpl::encode_values(const torch::Tensor& states, co
 
 DemoMemory DemoTransformerImpl::encode_demo(const torch::Tensor& demo_states, const torch::Tensor& demo_actions,
                                             const torch::Tensor& pad) {
+  if (def.trunk == Trunk::kTransformer) return encode_transformer(prepare(demo_states), demo_actions, pad);
+  if (def.trunk == Trunk::kGru) return encode_gru(prepare(demo_states), demo_actions, pad);
   DemoMemory m;
   m.pad = pad;
   if (def.position_prior > 0) m.positions = positions(demo_states);
@@ -265,7 +387,11 @@ DemoMemory DemoTransformerImpl::encode_demo(const torch::Tensor& demo_states, co
 }
 
 torch::Tensor DemoTransformerImpl::forward(const torch::Tensor& obs, const DemoMemory& memory) {
-  torch::Tensor c = encode_query(obs);
+  if (def.trunk == Trunk::kGru) {
+    const torch::Tensor q = encode_query(obs, memory.goal);  // [E, G, M, d]
+    return torch::cat({q, memory.context.unsqueeze(2).expand(q.sizes())}, -1);
+  }
+  torch::Tensor c = encode_query(obs, memory.goal);
   const torch::Tensor bias = memory.positions.defined() ? position_bias(obs, memory.positions) : torch::Tensor();
   for (size_t n = 0; n < layers.size(); ++n)
     c = layers[n]->forward(c, memory.keys[n], memory.values[n], memory.pad, bias);
@@ -274,6 +400,7 @@ torch::Tensor DemoTransformerImpl::forward(const torch::Tensor& obs, const DemoM
 
 torch::Tensor DemoTransformerImpl::forward_naive(const torch::Tensor& obs, const torch::Tensor& demo_states,
                                                  const torch::Tensor& demo_actions, const torch::Tensor& pad) {
+  TORCH_CHECK(def.trunk == Trunk::kDemoTransformer, "the naive attention exists for the demonstration transformer");
   const torch::Tensor states = prepare(demo_states);
   const torch::Tensor values = encode_values(states, demo_actions, pad);
   const torch::Tensor keys = def.demo_keys ? state_encoder(for_members(states, def.members)) : values;
@@ -286,8 +413,8 @@ torch::Tensor DemoTransformerImpl::forward_naive(const torch::Tensor& obs, const
 ActorImpl::ActorImpl(const NetDef& d) : def(d) {
   TORCH_CHECK(def.members == 1, "the actor has one member");
   trunk = register_module("trunk", DemoTransformer(def));
-  mu = register_module("mu", LinearE(1, def.d_model, def.act_dim));
-  log_std = register_module("log_std", LinearE(1, def.d_model, def.act_dim));
+  mu = register_module("mu", LinearE(1, def.out_dim(), def.act_dim));
+  log_std = register_module("log_std", LinearE(1, def.out_dim(), def.act_dim));
 }
 
 std::pair<torch::Tensor, torch::Tensor> ActorImpl::heads(const torch::Tensor& features) {
@@ -327,7 +454,7 @@ CriticImpl::CriticImpl(const NetDef& d) : def(d) {
   NetDef trunk_def = def;
   if (def.shared_trunk) trunk_def.members = 1;
   trunk = register_module("trunk", DemoTransformer(trunk_def));
-  join = register_module("join", LinearE(E, def.d_model + def.act_dim, def.d_model));
+  join = register_module("join", LinearE(E, def.out_dim() + def.act_dim, def.d_model));
   ff1 = register_module("ff1", LinearE(E, def.d_model, def.ff));
   ff2 = register_module("ff2", LinearE(E, def.ff, def.d_model));
   norm = register_module("norm", LayerNormE(E, def.d_model));

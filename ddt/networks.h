@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
-// The demonstration transformer (paper Sec. 4.2, Fig. 3, Fig. 11) as LibTorch modules.
+// The demonstration transformer (paper Sec. 4.2, Fig. 3, Fig. 11) as LibTorch modules, and the two trunks of the
+// paper's learned baselines on the same layers: DCRL's encoder-decoder transformer and CbMRL's GRU context
+// (docs/baselines.md).
 //
 // Shapes: a batch is grouped by demonstration. G groups (demos), each with M queries (visited states) and the
 // demo's L tokens (padded to the longest demo of the batch; `pad` marks padding). Keys and values depend only on
@@ -19,13 +21,39 @@
 
 namespace osil::ddt {
 
+/// What reads the demo. Every trunk maps (visited states, demo) to features [E, G, M, out_dim()].
+enum class Trunk {
+  /// DDT's demonstration transformer (paper Fig. 11): keys from the state encoder shared with the query, values from
+  /// the state-action encoder, N demo-attention layers.
+  kDemoTransformer,
+  /// DCRL's and Trans4OSIL's encoder-decoder transformer, as the DDT authors built it (`use_transformer`): demo
+  /// tokens through a token embedding, K post-norm self-attention layers over them (padding masked) and a final
+  /// layer norm; then N cross-attention layers from the embedded query [s, g] to that memory. g, the goal row, is
+  /// the demo's last real step [s_T, a_T]. Dot-product scores, no positional encoding.
+  kTransformer,
+  /// CbMRL's context (`use_rnn_actor`): a K-layer GRU (hidden ff) over the demo's [s_i, a_i] tokens, its output at
+  /// the demo's last real step mapped to z = tanh(W h + b) [d]; features concat(E([s, g]), z) [2d].
+  kGru,
+};
+/// The demo tokens of the kTransformer trunk.
+enum class DemoTokens {
+  kStateGoal,    ///< [s_i, g], one embedding shared with the query (the DDT authors' code: demo actions dropped).
+  kStateAction,  ///< [s_i, a_i] with an embedding of its own (DCRL's original inputs).
+};
+std::string to_string(Trunk t);
+std::string to_string(DemoTokens t);
+
 struct NetDef {
   int64_t obs_dim = 10, act_dim = 2;
-  int64_t d_model = 128;         ///< Embedding width (paper: 128).
-  int64_t heads = 4;             ///< Attention heads (the authors' 64 heads of width 2 are pathological for BLAS).
-  int64_t ff = 256;              ///< Feed-forward width (paper: 256 hidden units).
-  int64_t encoder_layers = 3;    ///< K (paper: actor 3, critic 4).
-  int64_t attention_layers = 6;  ///< N (paper: actor 6, critic 4).
+  Trunk trunk = Trunk::kDemoTransformer;
+  DemoTokens demo_tokens = DemoTokens::kStateGoal;  ///< kTransformer only.
+  int64_t d_model = 128;                            ///< Embedding width (paper: 128).
+  int64_t heads = 4;  ///< Attention heads (the authors' 64 heads of width 2 are pathological for BLAS).
+  int64_t ff = 256;   ///< Feed-forward width (paper: 256 hidden units).
+  /// K (paper: actor 3, critic 4): token-encoder depth (kDemoTransformer, kGru's query encoder), self-attention
+  /// layers over the demo (kTransformer), GRU layers (kGru).
+  int64_t encoder_layers = 3;
+  int64_t attention_layers = 6;  ///< N (paper: actor 6, critic 4): demo- or cross-attention layers (not kGru).
   double action_scale = 1.2;     ///< a = scale * tanh(u) (the authors' 1.2; the env clips to [-1, 1]).
   /// true: the demonstration transformer (keys from the state encoder shared with the query). false: the
   /// "standard transformer" ablation (paper Fig. 8a): a separate query encoder, keys = values = encoded
@@ -69,6 +97,8 @@ struct NetDef {
   /// the default, is the per-token value encoder of paper Fig. 11). Dot-product scores, padding masked. Torch path
   /// only (the FastActor refuses it), so the learner offers it for the critic.
   int64_t value_attention_layers = 0;
+  /// The width of the trunk's features: 2 d_model for kGru ([query, context]), d_model otherwise.
+  int64_t out_dim() const { return trunk == Trunk::kGru ? 2 * d_model : d_model; }
 };
 
 /// Where a network's dropout masks come from. The learner points `generator` at its own generator for training,
@@ -116,12 +146,19 @@ TORCH_MODULE(TokenEncoder);
 /// (P position coordinates: the position prior's logits, bc_rows=nearest's nearest demo step).
 torch::Tensor squared_distances(const torch::Tensor& a, const torch::Tensor& b);
 
-/// Keys and values of a batch of demos, projected for every attention layer.
+/// What a trunk keeps of a batch of demos: keys and values projected for every attention layer, or the GRU context.
 struct DemoMemory {
   std::vector<torch::Tensor> keys, values;  ///< Per layer: [E, G, heads, L, d_head].
   torch::Tensor pad;                        ///< [G, L] bool, true on padding tokens (or undefined: none).
   torch::Tensor positions;                  ///< [G, L, P] raw demo positions when the position prior is on.
+  torch::Tensor goal;                       ///< [G, obs + act] the goal row (kTransformer, kGru), obs prepared.
+  torch::Tensor context;                    ///< [E, G, d] z (kGru).
+  /// The same memory without gradients (the SAC target computation reuses the actor's).
+  DemoMemory detached() const;
 };
+
+/// Each demo's last real step [G] (long): the one before its padding, or L - 1.
+torch::Tensor last_real_step(const torch::Tensor& pad, int64_t groups, int64_t length);
 
 /// One demo-attention layer: c = LN(c + MHA(c, K, V)); c = LN(c + FFN(c)). The fusion "c_k = c_{k-1} (+) v''".
 struct DemoAttentionImpl : torch::nn::Module {
@@ -178,12 +215,21 @@ struct DemoTransformerImpl : torch::nn::Module {
 
   torch::Tensor obs_center, obs_inv_half_range;  ///< Buffers [obs] (registered only when def.normalize_obs).
   TokenEncoder state_encoder{nullptr}, value_encoder{nullptr};
-  TokenEncoder query_encoder{nullptr};  ///< Only in the standard-transformer ablation.
-  /// obs [G, M, obs] -> [E, G, M, d].
-  torch::Tensor encode_query(const torch::Tensor& obs);
+  TokenEncoder query_encoder{nullptr};  ///< The standard-transformer ablation; kTransformer state-action; kGru.
+  /// obs [G, M, obs] (and the goal rows [G, obs + act] for kTransformer and kGru) -> [E, G, M, d].
+  torch::Tensor encode_query(const torch::Tensor& obs, const torch::Tensor& goal = {});
   std::vector<DemoAttention> layers;
-  std::vector<DemoAttention> value_layers;  ///< def.value_attention_layers self-attention layers over the values.
-  LayerNormE final_norm{nullptr};
+  /// def.value_attention_layers self-attention layers over the values; kTransformer: its K encoder layers.
+  std::vector<DemoAttention> value_layers;
+  LayerNormE memory_norm{nullptr};   ///< kTransformer: the encoder stack's final norm.
+  LayerNormE final_norm{nullptr};    ///< Not kGru.
+  std::vector<torch::nn::GRU> grus;  ///< kGru: one per member.
+  LinearE context{nullptr};          ///< kGru: h -> z.
+
+ private:
+  DemoMemory encode_transformer(const torch::Tensor& states, const torch::Tensor& demo_actions,
+                                const torch::Tensor& pad);
+  DemoMemory encode_gru(const torch::Tensor& states, const torch::Tensor& demo_actions, const torch::Tensor& pad);
 };
 TORCH_MODULE(DemoTransformer);
 

@@ -11,8 +11,11 @@ RewardVariant parse_reward_variant(const std::string& name) {
   if (name == "paper") return RewardVariant::kPaper;
   if (name == "authors") return RewardVariant::kAuthors;
   if (name == "task") return RewardVariant::kTaskOnly;
-  throw InputError("unknown reward '" + name + "'; expected one of: paper, authors, task");
+  if (name == "task-authors") return RewardVariant::kTaskAuthors;
+  throw InputError("unknown reward '" + name + "'; expected one of: paper, authors, task, task-authors");
 }
+
+bool has_imitation_term(RewardVariant v) { return v == RewardVariant::kPaper || v == RewardVariant::kAuthors; }
 
 std::string to_string(RewardVariant v) {
   switch (v) {
@@ -20,6 +23,8 @@ std::string to_string(RewardVariant v) {
       return "paper";
     case RewardVariant::kAuthors:
       return "authors";
+    case RewardVariant::kTaskAuthors:
+      return "task-authors";
     default:
       return "task";
   }
@@ -30,6 +35,13 @@ OsilRewardTerms osil_reward(const OsilRewardDef& def, const Demo& demo, size_t s
   OsilRewardTerms out;
   if (def.variant == RewardVariant::kTaskOnly) {
     out.reward = def.alpha * task_reward;
+    return out;
+  }
+  if (def.variant == RewardVariant::kTaskAuthors) {
+    double unused = 0;
+    out.nearest = demo.nearest_sim_step(sim, sim_dim, &unused);  // for the training log only: rewards nothing
+    const double task = task_reward > 0 ? def.goal_reward : task_reward < 0 ? def.death_reward : 0.0;
+    out.reward = task / def.scale;
     return out;
   }
   double best = 0;

@@ -15,9 +15,14 @@
 
 namespace osil::ddt {
 
-enum class RewardVariant { kPaper, kAuthors, kTaskOnly };
+/// kTaskOnly: alpha R_task (Eq. 3 without W). kTaskAuthors: the task reward on the authors' scale, (goal_reward on
+/// success, death_reward on a death, 0 otherwise) / scale, as the DDT authors train their RL baselines (DCRL, CbMRL:
+/// `add_bc_reward=False`); no imitation term, no progress bonus.
+enum class RewardVariant { kPaper, kAuthors, kTaskOnly, kTaskAuthors };
 
-RewardVariant parse_reward_variant(const std::string& name);  ///< "paper", "authors", "task"; throws InputError.
+/// "paper", "authors", "task", "task-authors"; throws InputError.
+RewardVariant parse_reward_variant(const std::string& name);
+bool has_imitation_term(RewardVariant v);
 std::string to_string(RewardVariant v);
 
 struct OsilRewardDef {

@@ -110,6 +110,23 @@ int run_jobs(int jobs, int argc, char** argv, const RunRequest& req, bool quiet)
   return failed ? 1 : 0;
 }
 
+// list --options <learner>: the learner's options, from its own table.
+int cmd_list_options(const std::string& learner_name) {
+  const auto learner = LearnerRegistry::instance().create(learner_name);
+  const std::vector<LearnerOption> options = learner->options();
+  if (options.empty()) {
+    std::cout << learner_name << " takes no --learner-option\n";
+    return 0;
+  }
+  size_t width = 0;
+  for (const LearnerOption& o : options) width = std::max(width, o.name.size());
+  std::cout << learner_name << " options (--learner-option name=value):\n";
+  for (const LearnerOption& o : options)
+    std::cout << "  " << o.name << std::string(width - o.name.size() + 2, ' ') << o.values << "\n"
+              << "  " << std::string(width + 2, ' ') << o.help << "\n";
+  return 0;
+}
+
 int cmd_list() {
   std::cout << "Suites:\n";
   for (const std::string& name : SuiteRegistry::instance().names()) {
@@ -133,6 +150,8 @@ int main(int argc, char** argv) {
   app.add_option("--plugin", plugins, "Load a learner plugin (shared library); repeatable");
 
   auto* list = app.add_subcommand("list", "List suites, their settings, and learners");
+  std::string options_of;
+  list->add_option("--options", options_of, "List one learner's options instead (e.g. ddt, dcrl)");
 
   std::string suite_name = "vpam", setting, out, dataset_path, budget = "quick", learner_name, shard, format = "text";
   uint64_t seed = 0;
@@ -276,7 +295,7 @@ int main(int argc, char** argv) {
 
   try {
     for (const std::string& p : plugins) load_plugin(p);
-    if (list->parsed()) return cmd_list();
+    if (list->parsed()) return options_of.empty() ? cmd_list() : cmd_list_options(options_of);
     if (demos->parsed()) {
       auto suite = SuiteRegistry::instance().create(suite_name);
       suite->require_setting(setting.substr(0, setting.find(':')));

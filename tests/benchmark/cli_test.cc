@@ -62,7 +62,8 @@ TEST(Cli, UnknownNamesGiveOneLineAndExitTwo) {
     EXPECT_EQ(lines(r.output), 1) << args << ": " << r.output;
   }
   const Result r = cli("run --learner nosuch");
-  EXPECT_NE(r.output.find("expected one of: ddt, match, replay"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("expected one of: cbmrl, dcrl, ddt, match, replay, trans4osil"), std::string::npos)
+      << r.output;
 }
 
 TEST(Cli, DemosAreDeterministicBytes) {
@@ -312,6 +313,34 @@ TEST(Cli, PluginLearnerRunsThroughTheCli) {
   EXPECT_EQ(lines(r.output), 1);
   r = cli(std::string("--plugin ") + OSIL_CLI_PATH + " list");  // not a shared library
   EXPECT_EQ(r.code, 2);
+}
+
+// The learned baselines train and score through the unchanged runner, and `list --options` shows each learner's
+// own options; one of them, built as a plugin on the kit, runs as an outside learner would.
+TEST(Cli, LearnedBaselinesTrainAndScoreAtSmokeSize) {
+  const std::string small =
+      " --setting single-map/no-obstacles/coords --budget smoke --seeds 1 --quiet "
+      "--learner-option env_steps=500 --learner-option d_model=16 --learner-option ff=32";
+  for (const char* name : {"dcrl", "cbmrl", "trans4osil"}) {
+    SCOPED_TRACE(name);
+    const std::string out = tmp(std::string("learned-") + name);
+    Result r = cli(std::string("run --learner ") + name + small + " --out " + out);
+    EXPECT_EQ(r.code, 0) << r.output;
+    const std::string run = out + "/vpam/single-map/no-obstacles/coords/" + name + "/seed_0.json";
+    ASSERT_TRUE(fs::exists(run)) << r.output;
+    const osil::json j = osil::read_json_file(run);
+    EXPECT_EQ(j["spec"]["learner_config"]["method"], name);
+    r = cli(std::string("list --options ") + name);
+    EXPECT_EQ(r.code, 0);
+    EXPECT_NE(r.output.find("env_steps"), std::string::npos);
+    EXPECT_EQ(r.output.find("position_prior"), std::string::npos) << r.output;  // DDT's own
+  }
+  EXPECT_NE(cli("list --options ddt").output.find("position_prior"), std::string::npos);
+  const std::string out = tmp("kit-plugin");
+  const Result r = cli(std::string("--plugin ") + OSIL_TEST_KIT_PLUGIN_PATH + " run --learner dcrl-plugin" + small +
+                       " --out " + out);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out + "/vpam/single-map/no-obstacles/coords/dcrl-plugin/seed_0.json")) << r.output;
 }
 
 }  // namespace

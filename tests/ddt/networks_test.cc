@@ -291,5 +291,78 @@ TEST(Networks, TanhGaussianLogProbMatchesChangeOfVariables) {
   EXPECT_LT((direct - ps.log_prob).abs().max().item<float>(), 1e-3);
 }
 
+// The baselines' trunks. A demo alone and the same demo inside a padded batch give the same features, whatever the
+// padding holds; the goal row and the GRU context are read at the last real step.
+struct TrunkCase {
+  const char* name;
+  Trunk trunk;
+  DemoTokens tokens;
+  int64_t members;
+};
+
+class BaselineTrunks : public ::testing::TestWithParam<TrunkCase> {};
+
+TEST_P(BaselineTrunks, ADemoAloneEqualsItselfInAPaddedBatch) {
+  using torch::indexing::Slice;
+  torch::manual_seed(11);
+  NetDef def = small();
+  def.trunk = GetParam().trunk;
+  def.demo_tokens = GetParam().tokens;
+  def.members = GetParam().members;
+  DemoTransformer trunk(def);
+  const int64_t G = 3, M = 5, L = 7, length = 4;
+  const auto obs = torch::randn({G, M, 10}), ds = torch::randn({G, L, 10}), da = torch::randn({G, L, 2});
+  auto pad = torch::zeros({G, L}, torch::kBool);
+  pad.index_put_({1, Slice(length, L)}, true);
+  const auto grouped = trunk->forward(obs, trunk->encode_demo(ds, da, pad));
+  ASSERT_EQ(grouped.sizes(), (std::vector<int64_t>{def.members, G, M, def.out_dim()}));
+  auto ds2 = ds.clone(), da2 = da.clone();
+  ds2.index_put_({1, Slice(length, L)}, 1000.0);
+  da2.index_put_({1, Slice(length, L)}, -1000.0);
+  EXPECT_LT((trunk->forward(obs, trunk->encode_demo(ds2, da2, pad)) - grouped).abs().max().item<float>(), 1e-5);
+  const auto alone = trunk->forward(obs.slice(0, 1, 2), trunk->encode_demo(ds.slice(0, 1, 2).slice(1, 0, length),
+                                                                           da.slice(0, 1, 2).slice(1, 0, length), {}));
+  EXPECT_LT((alone - grouped.slice(1, 1, 2)).abs().max().item<float>(), 1e-5);
+  // The last real step is read: changing it changes demo 1's features, and only demo 1's.
+  auto ds3 = ds.clone();
+  ds3.index_put_({1, length - 1}, ds3.index({1, length - 1}) + 1.0);
+  const auto moved = trunk->forward(obs, trunk->encode_demo(ds3, da, pad));
+  EXPECT_GT((moved - grouped).slice(1, 1, 2).abs().max().item<float>(), 1e-4);
+  EXPECT_LT((moved - grouped).slice(1, 0, 1).abs().max().item<float>(), 1e-6);
+  // Gradients reach every parameter (nothing registered is dead weight).
+  trunk->forward(obs, trunk->encode_demo(ds, da, pad)).sum().backward();
+  for (const auto& p : trunk->named_parameters())
+    EXPECT_TRUE(p.value().grad().defined() && p.value().grad().abs().sum().item<float>() > 0) << p.key();
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Networks, BaselineTrunks,
+    ::testing::Values(TrunkCase{"transformer_state_goal", Trunk::kTransformer, DemoTokens::kStateGoal, 1},
+                      TrunkCase{"transformer_state_action", Trunk::kTransformer, DemoTokens::kStateAction, 2},
+                      TrunkCase{"gru", Trunk::kGru, DemoTokens::kStateGoal, 1},
+                      TrunkCase{"gru_twins", Trunk::kGru, DemoTokens::kStateGoal, 2}),
+    [](const ::testing::TestParamInfo<TrunkCase>& i) { return std::string(i.param.name); });
+
+// The goal row is [s, a] of the last real step: with state-goal tokens, moving only the last step's action changes
+// the features (an action enters no other token).
+TEST(Networks, TransformerGoalRowIsTheLastRealStep) {
+  using torch::indexing::Slice;
+  torch::manual_seed(12);
+  NetDef def = small();
+  def.trunk = Trunk::kTransformer;
+  DemoTransformer trunk(def);
+  const auto obs = torch::randn({2, 3, 10}), ds = torch::randn({2, 6, 10}), da = torch::randn({2, 6, 2});
+  auto pad = torch::zeros({2, 6}, torch::kBool);
+  pad.index_put_({0, Slice(3, 6)}, true);
+  const auto base = trunk->forward(obs, trunk->encode_demo(ds, da, pad));
+  auto da_first = da.clone();
+  da_first.index_put_({0, 1}, 5.0);  // not the last real step: no token carries it
+  EXPECT_LT((trunk->forward(obs, trunk->encode_demo(ds, da_first, pad)) - base).abs().max().item<float>(), 1e-6);
+  auto da_last = da.clone();
+  da_last.index_put_({0, 2}, 5.0);
+  EXPECT_GT((trunk->forward(obs, trunk->encode_demo(ds, da_last, pad)) - base).abs().max().item<float>(), 1e-4);
+  EXPECT_TRUE(last_real_step(pad, 2, 6).equal(torch::tensor({2, 5}, torch::kLong)));
+}
+
 }  // namespace
 }  // namespace osil::ddt

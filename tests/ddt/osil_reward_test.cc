@@ -90,5 +90,22 @@ TEST(OsilReward, TaskOnlyAblation) {
   EXPECT_DOUBLE_EQ(osil_reward(def, d, 2, 2, s, a, 1, true).reward, 100.0);
 }
 
+// The RL baselines' reward: the task reward on the authors' scale, far from the demo or on it alike.
+TEST(OsilReward, TaskAuthorsVariantByHand) {
+  const Demo d = line();
+  OsilRewardDef def;
+  def.variant = parse_reward_variant("task-authors");
+  EXPECT_FALSE(has_imitation_term(def.variant));
+  const float a[2] = {-1, 1};
+  for (const double x : {0.0, 7.0}) {  // on the demo and 7 units off it: the same rewards
+    const double s[2] = {x, 3};
+    EXPECT_DOUBLE_EQ(osil_reward(def, d, 2, 2, s, a, 0, false).reward, 0.0);
+    EXPECT_DOUBLE_EQ(osil_reward(def, d, 2, 2, s, a, 0, true).reward, 0.0);  // a time-out: no progress bonus
+    EXPECT_DOUBLE_EQ(osil_reward(def, d, 2, 2, s, a, 1, true).reward, 10.0);
+    EXPECT_DOUBLE_EQ(osil_reward(def, d, 2, 2, s, a, -1, true).reward, -2.0);
+  }
+  EXPECT_EQ(to_string(def.variant), "task-authors");
+}
+
 }  // namespace
 }  // namespace osil::ddt
