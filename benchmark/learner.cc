@@ -62,15 +62,4 @@ std::vector<LearnerRegistry::Entry> LearnerRegistry::entries() const {
   return out;
 }
 
-std::vector<float> planar_probe_moves() {
-  std::vector<float> moves;
-  moves.reserve(64);
-  for (const double length : {0.5, 1.0})  // [world units]
-    for (int k = 0; k < 16; ++k) {
-      moves.push_back(static_cast<float>(length * std::cos(k * M_PI / 8)));
-      moves.push_back(static_cast<float>(length * std::sin(k * M_PI / 8)));
-    }
-  return moves;
-}
-
 }  // namespace osil

@@ -78,6 +78,16 @@ struct LearnerOption {
   std::string name, values, help;
 };
 
+/// Per-step diagnostics of a learner along one rollout, as CSV rows (render --q-probe).
+class StepProbe {
+ public:
+  virtual ~StepProbe() = default;
+  virtual std::string header() const = 0;  ///< The CSV header line, without its newline.
+  /// The row of the step about to be taken: its index, the observation, the imitator's action and the env's
+  /// simulator state (Env::sim_state); without a newline.
+  virtual std::string row(int step, const float* obs, const float* action, const double* sim) = 0;
+};
+
 class Learner {
  public:
   virtual ~Learner() = default;
@@ -102,20 +112,13 @@ class Learner {
   virtual void load(const std::string& dir) {}
   /// How its imitators choose actions at evaluation, in words, for the run file's `protocol.actions`.
   virtual std::string evaluation_actions() const { return "deterministic"; }
-  /// Diagnostics (render --q-probe): the learner's action values Q(obs, a; demo) for n actions (n * act_dim floats),
-  /// where it has a critic loaded; false where it has none.
-  virtual bool q_values(const Demo& demo, const float* obs, const std::vector<float>& actions,
-                        std::vector<float>* q) const {
-    return false;
-  }
+  /// A learner's own per-step diagnostics along a rendered rollout (`render --q-probe`; DDT: its critics' values of
+  /// probe moves), or null where it has none.
+  virtual std::unique_ptr<StepProbe> step_probe(const Demo& demo, const Box& observation) const { return nullptr; }
 
  protected:
   TaskSpaces spaces_;
 };
-
-/// The 32 planar probe moves of `render --q-probe` and eval_policy=q-select: 16 directions (k * 22.5 degrees from
-/// +x) at 0.5 world units, then the same 16 at 1 world unit; interleaved (dx, dy), 64 floats.
-std::vector<float> planar_probe_moves();
 
 using LearnerFactory = std::function<std::unique_ptr<Learner>()>;
 
@@ -143,7 +146,7 @@ class LearnerRegistry {
 
 /// Bumped whenever a class above changes layout; plugins built against another version are refused.
 // 2: Learner::evaluation_actions; 3: Suite::prefix_demo; 4: TrainContext holds demos only (val splits, no suite);
-// 5: Learner::options
+// 5: Learner::options, Learner::step_probe (for q_values)
 inline constexpr int kPluginAbiVersion = 5;
 
 /// Loads a plugin shared library and runs its registration; throws InputError naming the file on failure.

@@ -14,6 +14,7 @@
 #include "benchmark/runner.h"
 #include "suites/core/error.h"
 #include "suites/core/io.h"
+#include "suites/core/rollout.h"
 #include "suites/vpam/vpam_env.h"
 
 namespace osil {
@@ -127,85 +128,70 @@ std::string render_vpam(const Suite& suite, const RenderRequest& req) {
   EpisodeSpec spec;
   spec.demo = &demo;
   spec.seed = episode_seed(req.run_seed, req.setting, split, demo.id, req.episode);
-  const float* obs = env->reset(spec);
-  std::vector<std::pair<double, double>> rollout = {{env->x(), env->y()}};
+  std::vector<std::pair<double, double>> rollout;
   std::string outcome = "demo only";
   double ray_x = demo.sim_states[0], ray_y = demo.sim_states[1];
   if (!req.learner) {
     const int k = std::clamp(req.ray_step, 0, demo.length - 1);
     ray_x = demo.sim_states[2 * k];
     ray_y = demo.sim_states[2 * k + 1];
-  } else {
-    ray_x = env->x();
-    ray_y = env->y();
   }
   // Rays at the chosen step need the world with this episode's obstacles, so they are cast during the rollout.
   std::vector<std::vector<float>> attention_rows;  // rollout step x demo step
   if (req.attention && !req.learner) throw InputError("--attention needs --learner");
   std::vector<float> rays(8);
   const vpam::VpamConfig& cfg = env->config();
-  env->world().rays(ray_x, ray_y, cfg.ray_length, cfg.diagonal_length(), rays.data());
   if (!req.q_probe.empty() && !req.learner) throw InputError("--q-probe needs --learner");
-  std::ostringstream q_csv;
-  std::vector<float> probe_moves;  // the 32 planar probe moves, then per step the three named actions
+  std::unique_ptr<StepProbe> probe;
+  std::string probe_csv;
   if (!req.q_probe.empty()) {
-    probe_moves = planar_probe_moves();
-    q_csv << "step,x,y";
-    for (const std::string& n : env->observation_space().names) q_csv << ",obs:" << n;
-    q_csv << ",nearest_demo_step,policy_dx,policy_dy,q_policy,q_stay,demo_dx,demo_dy,q_demo,best_dx,best_dy,q_best,"
-             "nearest_demo_dist [world units]\n";
+    probe = req.learner->step_probe(demo, env->observation_space());
+    if (!probe) throw InputError("--q-probe: this learner has no step diagnostics");
+    probe_csv = probe->header() + "\n";
   }
   if (req.learner) {
     std::unique_ptr<Imitator> im = req.learner->imitator(demo);
     im->reset();
-    float action[2];
     int steps = 0;
-    while (true) {
-      im->act(obs, action);
-      if (!req.q_probe.empty()) {
-        // The nearest demo step by position (the reward's i*), its action, and the probe moves.
-        const double position[2] = {env->x(), env->y()};
-        const int nearest = demo.nearest_sim_step(position, 2);
-        const float* demo_action = demo.action(nearest, 2);
-        std::vector<float> moves = probe_moves;
-        moves.insert(moves.end(), {action[0], action[1], 0.0f, 0.0f, demo_action[0], demo_action[1]});
-        std::vector<float> q;
-        if (!req.learner->q_values(demo, obs, moves, &q))
-          throw InputError(
-              "--q-probe: this learner has no critic loaded (give a training checkpoint, seed_<k>.ckpt, "
-              "as --model)");
-        const size_t n_grid = probe_moves.size() / 2;
-        const size_t best = static_cast<size_t>(std::max_element(q.begin(), q.begin() + n_grid) - q.begin());
-        q_csv << steps << "," << env->x() << "," << env->y();
-        for (size_t i = 0; i < env->observation_space().dim(); ++i) q_csv << "," << obs[i];
-        q_csv << "," << nearest << "," << action[0] << "," << action[1] << "," << q[n_grid] << "," << q[n_grid + 1]
-              << "," << demo_action[0] << "," << demo_action[1] << "," << q[n_grid + 2] << "," << moves[2 * best] << ","
-              << moves[2 * best + 1] << "," << q[best] << ","
-              << std::hypot(position[0] - demo.sim_states[2 * static_cast<size_t>(nearest)],
-                            position[1] - demo.sim_states[2 * static_cast<size_t>(nearest) + 1])
-              << "\n";
+    const auto act = [&](const float* obs, float* action) {
+      if (steps == 0) {  // the start, after reset
+        rollout.push_back({env->x(), env->y()});
+        ray_x = env->x();
+        ray_y = env->y();
+        env->world().rays(ray_x, ray_y, cfg.ray_length, cfg.diagonal_length(), rays.data());
       }
-      std::vector<float> w;
+      im->act(obs, action);
+      if (probe) {
+        double sim[2];
+        env->sim_state(sim);
+        probe_csv += probe->row(steps, obs, action, sim) + "\n";
+      }
       if (req.attention) {
+        std::vector<float> w;
         if (!im->attention(&w)) throw InputError("--attention: this learner's imitator has no attention to draw");
         attention_rows.push_back(w);
       }
-      const StepResult& r = env->step(action);
+    };
+    const auto after_step = [&](const float*, const float*, const StepResult&) {
       ++steps;
-      obs = r.obs;
       rollout.push_back({env->x(), env->y()});
       if (steps == req.ray_step) {
         ray_x = env->x();
         ray_y = env->y();
         env->world().rays(ray_x, ray_y, cfg.ray_length, cfg.diagonal_length(), rays.data());
       }
-      if (r.terminated || r.truncated) {
-        outcome = r.info.success ? "success" : r.info.failure ? "death" : "timeout";
-        outcome += " after " + std::to_string(steps) + " steps";
-        break;
-      }
-    }
-    if (!req.q_probe.empty()) write_file_atomic(req.q_probe, q_csv.str());
+      return true;
+    };
+    const EpisodeOutcome out = run_episode(*env, spec, act, after_step);
+    outcome = std::string(out.success ? "success"
+                          : out.death ? "death"
+                                      : "timeout") +
+              " after " + std::to_string(out.steps) + " steps";
+    if (probe) write_file_atomic(req.q_probe, probe_csv);
+  } else {
+    env->reset(spec);  // the episode's world (obstacles), drawn with the demo
+    rollout.push_back({env->x(), env->y()});
+    env->world().rays(ray_x, ray_y, cfg.ray_length, cfg.diagonal_length(), rays.data());
   }
 
   Canvas cv;

@@ -13,6 +13,7 @@
 #include "benchmark/render_surface.h"
 #include "benchmark/runner.h"
 #include "suites/core/error.h"
+#include "suites/core/rollout.h"
 #include "suites/mujoco/mj_env.h"
 
 namespace osil {
@@ -24,31 +25,30 @@ using render_detail::Surface;
 Track rollout(mujoco::MjEnv& env, const EpisodeSpec& spec, const Learner* learner, const Demo& demo,
               std::string& outcome, std::vector<int>& disturbed_steps) {
   Track track;
-  const float* obs = env.reset(spec);
-  track.push_back(env.tracked());
   std::unique_ptr<Imitator> im;
   if (learner) {
     im = learner->imitator(demo);
     im->reset();
   }
-  std::vector<float> action(env.action_space().dim(), 0.0f);
   int steps = 0, disturbances = 0;
-  while (true) {
+  const auto act = [&](const float* obs, float* action) {
+    if (steps == 0) track.push_back(env.tracked());  // the start, after reset
     if (im)
-      im->act(obs, action.data());
+      im->act(obs, action);
     else  // the demo itself, replayed from its first state
-      std::copy_n(demo.action(std::min(steps, demo.length - 1), action.size()), action.size(), action.begin());
-    const StepResult& r = env.step(action.data());
+      std::copy_n(demo.action(std::min(steps, demo.length - 1), env.action_space().dim()), env.action_space().dim(),
+                  action);
+  };
+  const auto after_step = [&](const float*, const float*, const StepResult& r) {
     ++steps;
-    obs = r.obs;
     track.push_back(env.tracked());
     if (r.info.disturbances > disturbances) disturbed_steps.push_back(steps);
     disturbances = r.info.disturbances;
-    if (r.terminated || r.truncated || (!im && steps >= demo.length)) {
-      outcome = std::string(r.info.success ? "success" : "failure") + " after " + std::to_string(steps) + " steps";
-      return track;
-    }
-  }
+    return im || steps < demo.length;
+  };
+  const EpisodeOutcome out = run_episode(env, spec, act, after_step);
+  outcome = std::string(out.success ? "success" : "failure") + " after " + std::to_string(out.steps) + " steps";
+  return track;
 }
 
 struct View {

@@ -16,6 +16,7 @@
 #include "metrics/leaderboard.h"
 #include "suites/core/error.h"
 #include "suites/core/rng.h"
+#include "suites/core/rollout.h"
 
 namespace osil {
 namespace {
@@ -131,8 +132,6 @@ std::vector<metrics::EpisodeRecord> evaluate(const Suite& suite, const std::stri
                                              const std::function<void()>& on_episode, long* env_steps,
                                              const std::vector<std::string>& splits) {
   std::unique_ptr<Env> env = suite.make_env(setting, dataset);
-  const size_t act_dim = env->action_space().dim();
-  std::vector<float> action(act_dim);
   std::vector<metrics::EpisodeRecord> records;
   for (const std::string& split : splits.empty() ? split_names() : splits) {
     const std::vector<const Demo*> demos = dataset.split(split);
@@ -144,27 +143,20 @@ std::vector<metrics::EpisodeRecord> evaluate(const Suite& suite, const std::stri
         spec.demo = demo;
         spec.start_step = 0;
         spec.seed = episode_seed(run_seed, setting, split, demo->id, e);
-        const float* obs = env->reset(spec);
         imitator->reset();
+        const EpisodeOutcome out =
+            run_episode(*env, spec, [&](const float* obs, float* action) { imitator->act(obs, action); });
         metrics::EpisodeRecord rec;
         rec.split = split;
         rec.demo = demo->id;
         rec.episode = e;
         rec.seed = spec.seed;
-        rec.disturbances = env->disturbances();
-        while (true) {
-          imitator->act(obs, action.data());
-          const StepResult& r = env->step(action.data());
-          ++rec.steps;
-          rec.ret += r.reward;
-          obs = r.obs;
-          if (r.terminated || r.truncated) {
-            rec.success = r.info.success;
-            rec.death = r.info.failure;
-            rec.timeout = !r.terminated && r.truncated;
-            break;
-          }
-        }
+        rec.disturbances = out.disturbances_at_reset;
+        rec.steps = out.steps;
+        rec.ret = out.ret;
+        rec.success = out.success;
+        rec.death = out.death;
+        rec.timeout = out.timeout;
         if (env_steps) *env_steps += rec.steps;
         records.push_back(rec);
         if (on_episode) on_episode();

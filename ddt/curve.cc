@@ -3,22 +3,16 @@
 
 #include "ddt/imitator.h"
 #include "suites/core/rng.h"
+#include "suites/core/rollout.h"
 
 namespace osil::ddt {
 
 CurveScores curve_success(const TrainContext& ctx, const Actor& actor, int n, bool sample) {
   std::unique_ptr<Env> env = ctx.make_env();
-  const size_t ad = env->action_space().dim();
   const auto run_one = [&](const Demo& d, uint64_t seed) {
     auto im = make_imitator(actor, d, sample);
-    const float* obs = env->reset({&d, 0, -1, seed, true});  // the setting's own start noise, as in evaluation
-    std::vector<float> a(ad);
-    while (true) {
-      im->act(obs, a.data());
-      const StepResult& r = env->step(a.data());
-      obs = r.obs;
-      if (r.terminated || r.truncated) return r.info.success;
-    }
+    // The setting's own start noise and disturbances, as in evaluation.
+    return run_episode(*env, {&d, 0, -1, seed, true}, [&](const float* obs, float* a) { im->act(obs, a); }).success;
   };
   const auto rate = [&](const std::vector<const Demo*>& demos, const char* stream) {
     int ok = 0, runs = 0;

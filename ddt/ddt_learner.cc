@@ -17,9 +17,11 @@
 #include "ddt/imitator.h"
 #include "ddt/n_step.h"
 #include "ddt/options.h"
+#include "ddt/q_probe.h"
 #include "ddt/stall.h"
 #include "suites/core/error.h"
 #include "suites/core/rng.h"
+#include "suites/core/rollout.h"
 
 namespace osil::ddt {
 namespace {
@@ -329,17 +331,19 @@ struct DdtLearner::State {
     for (DemoTransformer t : {actor->trunk, critics->trunk, critics_target->trunk}) t->dropout->generator = &gen;
     log_alpha = torch::full({1}, std::log(c.init_alpha), torch::requires_grad());
     const std::vector<torch::Tensor> critic_params = critics->parameters();
-    if (c.optimizer == "adam") {
-      actor_opt = std::make_unique<torch::optim::Adam>(actor->parameters(), torch::optim::AdamOptions(c.lr));
-      critic_opt = std::make_unique<torch::optim::Adam>(critic_params, torch::optim::AdamOptions(c.lr));
-    } else {
-      actor_opt = std::make_unique<torch::optim::RMSprop>(actor->parameters(), torch::optim::RMSpropOptions(c.lr));
-      critic_opt = std::make_unique<torch::optim::RMSprop>(critic_params, torch::optim::RMSpropOptions(c.lr));
-    }
+    actor_opt = make_optimizer(actor->parameters(), c);
+    critic_opt = make_optimizer(critic_params, c);
     alpha_opt =
         std::make_unique<torch::optim::Adam>(std::vector<torch::Tensor>{log_alpha}, torch::optim::AdamOptions(c.lr));
   }
 };
+
+std::unique_ptr<torch::optim::Optimizer> make_optimizer(const std::vector<torch::Tensor>& params, const DdtConfig& c) {
+  if (c.optimizer == "adam")
+    return std::make_unique<torch::optim::Adam>(params, torch::optim::AdamOptions(c.lr).weight_decay(c.weight_decay));
+  return std::make_unique<torch::optim::RMSprop>(params,
+                                                 torch::optim::RMSpropOptions(c.lr).weight_decay(c.weight_decay));
+}
 
 DdtLearner::DdtLearner() = default;
 DdtLearner::DdtLearner(Method method) : method_(method) { apply_method_preset(config_, method_); }
@@ -553,24 +557,25 @@ void DdtLearner::train(const TrainContext& ctx) {
     DemoTransitions& dt = S.demo_rows[static_cast<size_t>(i)];
     dt.rows.init(d.length, od, ad);
     static_cast<DemoTensors&>(dt) = DemoTensors(d, static_cast<int64_t>(od), static_cast<int64_t>(ad));
-    EpisodeSpec spec{&d, 0, 0.0, 0, false};
-    const float* first = probe->reset(spec);
-    std::vector<float> obs(first, first + od);
+    // The demo replayed from its first state in the world as demonstrated, each row labelled as a rollout's would be.
     NStepQueue queue(c.n_step, c.gamma, od, ad);
-    for (int t = 0; t < d.length; ++t) {
-      probe->sim_state(sim.data());
-      const StepResult& r = probe->step(d.action(t, ad));
-      const OsilRewardTerms rw = osil_reward(c.reward, d, sim_dim, ad, sim.data(), d.action(t, ad), r.reward,
+    int t = 0;
+    const auto demo_action = [&](const float*, float* a) {
+      probe->sim_state(sim.data());  // the state the action is taken in, for the reward
+      std::copy_n(d.action(t, ad), ad, a);
+    };
+    const auto store = [&](const float* obs, const float* a, const StepResult& r) {
+      const OsilRewardTerms rw = osil_reward(c.reward, d, sim_dim, ad, sim.data(), a, r.reward,
                                              c.reward.pays_bonus(r.terminated, r.truncated));
       // The demo ends one step short of the goal's check in some maps: its last row is then flushed as truncated.
       const bool end = r.terminated || r.truncated || t + 1 == d.length;
-      queue.step(obs.data(), d.action(t, ad), rw.reward, r.obs, end, c.stores_terminal(r.terminated, r.truncated),
-                 [&](const float* o, const float* a, float ret, const float* n, float term) {
-                   dt.rows.push(o, a, ret, n, term, od, ad);
+      queue.step(obs, a, rw.reward, r.obs, end, c.stores_terminal(r.terminated, r.truncated),
+                 [&](const float* o, const float* act, float ret, const float* n, float term) {
+                   dt.rows.push(o, act, ret, n, term, od, ad);
                  });
-      obs.assign(r.obs, r.obs + od);
-      if (r.terminated || r.truncated) break;
-    }
+      return ++t < d.length;
+    };
+    run_episode(*probe, {&d, 0, 0.0, 0, false}, demo_action, store);
   }
 
   // Resume from a checkpoint when one is there.
@@ -718,48 +723,57 @@ void DdtLearner::train(const TrainContext& ctx) {
   std::vector<std::unique_ptr<Env>> envs;
   for (int e = 0; e < c.num_envs; ++e) envs.push_back(ctx.make_env());
   auto last_ckpt = Clock::now();
-  std::vector<float> obs_batch, act_out;
-  while (S.stats.env_steps < c.env_steps) {
-    std::vector<int> demo_of(static_cast<size_t>(c.num_envs));
-    std::vector<std::vector<float>> obs(static_cast<size_t>(c.num_envs));
-    std::vector<bool> active(static_cast<size_t>(c.num_envs), true);
-    const size_t n_envs = static_cast<size_t>(c.num_envs);
-    // For the training-outcome log: each episode's nearest demo step at its start and the furthest it reached.
-    std::vector<int> start_nearest(n_envs, -1), reached(n_envs, -1);
-    std::vector<NStepQueue> queues(n_envs, NStepQueue(c.n_step, c.gamma, od, ad));
-    std::vector<bool> acts_mean(n_envs, false);  // c.mean_rollouts: this episode acts with the mean
-    // c.stall_end: each episode's progress along its demo.
-    std::vector<ProgressWatch> progress_watch(n_envs, ProgressWatch(std::max(1, c.stall_end)));
-    for (int e = 0; e < c.num_envs; ++e) {
-      int di = static_cast<int>(S.rng.index(static_cast<uint64_t>(n_demos)));
-      if (c.curriculum && !S.rng.bernoulli(0.1)) {  // the authors' sampler: proportional to failure rate
-        std::vector<double> rate(static_cast<size_t>(n_demos));
-        for (size_t i = 0; i < rate.size(); ++i) rate[i] = failure_rate(S.outcomes[i]);
-        di = pick_by_failure_rate(rate, S.rng.uniform());
-      }
-      demo_of[static_cast<size_t>(e)] = di;
-      const Demo& d = *tasks[static_cast<size_t>(di)];
-      const EpisodeSpec spec{&d, static_cast<int>(S.rng.index(static_cast<uint64_t>(d.length))), c.start_noise,
-                             S.rng.next(), true};
-      if (c.mean_rollouts > 0)
-        acts_mean[static_cast<size_t>(e)] = S.rng.bernoulli(c.mean_rollouts);  // no draw when off
-      if (acts_mean[static_cast<size_t>(e)] && c.mean_rollout_n_step > 0)
-        queues[static_cast<size_t>(e)] = NStepQueue(c.mean_rollout_n_step, c.gamma, od, ad);
-      const float* o = envs[static_cast<size_t>(e)]->reset(spec);
-      obs[static_cast<size_t>(e)].assign(o, o + od);
+  // One training episode of a round.
+  struct Episode {
+    Env* env;
+    int demo;                // its training demo, the context and the buffer it fills
+    std::vector<float> obs;  // the observation its next action is chosen on
+    bool acts_mean;          // c.mean_rollouts: it acts with the deterministic mean action
+    NStepQueue queue;        // its rows on their way to the buffer (c.n_step)
+    ProgressWatch progress;  // c.stall_end: its progress along the demo
+    int start_nearest = -1;  // for the training log: the nearest demo step at its start,
+    int reached = -1;        // and the furthest it reached
+    bool active = true;
+  };
+  // An episode on `env`: its demo (uniform, or the authors' failure-rate sampler), a uniform start step with the
+  // start noise, and the setting's disturbances. The draws keep this order: runs and checkpoints depend on it.
+  const auto start_episode = [&](Env& env) {
+    int di = static_cast<int>(S.rng.index(static_cast<uint64_t>(n_demos)));
+    if (c.curriculum && !S.rng.bernoulli(0.1)) {
+      std::vector<double> rate(static_cast<size_t>(n_demos));
+      for (size_t i = 0; i < rate.size(); ++i) rate[i] = failure_rate(S.outcomes[i]);
+      di = pick_by_failure_rate(rate, S.rng.uniform());
     }
+    const Demo& d = *tasks[static_cast<size_t>(di)];
+    const EpisodeSpec spec{&d, static_cast<int>(S.rng.index(static_cast<uint64_t>(d.length))), c.start_noise,
+                           S.rng.next(), true};
+    const bool acts_mean = c.mean_rollouts > 0 && S.rng.bernoulli(c.mean_rollouts);  // no draw when off
+    const int n_step = acts_mean && c.mean_rollout_n_step > 0 ? c.mean_rollout_n_step : c.n_step;
+    const float* o = env.reset(spec);
+    return Episode{&env,
+                   di,
+                   std::vector<float>(o, o + od),
+                   acts_mean,
+                   NStepQueue(n_step, c.gamma, od, ad),
+                   ProgressWatch(std::max(1, c.stall_end))};
+  };
+  std::vector<float> obs_batch;
+  while (S.stats.env_steps < c.env_steps) {
+    std::vector<Episode> episodes;
+    for (auto& env : envs) episodes.push_back(start_episode(*env));
     int n_active = c.num_envs;
     while (n_active > 0) {
-      std::vector<int> idx;
+      // One batched actor forward for the episodes still running, each with its own demo.
+      std::vector<Episode*> running;
       std::vector<const DemoTensors*> group;
       obs_batch.clear();
-      for (int e = 0; e < c.num_envs; ++e)
-        if (active[static_cast<size_t>(e)]) {
-          idx.push_back(e);
-          group.push_back(&S.demo_rows[static_cast<size_t>(demo_of[static_cast<size_t>(e)])]);
-          obs_batch.insert(obs_batch.end(), obs[static_cast<size_t>(e)].begin(), obs[static_cast<size_t>(e)].end());
+      for (Episode& ep : episodes)
+        if (ep.active) {
+          running.push_back(&ep);
+          group.push_back(&S.demo_rows[static_cast<size_t>(ep.demo)]);
+          obs_batch.insert(obs_batch.end(), ep.obs.begin(), ep.obs.end());
         }
-      const int64_t A = static_cast<int64_t>(idx.size());
+      const int64_t A = static_cast<int64_t>(running.size());
       torch::Tensor action, mean_action;
       const auto t_act = Clock::now();
       {
@@ -773,58 +787,55 @@ void DdtLearner::train(const TrainContext& ctx) {
         // Mean-action episodes act as the evaluated policy does, so with dropout they need a forward without it
         // (the policy-sample episodes keep the authors' dropout in rollouts).
         const bool dropout = c.actor.dropout > 0 && c.mean_rollouts > 0;
-        if (dropout && std::any_of(idx.begin(), idx.end(), [&](int e) { return acts_mean[static_cast<size_t>(e)]; })) {
+        if (dropout && std::any_of(running.begin(), running.end(), [](const Episode* ep) { return ep->acts_mean; })) {
           S.actor->eval();
           mean_action =
               S.actor->deterministic(obs_t, S.actor->trunk->encode_demo(db.states, db.actions, db.pad)).contiguous();
           S.actor->train();
         }
       }
-      const float* act = action.data_ptr<float>();
       const auto t_env = Clock::now();
       S.stats.act_s += std::chrono::duration<double>(t_env - t_act).count();
       for (int64_t j = 0; j < A; ++j) {
-        const int e = idx[static_cast<size_t>(j)];
-        Env& env = *envs[static_cast<size_t>(e)];
-        const Demo& d = *tasks[static_cast<size_t>(demo_of[static_cast<size_t>(e)])];
+        Episode& ep = *running[static_cast<size_t>(j)];
+        Env& env = *ep.env;
+        const Demo& d = *tasks[static_cast<size_t>(ep.demo)];
         env.sim_state(sim.data());
-        const size_t es = static_cast<size_t>(e);
         // The noise is drawn for every episode either way, so the other episodes' streams do not depend on the choice.
-        const float* a = (acts_mean[es] ? mean_action.data_ptr<float>() : act) + j * static_cast<int64_t>(ad);
+        const float* a = (ep.acts_mean ? mean_action : action).data_ptr<float>() + j * static_cast<int64_t>(ad);
         const StepResult& r = env.step(a);
         bool end = r.terminated || r.truncated;
         OsilRewardTerms rw = osil_reward(c.reward, d, sim_dim, ad, sim.data(), a, r.reward,
                                          c.reward.pays_bonus(r.terminated, r.truncated));
         // c.stall_end: a stalled episode ends here, this step stored as a death would be.
-        const bool stall_ended = c.stall_end > 0 && !end && progress_watch[es].stalled_after(rw.nearest);
+        const bool stall_ended = c.stall_end > 0 && !end && ep.progress.stalled_after(rw.nearest);
         if (stall_ended) {
           rw = osil_reward(c.reward, d, sim_dim, ad, sim.data(), a, -1.0, c.reward.pays_bonus(true, false));
           end = true;
         }
-        DemoBuffer& buffer = S.buffers[static_cast<size_t>(demo_of[es])];
-        queues[es].step(obs[es].data(), a, rw.reward, r.obs, end,
-                        stall_ended || c.stores_terminal(r.terminated, r.truncated),
-                        [&](const float* o, const float* act_row, float ret, const float* next, float term) {
-                          buffer.push(o, act_row, ret, next, term, od, ad);
-                        });
-        if (start_nearest[es] < 0) start_nearest[es] = rw.nearest;
-        reached[es] = std::max(reached[es], rw.nearest);
-        obs[static_cast<size_t>(e)].assign(r.obs, r.obs + od);
-        if (end) {
-          active[static_cast<size_t>(e)] = false;
-          --n_active;
-          std::vector<uint8_t>& o = S.outcomes[static_cast<size_t>(demo_of[static_cast<size_t>(e)])];
-          o.push_back(r.info.success ? 0 : 1);
-          if (o.size() > 100) o.erase(o.begin());
-          State::TrainingOutcomes& to = acts_mean[es] ? S.mean_outcomes : S.train_outcomes;
-          ++to.episodes[env.disturbances() > 0 ? 1 : 0][r.info.success ? 0 : r.terminated ? 1 : 2];
-          to.stall_ends += stall_ended;
-          for (int step : env.disturbance_steps())
-            if (start_nearest[es] <= step + 2) {  // not already behind the agent at its start
-              ++to.obstacles_ahead;
-              to.obstacles_passed += r.info.success || reached[es] >= step + 3;
-            }
-        }
+        DemoBuffer& buffer = S.buffers[static_cast<size_t>(ep.demo)];
+        ep.queue.step(ep.obs.data(), a, rw.reward, r.obs, end,
+                      stall_ended || c.stores_terminal(r.terminated, r.truncated),
+                      [&](const float* o, const float* act_row, float ret, const float* next, float term) {
+                        buffer.push(o, act_row, ret, next, term, od, ad);
+                      });
+        if (ep.start_nearest < 0) ep.start_nearest = rw.nearest;
+        ep.reached = std::max(ep.reached, rw.nearest);
+        ep.obs.assign(r.obs, r.obs + od);
+        if (!end) continue;
+        ep.active = false;
+        --n_active;
+        std::vector<uint8_t>& o = S.outcomes[static_cast<size_t>(ep.demo)];
+        o.push_back(r.info.success ? 0 : 1);
+        if (o.size() > 100) o.erase(o.begin());
+        State::TrainingOutcomes& to = ep.acts_mean ? S.mean_outcomes : S.train_outcomes;
+        ++to.episodes[env.disturbances() > 0 ? 1 : 0][r.info.success ? 0 : r.terminated ? 1 : 2];
+        to.stall_ends += stall_ended;
+        for (int step : env.disturbance_steps())
+          if (ep.start_nearest <= step + 2) {  // not already behind the agent at its start
+            ++to.obstacles_ahead;
+            to.obstacles_passed += r.info.success || ep.reached >= step + 3;
+          }
       }
       S.stats.env_steps += A;
       const auto t_update = Clock::now();
@@ -1093,6 +1104,12 @@ bool DdtLearner::q_values(const Demo& demo, const float* obs, const std::vector<
   const torch::Tensor qmin = state_->critics->forward(o, a, m).amin(0).reshape({n}).contiguous();  // min over twins
   q->assign(qmin.data_ptr<float>(), qmin.data_ptr<float>() + n);
   return true;
+}
+
+std::unique_ptr<StepProbe> DdtLearner::step_probe(const Demo& demo, const Box& observation) const {
+  if (!state_ || !critics_loaded_)
+    throw InputError("--q-probe: no critic loaded (give a training checkpoint, seed_<k>.ckpt, as --model)");
+  return make_q_probe(*this, demo, observation);
 }
 
 std::vector<std::pair<std::string, std::string>> ddt_recipe(const std::string& name) {

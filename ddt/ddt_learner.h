@@ -112,6 +112,8 @@ DdtConfig ddt_preset(const std::string& budget, int64_t obs_dim, int64_t act_dim
 /// and "obstacles-bc" (it plus end_flag=1 bc_weight=1 bc_rows=nearest, the configuration that reaches
 /// single-map/obstacles/coords' target; docs/ddt.md). Throws InputError for an unknown name.
 std::vector<std::pair<std::string, std::string>> ddt_recipe(const std::string& name);
+/// The actor's (and the critics') optimiser of the configuration: c.optimizer at c.lr, with c.weight_decay.
+std::unique_ptr<torch::optim::Optimizer> make_optimizer(const std::vector<torch::Tensor>& params, const DdtConfig& c);
 /// What makes a kit learner what it is, applied over a budget preset: dcrl and trans4osil get the transformer trunk,
 /// cbmrl the GRU trunk, all of them dot-product scores, and the RL ones the task reward on the authors' scale.
 void apply_method_preset(DdtConfig& c, Method method);
@@ -140,9 +142,11 @@ class DdtLearner : public Learner {
              std::to_string(config_.q_select_margin);
     return config_.eval_sample ? "policy samples, noise seeded per demo and episode" : "deterministic";
   }
-  /// min over the twin critics of Q(obs, a; demo); needs load() of a checkpoint folder.
-  bool q_values(const Demo& demo, const float* obs, const std::vector<float>& actions,
-                std::vector<float>* q) const override;
+  /// min over the twin critics of Q(obs, a; demo) for n actions (n * act_dim floats); false without critics (they
+  /// come with training, or load() of a checkpoint folder).
+  bool q_values(const Demo& demo, const float* obs, const std::vector<float>& actions, std::vector<float>* q) const;
+  /// render --q-probe: the critics' values of probe moves along the rollout (ddt/q_probe.h).
+  std::unique_ptr<StepProbe> step_probe(const Demo& demo, const Box& observation) const override;
 
   /// Preset override (tests, benchmarks); call before setup().
   void set_config(const DdtConfig& c);

@@ -291,12 +291,15 @@ torch::Tensor DemoTransformerImpl::encode_query(const torch::Tensor& obs, const 
 
 namespace {
 
-// Each demo's goal row [G, obs + act]: [s, a] of its last real step.
-torch::Tensor goal_rows(const torch::Tensor& states, const torch::Tensor& actions, const torch::Tensor& pad) {
+// A memory holding the padding and each demo's goal row [G, obs + act]: [s, a] of its last real step.
+DemoMemory goal_memory(const torch::Tensor& states, const torch::Tensor& actions, const torch::Tensor& pad) {
   const int64_t G = states.size(0), L = states.size(1);
   const torch::Tensor rows = torch::cat({states, actions}, -1);
   const torch::Tensor idx = last_real_step(pad, G, L).view({G, 1, 1}).expand({G, 1, rows.size(2)});
-  return rows.gather(1, idx).squeeze(1);
+  DemoMemory m;
+  m.pad = pad;
+  m.goal = rows.gather(1, idx).squeeze(1);
+  return m;
 }
 
 }  // namespace
@@ -304,9 +307,7 @@ torch::Tensor goal_rows(const torch::Tensor& states, const torch::Tensor& action
 DemoMemory DemoTransformerImpl::encode_transformer(const torch::Tensor& states, const torch::Tensor& demo_actions,
                                                    const torch::Tensor& pad) {
   const int64_t G = states.size(0), L = states.size(1);
-  DemoMemory m;
-  m.pad = pad;
-  m.goal = goal_rows(states, demo_actions, pad);
+  DemoMemory m = goal_memory(states, demo_actions, pad);
   torch::Tensor x;
   if (def.demo_tokens == DemoTokens::kStateGoal)
     x = state_encoder(
@@ -329,9 +330,7 @@ DemoMemory DemoTransformerImpl::encode_transformer(const torch::Tensor& states, 
 DemoMemory DemoTransformerImpl::encode_gru(const torch::Tensor& states, const torch::Tensor& demo_actions,
                                            const torch::Tensor& pad) {
   const int64_t G = states.size(0), L = states.size(1);
-  DemoMemory m;
-  m.pad = pad;
-  m.goal = goal_rows(states, demo_actions, pad);
+  DemoMemory m = goal_memory(states, demo_actions, pad);
   const torch::Tensor tokens = torch::cat({states, demo_actions}, -1);
   // The GRU is causal and padding only follows the real steps: its output at the last real step is the demo's alone.
   const torch::Tensor idx = last_real_step(pad, G, L).view({G, 1, 1}).expand({G, 1, def.ff});

@@ -40,12 +40,7 @@ struct Trans4osilLearner::BcState {
     torch::manual_seed(seed);  // parameter initialisation
     actor = Actor(c.actor);
     actor->trunk->dropout->generator = &gen;
-    if (c.optimizer == "adam")
-      opt = std::make_unique<torch::optim::Adam>(actor->parameters(),
-                                                 torch::optim::AdamOptions(c.lr).weight_decay(c.weight_decay));
-    else
-      opt = std::make_unique<torch::optim::RMSprop>(actor->parameters(),
-                                                    torch::optim::RMSpropOptions(c.lr).weight_decay(c.weight_decay));
+    opt = ddt::make_optimizer(actor->parameters(), c);
   }
 };
 

@@ -10,6 +10,7 @@
 #include "baselines/trans4osil/trans4osil.h"
 #include "ddt/ddt_learner.h"
 #include "suites/core/error.h"
+#include "tests/ddt/learner_checks.h"
 #include "suites/core/io.h"
 #include "suites/vpam/vpam_suite.h"
 
@@ -56,16 +57,7 @@ struct Fixture {
   }
 };
 
-void expect_same_actions(const Learner& a, const Learner& b, const Demo& demo) {
-  auto ia = a.imitator(demo), ib = b.imitator(demo);
-  float x[2], y[2];
-  for (int t = 0; t < demo.length; ++t) {
-    ia->act(demo.state(t, 10), x);
-    ib->act(demo.state(t, 10), y);
-    ASSERT_EQ(x[0], y[0]) << "step " << t;
-    ASSERT_EQ(x[1], y[1]) << "step " << t;
-  }
-}
+using osil::testing::expect_same_actions;
 
 class Learned : public ::testing::TestWithParam<const char*> {};
 

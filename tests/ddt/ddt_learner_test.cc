@@ -9,10 +9,12 @@
 #include <functional>
 
 #include "ddt/n_step.h"
+#include "ddt/q_probe.h"
 #include "suites/core/error.h"
 #include "suites/core/io.h"
 #include "suites/core/rng.h"
 #include "suites/vpam/vpam_suite.h"
+#include "tests/ddt/learner_checks.h"
 
 namespace osil::ddt {
 namespace {
@@ -87,17 +89,7 @@ uint64_t params_hash(const Actor& a) {
   return h;
 }
 
-// Two learners' imitators give bit-identical actions along every state of a demo.
-void expect_same_actions(const Learner& a, const Learner& b, const Demo& demo) {
-  auto ia = a.imitator(demo), ib = b.imitator(demo);
-  float x[2], y[2];
-  for (int t = 0; t < demo.length; ++t) {
-    ia->act(demo.state(t, 10), x);
-    ib->act(demo.state(t, 10), y);
-    EXPECT_EQ(x[0], y[0]) << "step " << t;
-    EXPECT_EQ(x[1], y[1]) << "step " << t;
-  }
-}
+using osil::testing::expect_same_actions;
 
 // Edits a saved model's or checkpoint's JSON file, then expects load() to refuse the folder with an InputError
 // whose message contains `needle` (a named refusal, not a torch error).

@@ -1,5 +1,6 @@
-// Tests for benchmark/learner.h: the helpers shared by learners and the diagnostics.
-#include "benchmark/learner.h"
+// SPDX-License-Identifier: MIT
+// DDT's critic diagnostics (ddt/q_probe.h).
+#include "ddt/q_probe.h"
 
 #include <gtest/gtest.h>
 
@@ -7,12 +8,12 @@
 #include <set>
 #include <utility>
 
-namespace osil {
+namespace osil::ddt {
 namespace {
 
 // render --q-probe and the q-select imitator rank the same 32 moves: 16 directions 22.5 degrees apart, first at
 // 0.5 world units and then at 1, starting along +x.
-TEST(Learner, PlanarProbeMovesAreSixteenDirectionsAtTwoLengths) {
+TEST(QProbe, PlanarProbeMovesAreSixteenDirectionsAtTwoLengths) {
   const std::vector<float> m = planar_probe_moves();
   ASSERT_EQ(m.size(), 64u);
   std::set<std::pair<long, long>> directions;
@@ -31,4 +32,4 @@ TEST(Learner, PlanarProbeMovesAreSixteenDirectionsAtTwoLengths) {
 }
 
 }  // namespace
-}  // namespace osil
+}  // namespace osil::ddt
