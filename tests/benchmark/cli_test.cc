@@ -336,6 +336,14 @@ TEST(Cli, LearnedBaselinesTrainAndScoreAtSmokeSize) {
     EXPECT_EQ(r.output.find("position_prior"), std::string::npos) << r.output;  // DDT's own
   }
   EXPECT_NE(cli("list --options ddt").output.find("position_prior"), std::string::npos);
+  // The same learners on a MuJoCo suite (other observation and action sizes), through the same runner.
+  const std::string mj = tmp("learned-mujoco");
+  const Result on_mujoco =
+      cli("run --suite gymnasium --setting reacher/disturbance --learner dcrl --budget smoke "
+          "--seeds 1 --quiet --learner-option env_steps=400 --out " +
+          mj);
+  EXPECT_EQ(on_mujoco.code, 0) << on_mujoco.output;
+  EXPECT_TRUE(fs::exists(mj + "/gymnasium/reacher/disturbance/dcrl/seed_0.json")) << on_mujoco.output;
   const std::string out = tmp("kit-plugin");
   const Result r = cli(std::string("--plugin ") + OSIL_TEST_KIT_PLUGIN_PATH + " run --learner dcrl-plugin" + small +
                        " --out " + out);
