@@ -531,6 +531,128 @@ void sac_update(DdtLearner::State& S, const DdtConfig& c, size_t od, size_t ad, 
 // ---------------------------------------------------------------------------------------------------------------
 // The training loop.
 
+namespace {
+
+// Checkpoints: everything a run needs to resume exactly (weights, optimisers, temperature, both random streams,
+// replay buffers, the curriculum record, the learning curve and the training tallies). Returns false where `ckpt`
+// holds none.
+bool load_checkpoint(DdtLearner::State& S, const DdtConfig& c, const std::string& ckpt, int n_demos) {
+  if (ckpt.empty() || !fs::exists(fs::path(ckpt) / "state.json")) return false;
+  const json st = read_json_file((fs::path(ckpt) / "state.json").string());
+  // The run length may grow between a checkpoint and its resume; nothing else may change.
+  check_network_format(st.value("config", json()), "checkpoint '" + ckpt + "'");
+  if (comparable(st.value("config", json())) != comparable(c.to_json()))
+    throw InputError("checkpoint '" + ckpt + "' was written with another " + std::string(method_name(c.method)) +
+                     " configuration; remove it to start over");
+  torch::Tensor la, gen_state;
+  try {
+    torch::load(S.actor, (fs::path(ckpt) / "actor.pt").string());
+    torch::load(S.critics, (fs::path(ckpt) / "critics.pt").string());
+    torch::load(S.critics_target, (fs::path(ckpt) / "critics_target.pt").string());
+    torch::load(*S.actor_opt, (fs::path(ckpt) / "actor_opt.pt").string());
+    torch::load(*S.critic_opt, (fs::path(ckpt) / "critic_opt.pt").string());
+    torch::load(*S.alpha_opt, (fs::path(ckpt) / "alpha_opt.pt").string());
+    torch::load(la, (fs::path(ckpt) / "log_alpha.pt").string());
+    torch::load(gen_state, (fs::path(ckpt) / "generator.pt").string());
+  } catch (const c10::Error& e) {
+    throw InputError("checkpoint '" + ckpt + "' cannot be read (" + std::string(e.what_without_backtrace()) +
+                     "); remove it to start over");
+  }
+  {
+    torch::NoGradGuard g;
+    S.log_alpha.copy_(la);
+  }
+  S.stats.alpha = S.log_alpha.exp().item<double>();
+  S.gen.set_state(gen_state);
+  rng_from_json(st["rng"], S.rng);
+  S.stats.env_steps = st["env_steps"];
+  S.stats.updates = st["updates"];
+  S.stats.rounds = st["rounds"];
+  S.update_debt = st["update_debt"];
+  if (st.contains("time_s")) {  // absent in older checkpoints: timing then restarts at the resume
+    S.stats.update_s = st["time_s"].value("update", 0.0);
+    S.stats.act_s = st["time_s"].value("act", 0.0);
+    S.stats.env_s = st["time_s"].value("env", 0.0);
+  }
+  // The last update's losses, so that a run resumed at its end (run --model, eval-only) reports them; the
+  // temperature is the checkpoint's own (log_alpha.pt, read below).
+  if (st.contains("last_losses")) {
+    S.stats.last_critic_loss = st["last_losses"].value("critic", 0.0);
+    S.stats.last_actor_loss = st["last_losses"].value("actor", 0.0);
+  }
+  S.outcomes = st["outcomes"].get<std::vector<std::vector<uint8_t>>>();
+  if (S.outcomes.size() != static_cast<size_t>(n_demos))
+    throw InputError("checkpoint '" + ckpt + "' does not match the dataset (curriculum record)");
+  S.curve = st["curve"];
+  if (st.contains("train_outcomes")) S.train_outcomes.from_json(st["train_outcomes"]);  // absent in older checkpoints
+  if (st.contains("mean_outcomes")) S.mean_outcomes.from_json(st["mean_outcomes"]);     // absent in older checkpoints
+  const std::string bpath = (fs::path(ckpt) / "buffers.bin").string();
+  std::ifstream in(bpath, std::ios::binary);
+  if (!in) throw InputError("checkpoint '" + ckpt + "' has no buffers.bin");
+  for (DemoBuffer& b : S.buffers) {
+    int64_t meta[3];
+    in.read(reinterpret_cast<char*>(meta), sizeof meta);
+    if (!in || meta[0] != b.capacity) throw InputError("checkpoint '" + bpath + "' does not match the dataset");
+    if (meta[1] < 0 || meta[1] > b.capacity || meta[2] < 0 || meta[2] >= b.capacity)
+      throw InputError("checkpoint '" + bpath + "' is corrupt (a buffer's size or head is out of range)");
+    b.size = meta[1];
+    b.head = meta[2];
+    read_binary(in, b.obs, bpath);
+    read_binary(in, b.act, bpath);
+    read_binary(in, b.rew, bpath);
+    read_binary(in, b.next, bpath);
+    read_binary(in, b.term, bpath);
+  }
+  return true;
+}
+
+void save_checkpoint(DdtLearner::State& S, const DdtConfig& c, const std::string& ckpt, size_t od, size_t ad) {
+  if (ckpt.empty()) return;
+  if (!all_finite(*S.actor) || !all_finite(*S.critics))
+    throw std::runtime_error(std::string(method_name(c.method)) + ": a parameter became NaN or Inf at update " +
+                             std::to_string(S.stats.updates) + "; the last good checkpoint is kept in " + ckpt);
+  write_checkpoint_dir(ckpt, [&](const fs::path& tmp) {
+    torch::save(S.actor, (tmp / "actor.pt").string());
+    torch::save(S.critics, (tmp / "critics.pt").string());
+    torch::save(S.critics_target, (tmp / "critics_target.pt").string());
+    torch::save(*S.actor_opt, (tmp / "actor_opt.pt").string());
+    torch::save(*S.critic_opt, (tmp / "critic_opt.pt").string());
+    torch::save(*S.alpha_opt, (tmp / "alpha_opt.pt").string());
+    torch::save(S.log_alpha.detach().clone(), (tmp / "log_alpha.pt").string());
+    torch::save(S.gen.get_state(), (tmp / "generator.pt").string());
+    {
+      std::ofstream out(tmp / "buffers.bin", std::ios::binary);
+      for (const DemoBuffer& b : S.buffers) {
+        const int64_t meta[3] = {b.capacity, b.size, b.head};
+        out.write(reinterpret_cast<const char*>(meta), sizeof meta);
+        const size_t rows = static_cast<size_t>(b.size);  // rows [0, size) are filled; the ring wraps only when full
+        write_binary(out, b.obs, rows * od);
+        write_binary(out, b.act, rows * ad);
+        write_binary(out, b.rew, rows);
+        write_binary(out, b.next, rows * od);
+        write_binary(out, b.term, rows);
+      }
+      if (!out) throw InputError("cannot write checkpoint buffers in '" + tmp.string() + "'");
+    }
+    json st = {{"config", c.to_json()},
+               {"env_steps", S.stats.env_steps},
+               {"updates", S.stats.updates},
+               {"rounds", S.stats.rounds},
+               {"update_debt", S.update_debt},
+               {"rng", rng_to_json(S.rng)},
+               {"outcomes", S.outcomes},
+               {"curve", S.curve},
+               {"train_outcomes", S.train_outcomes.to_json(c.stall_end > 0)},
+               // Time spent so far, so that a resumed run's timing covers all of its training.
+               {"time_s", {{"update", S.stats.update_s}, {"act", S.stats.act_s}, {"env", S.stats.env_s}}},
+               {"last_losses", {{"critic", S.stats.last_critic_loss}, {"actor", S.stats.last_actor_loss}}}};
+    if (c.mean_rollouts > 0) st["mean_outcomes"] = S.mean_outcomes.to_json(c.stall_end > 0);
+    write_json_file((tmp / "state.json").string(), st);  // written last: its presence marks a complete checkpoint
+  });
+}
+
+}  // namespace
+
 void DdtLearner::train(const TrainContext& ctx) {
   const DdtConfig& c = config_;
   const size_t od = spaces_.observation.dim(), ad = spaces_.action.dim();
@@ -580,120 +702,7 @@ void DdtLearner::train(const TrainContext& ctx) {
 
   // Resume from a checkpoint when one is there.
   const std::string ckpt = ctx.checkpoint_dir;
-  const auto load_checkpoint = [&]() -> bool {
-    if (ckpt.empty() || !fs::exists(fs::path(ckpt) / "state.json")) return false;
-    const json st = read_json_file((fs::path(ckpt) / "state.json").string());
-    // The run length may grow between a checkpoint and its resume; nothing else may change.
-    check_network_format(st.value("config", json()), "checkpoint '" + ckpt + "'");
-    if (comparable(st.value("config", json())) != comparable(c.to_json()))
-      throw InputError("checkpoint '" + ckpt + "' was written with another " + std::string(method_name(method_)) +
-                       " configuration; remove it to start over");
-    torch::Tensor la, gen_state;
-    try {
-      torch::load(S.actor, (fs::path(ckpt) / "actor.pt").string());
-      torch::load(S.critics, (fs::path(ckpt) / "critics.pt").string());
-      torch::load(S.critics_target, (fs::path(ckpt) / "critics_target.pt").string());
-      torch::load(*S.actor_opt, (fs::path(ckpt) / "actor_opt.pt").string());
-      torch::load(*S.critic_opt, (fs::path(ckpt) / "critic_opt.pt").string());
-      torch::load(*S.alpha_opt, (fs::path(ckpt) / "alpha_opt.pt").string());
-      torch::load(la, (fs::path(ckpt) / "log_alpha.pt").string());
-      torch::load(gen_state, (fs::path(ckpt) / "generator.pt").string());
-    } catch (const c10::Error& e) {
-      throw InputError("checkpoint '" + ckpt + "' cannot be read (" + std::string(e.what_without_backtrace()) +
-                       "); remove it to start over");
-    }
-    {
-      torch::NoGradGuard g;
-      S.log_alpha.copy_(la);
-    }
-    S.stats.alpha = S.log_alpha.exp().item<double>();
-    S.gen.set_state(gen_state);
-    rng_from_json(st["rng"], S.rng);
-    S.stats.env_steps = st["env_steps"];
-    S.stats.updates = st["updates"];
-    S.stats.rounds = st["rounds"];
-    S.update_debt = st["update_debt"];
-    if (st.contains("time_s")) {  // absent in older checkpoints: timing then restarts at the resume
-      S.stats.update_s = st["time_s"].value("update", 0.0);
-      S.stats.act_s = st["time_s"].value("act", 0.0);
-      S.stats.env_s = st["time_s"].value("env", 0.0);
-    }
-    // The last update's losses, so that a run resumed at its end (run --model, eval-only) reports them; the
-    // temperature is the checkpoint's own (log_alpha.pt, read below).
-    if (st.contains("last_losses")) {
-      S.stats.last_critic_loss = st["last_losses"].value("critic", 0.0);
-      S.stats.last_actor_loss = st["last_losses"].value("actor", 0.0);
-    }
-    S.outcomes = st["outcomes"].get<std::vector<std::vector<uint8_t>>>();
-    if (S.outcomes.size() != static_cast<size_t>(n_demos))
-      throw InputError("checkpoint '" + ckpt + "' does not match the dataset (curriculum record)");
-    S.curve = st["curve"];
-    if (st.contains("train_outcomes")) S.train_outcomes.from_json(st["train_outcomes"]);  // absent in older checkpoints
-    if (st.contains("mean_outcomes")) S.mean_outcomes.from_json(st["mean_outcomes"]);     // absent in older checkpoints
-    const std::string bpath = (fs::path(ckpt) / "buffers.bin").string();
-    std::ifstream in(bpath, std::ios::binary);
-    if (!in) throw InputError("checkpoint '" + ckpt + "' has no buffers.bin");
-    for (DemoBuffer& b : S.buffers) {
-      int64_t meta[3];
-      in.read(reinterpret_cast<char*>(meta), sizeof meta);
-      if (!in || meta[0] != b.capacity) throw InputError("checkpoint '" + bpath + "' does not match the dataset");
-      if (meta[1] < 0 || meta[1] > b.capacity || meta[2] < 0 || meta[2] >= b.capacity)
-        throw InputError("checkpoint '" + bpath + "' is corrupt (a buffer's size or head is out of range)");
-      b.size = meta[1];
-      b.head = meta[2];
-      read_binary(in, b.obs, bpath);
-      read_binary(in, b.act, bpath);
-      read_binary(in, b.rew, bpath);
-      read_binary(in, b.next, bpath);
-      read_binary(in, b.term, bpath);
-    }
-    return true;
-  };
-  const auto save_checkpoint = [&]() {
-    if (ckpt.empty()) return;
-    if (!all_finite(*S.actor) || !all_finite(*S.critics))
-      throw std::runtime_error(std::string(method_name(method_)) + ": a parameter became NaN or Inf at update " +
-                               std::to_string(S.stats.updates) + "; the last good checkpoint is kept in " + ckpt);
-    write_checkpoint_dir(ckpt, [&](const fs::path& tmp) {
-      torch::save(S.actor, (tmp / "actor.pt").string());
-      torch::save(S.critics, (tmp / "critics.pt").string());
-      torch::save(S.critics_target, (tmp / "critics_target.pt").string());
-      torch::save(*S.actor_opt, (tmp / "actor_opt.pt").string());
-      torch::save(*S.critic_opt, (tmp / "critic_opt.pt").string());
-      torch::save(*S.alpha_opt, (tmp / "alpha_opt.pt").string());
-      torch::save(S.log_alpha.detach().clone(), (tmp / "log_alpha.pt").string());
-      torch::save(S.gen.get_state(), (tmp / "generator.pt").string());
-      {
-        std::ofstream out(tmp / "buffers.bin", std::ios::binary);
-        for (const DemoBuffer& b : S.buffers) {
-          const int64_t meta[3] = {b.capacity, b.size, b.head};
-          out.write(reinterpret_cast<const char*>(meta), sizeof meta);
-          const size_t rows = static_cast<size_t>(b.size);  // rows [0, size) are filled; the ring wraps only when full
-          write_binary(out, b.obs, rows * od);
-          write_binary(out, b.act, rows * ad);
-          write_binary(out, b.rew, rows);
-          write_binary(out, b.next, rows * od);
-          write_binary(out, b.term, rows);
-        }
-        if (!out) throw InputError("cannot write checkpoint buffers in '" + tmp.string() + "'");
-      }
-      json st = {{"config", c.to_json()},
-                 {"env_steps", S.stats.env_steps},
-                 {"updates", S.stats.updates},
-                 {"rounds", S.stats.rounds},
-                 {"update_debt", S.update_debt},
-                 {"rng", rng_to_json(S.rng)},
-                 {"outcomes", S.outcomes},
-                 {"curve", S.curve},
-                 {"train_outcomes", S.train_outcomes.to_json(c.stall_end > 0)},
-                 // Time spent so far, so that a resumed run's timing covers all of its training.
-                 {"time_s", {{"update", S.stats.update_s}, {"act", S.stats.act_s}, {"env", S.stats.env_s}}},
-                 {"last_losses", {{"critic", S.stats.last_critic_loss}, {"actor", S.stats.last_actor_loss}}}};
-      if (c.mean_rollouts > 0) st["mean_outcomes"] = S.mean_outcomes.to_json(c.stall_end > 0);
-      write_json_file((tmp / "state.json").string(), st);  // written last: its presence marks a complete checkpoint
-    });
-  };
-  load_checkpoint();
+  load_checkpoint(S, c, ckpt, n_demos);
 
   const auto update = [&]() { sac_update(S, c, od, ad, ckpt); };
 
@@ -859,12 +868,12 @@ void DdtLearner::train(const TrainContext& ctx) {
       ctx.progress->training(std::min(1.0, double(S.stats.env_steps) / double(c.env_steps)), note);
     }
     if (std::chrono::duration<double>(Clock::now() - last_ckpt).count() >= c.checkpoint_every_s) {
-      save_checkpoint();
+      save_checkpoint(S, c, ckpt, od, ad);
       last_ckpt = Clock::now();
     }
   }
   learning_curve_point();
-  save_checkpoint();
+  save_checkpoint(S, c, ckpt, od, ad);
 }
 
 void DdtLearner::prepare_synthetic(int n_demos, int length, uint64_t seed) {
