@@ -1185,6 +1185,8 @@ void DdtLearner::apply_options() {
     throw InputError("ddt option bc_rows chooses the rows bc_weight clones: set bc_weight > 0 too");
   if (c.mean_rollout_n_step > 0 && c.mean_rollouts <= 0)
     throw InputError(who + " option mean_rollout_n_step acts on mean-action episodes only: set mean_rollouts > 0 too");
+  if ((method_ == kDcrl || method_ == kCbmrl) && has_imitation_term(c.reward.variant))
+    throw InputError(who + " learns from the task reward alone; its reward cannot be " + to_string(c.reward.variant));
   for (const NetDef* n : {&c.actor, &c.critic})
     if (n->trunk != Trunk::kDemoTransformer &&
         (n->tied_distance || n->position_prior > 0 || n->end_flag || n->value_attention_layers > 0))

@@ -170,7 +170,6 @@ class DdtLearner : public Learner {
   /// For learners that train their actor their own way (trans4osil): the trained actor becomes the one saved,
   /// scored and summarised.
   void set_trained_actor(Actor actor, const Stats& stats);
-  Method method() const { return method_; }
 
  private:
   void apply_options();
