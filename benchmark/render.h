@@ -37,6 +37,7 @@ std::string render_mujoco(const Suite& suite, const RenderRequest& request);
 
 /// Learning curves (metrics::build_curves' document) as one panel per metric (benchmark/render_curves.cc); `out` is
 /// .svg or .png, written atomically.
-void draw_curves(const json& curves, const std::string& out);
+/// `title` replaces the generic first title line (e.g. the setting the curves are of).
+void draw_curves(const json& curves, const std::string& out, const std::string& title = "");
 
 }  // namespace osil

@@ -40,7 +40,7 @@ void text_at(cairo_t* cr, double x, double y, const std::string& s, double align
 
 }  // namespace
 
-void draw_curves(const json& curves, const std::string& out) {
+void draw_curves(const json& curves, const std::string& out, const std::string& title) {
   const std::vector<std::string> metric_names = curves["metrics"].get<std::vector<std::string>>();
   const json& groups = curves["groups"];
   if (groups.empty()) throw InputError("no curves to draw");
@@ -51,14 +51,14 @@ void draw_curves(const json& curves, const std::string& out) {
   const double step = tick_step(x_max, 4);
 
   const double panel_w = kLeft + kPlotW + kRight;
-  const double width = 10 + panel_w * static_cast<double>(metric_names.size());
+  const double width = std::max(620.0, 10 + panel_w * static_cast<double>(metric_names.size()));
   const double height =
       render_detail::kTitleHeight + kTop + kPlotH + kBottom + kLegendRow * static_cast<double>(groups.size()) + 10;
   render_detail::Surface surface(out, width, height);
   cairo_t* cr = surface.cr;
   const int smooth = curves["smooth"].get<int>();
   surface.title(
-      "Learning curves: held-out success against " + curves["x"].get<std::string>(),
+      title.empty() ? "Learning curves: held-out success against " + curves["x"].get<std::string>() : title,
       std::string("thick: mean over runs on the range all cover; thin: each run; band: lowest to highest run") +
           (smooth > 1 ? "; smoothed over " + std::to_string(smooth) + " points" : ""));
 

@@ -99,6 +99,16 @@ std::string setting_path(const std::string& setting) {
   return out;
 }
 
+std::vector<std::pair<std::string, std::string>> parse_learner_options(const std::vector<std::string>& flags) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const std::string& kv : flags) {
+    const size_t eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) throw InputError("--learner-option '" + kv + "' must be key=value");
+    out.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  return out;
+}
+
 std::vector<std::string> parse_splits(const std::string& spec) {
   std::vector<std::string> out;
   if (spec == "all") return split_names();
@@ -199,9 +209,10 @@ std::vector<Cell> plan(const RunRequest& req) {
       c.learner = req.learner;
       c.variant = req.variant;
       c.seed = seed;
-      c.path = (std::filesystem::path(req.out_dir) / req.suite / setting_path(setting) /
-                metrics::learner_label(req.learner, req.variant) / ("seed_" + std::to_string(seed) + ".json"))
-                   .string();
+      c.path =
+          (std::filesystem::path(req.out_dir) / req.suite / setting_path(setting) /
+           metrics::learner_label(req.learner, req.variant, req.budget) / ("seed_" + std::to_string(seed) + ".json"))
+              .string();
       json id = {{"suite", c.suite},
                  {"setting", setting},
                  {"setting_config", setting_config},
@@ -268,11 +279,12 @@ int run(const RunRequest& req, std::string* table_out) {
                                   {"splits", c.splits},
                                   {"cell_id", c.cell_id},
                                   {"path", c.path}});
-  write_json_file(
-      (std::filesystem::path(req.out_dir) / "plans" /
-       (req.suite + "-" + metrics::learner_label(req.learner, req.variant) + "-" + req.budget + ".plan.json"))
-          .string(),
-      plan_json);
+  if (req.write_summaries)
+    write_json_file(
+        (std::filesystem::path(req.out_dir) / "plans" /
+         (req.suite + "-" + metrics::learner_label(req.learner, req.variant) + "-" + req.budget + ".plan.json"))
+            .string(),
+        plan_json);
 
   std::vector<Cell> cells;
   for (size_t i = 0; i < all_cells.size(); ++i)
@@ -333,7 +345,7 @@ int run(const RunRequest& req, std::string* table_out) {
     ++index;
     PreparedSetting& p = prepare(c.setting);
     bar.set_label("cell " + std::to_string(index) + "/" + std::to_string(todo.size()) + " " + c.setting + " " +
-                  metrics::learner_label(c.learner, c.variant) + " seed " + std::to_string(c.seed));
+                  metrics::learner_label(c.learner, c.variant, req.budget) + " seed " + std::to_string(c.seed));
     const auto t0 = Clock::now();
     json run_json;
     run_json["schema_version"] = metrics::kRunSchemaVersion;
@@ -464,6 +476,10 @@ int run(const RunRequest& req, std::string* table_out) {
   }
   bar.finish();
 
+  if (!req.write_summaries) {
+    if (table_out) table_out->clear();
+    return failures;
+  }
   // The leaderboard covers every run file in out_dir (earlier invocations included).
   metrics::LoadedRuns loaded = metrics::load_runs({req.out_dir});
   const json lb = metrics::build_leaderboard(loaded, metrics::BootstrapDef{});

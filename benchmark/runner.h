@@ -41,7 +41,13 @@ struct RunRequest {
   /// Which splits to score: "val" (seen and the validation splits: for choosing a configuration), "test" (the test
   /// splits: once a configuration is fixed), "all", or a comma-separated list of split names.
   std::string splits = "all";
+  /// Write out_dir/plans/<suite>-<learner>-<budget>.plan.json and out_dir/leaderboard.json (a campaign's workers
+  /// run one cell at a time and leave both to the campaign).
+  bool write_summaries = true;
 };
+
+/// "key=value" flags as (key, value) pairs; throws InputError naming a flag without '='.
+std::vector<std::pair<std::string, std::string>> parse_learner_options(const std::vector<std::string>& flags);
 
 /// The split names `spec` ("val", "test", "all" or a comma-separated list) stands for, in display order; throws
 /// InputError naming a bad one.

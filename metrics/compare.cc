@@ -23,7 +23,7 @@ std::string describe(const CellKey& k) {
 
 std::string label(const json& spec) {
   const std::string hash = spec.value("learner_config_hash", "");
-  return spec["learner"].get<std::string>() + (hash.empty() ? "" : "@" + hash.substr(0, 6));
+  return spec["learner"].get<std::string>() + (hash.empty() ? "" : "#" + hash.substr(0, 6));
 }
 
 // The learners of each side by name, with the configuration hash only where a name alone would not tell the sides
@@ -36,7 +36,7 @@ std::pair<json, json> side_labels(const std::set<std::pair<std::string, std::str
   const auto names = [&](const std::set<std::pair<std::string, std::string>>& side) {
     std::set<std::string> out;
     for (const auto& [name, hash] : side)
-      out.insert(hashes[name].size() > 1 && !hash.empty() ? name + "@" + hash.substr(0, 6) : name);
+      out.insert(hashes[name].size() > 1 && !hash.empty() ? name + "#" + hash.substr(0, 6) : name);
     return json(std::vector<std::string>(out.begin(), out.end()));
   };
   return {names(a), names(b)};

@@ -99,7 +99,7 @@ double interpolate(const std::vector<double>& x, const std::vector<double>& y, d
 }
 
 // Curve files under one input, by the folder they sit in (relative to the input), run files before live ones.
-std::map<std::string, std::vector<std::string>> find_curves(const std::string& input) {
+std::map<std::string, std::vector<std::string>> find_curves(const std::string& input, bool finished_only) {
   std::map<std::string, std::vector<std::string>> by_cell;
   std::error_code ec;
   if (fs::is_directory(input, ec)) {
@@ -107,6 +107,7 @@ std::map<std::string, std::vector<std::string>> find_curves(const std::string& i
     for (auto it = fs::recursive_directory_iterator(input, ec); !ec && it != fs::recursive_directory_iterator(); ++it) {
       const std::string name = it->path().filename().string();
       if (!it->is_regular_file() || !ends_with(name, kSuffix)) continue;
+      if (finished_only && ends_with(name, kCkptSuffix)) continue;
       std::string cell = fs::relative(it->path().parent_path(), input, ec).generic_string();
       if (cell.empty() || cell == ".") cell = "";
       auto& slot = found[cell][run_name(name)];
@@ -143,7 +144,7 @@ json build_curves(const std::vector<CurveInput>& inputs, const CurveDef& def) {
   };
   std::vector<Group> read;
   for (const CurveInput& in : inputs) {
-    const auto cells = find_curves(in.path);
+    const auto cells = find_curves(in.path, def.finished_only);
     for (const auto& [cell, files] : cells) {
       Group g{&in, cell, cells.size() > 1 && !cell.empty(), {}};
       for (const std::string& f : files) g.runs.push_back(read_curve(f, def));

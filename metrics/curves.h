@@ -29,6 +29,9 @@ struct CurveDef {
   /// false: each group's grid spans the range its own runs cover; true: the range every run of every group covers,
   /// so the table's columns sit at the same x for all configurations (`--shared-range`).
   bool shared_range = false;
+  /// Only finished runs' curves (<run>.curve.jsonl), not the live checkpoints' of runs still training: what a
+  /// committed results tree holds.
+  bool finished_only = false;
 };
 
 /// Reads the curves of every input. Curves under one input are grouped by the folder they sit in (a run's cell:

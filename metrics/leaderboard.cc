@@ -102,8 +102,9 @@ LoadedRuns load_runs(const std::vector<std::string>& inputs) {
   return out;
 }
 
-std::string learner_label(const std::string& learner, const std::string& variant) {
-  return variant.empty() ? learner : learner + "+" + variant;
+std::string learner_label(const std::string& learner, const std::string& variant, const std::string& budget) {
+  return (variant.empty() ? learner : learner + "+" + variant) +
+         (budget.empty() || budget == kDefaultBudget ? "" : "@" + budget);
 }
 
 namespace {
@@ -141,10 +142,12 @@ std::map<int, std::pair<int, int>> per_demo_success(const json& run, const std::
 
 json build_leaderboard(const LoadedRuns& loaded, const BootstrapDef& bootstrap) {
   // A learner run with several configurations (e.g. DDT with and without an option) is shown as one row per
-  // configuration, labelled "learner@<first 6 hex digits of its config key>"; with one configuration, by its name.
-  // A named variant (run --variant) is its own row, "learner+variant".
+  // configuration, labelled "learner#<first 6 hex digits of its config key>"; with one configuration, by its name.
+  // A named variant (run --variant) is its own row, "learner+variant"; a budget other than quick too, "...@standard".
   const auto named = [](const json& s) {
-    return learner_label(s["learner"].get<std::string>(), s.value("variant", std::string()));
+    const std::string budget =
+        s.contains("budget") && s["budget"].is_object() ? s["budget"].value("name", std::string()) : std::string();
+    return learner_label(s["learner"].get<std::string>(), s.value("variant", std::string()), budget);
   };
   std::map<std::pair<std::string, std::string>, std::set<std::string>> configs;
   for (size_t i = 0; i < loaded.runs.size(); ++i) {
@@ -155,7 +158,7 @@ json build_leaderboard(const LoadedRuns& loaded, const BootstrapDef& bootstrap) 
   const auto label = [&](const json& s) {
     const std::string name = named(s);
     if (configs[{s["suite"].get<std::string>(), name}].size() < 2) return name;
-    return name + "@" + config_key(s).substr(0, 6);
+    return name + "#" + config_key(s).substr(0, 6);
   };
   // (suite, setting, learner label) -> seed -> split -> the run that scored it. A cell's split is scored by one run:
   // byte-equal scores from two files (a copy) count once; different scores are an error naming both files.
@@ -299,7 +302,7 @@ json build_leaderboard(const LoadedRuns& loaded, const BootstrapDef& bootstrap) 
   std::set<std::string> seen_missing;
   for (const json& c : loaded.planned) {
     const std::string base = c.value("suite", "") + "|" + c.value("setting", "") + "|" +
-                             learner_label(c.value("learner", ""), c.value("variant", "")) + "|";
+                             learner_label(c.value("learner", ""), c.value("variant", ""), c.value("budget", "")) + "|";
     const std::string seed = "|" + std::to_string(c.value("seed", 0));
     bool found = present_any.count(base + seed) > 0;
     if (c.contains("learner_config_hash"))
@@ -335,7 +338,8 @@ json build_leaderboard(const LoadedRuns& loaded, const BootstrapDef& bootstrap) 
 std::string format_leaderboard(const json& lb, const std::string& format) {
   if (format == "json") return lb.dump(1) + "\n";
   if (format != "text" && format != "md")
-    throw InputError("unknown format '" + format + "'; expected one of: text, md, json");
+    throw InputError("unknown format '" + format +
+                     "'; expected one of: text, md, json (the command line also writes html)");
   const bool md = format == "md";
   // Rows: (suite, setting, learner) for condition "all"; columns: splits.
   std::map<std::tuple<std::string, std::string, std::string>, std::map<std::string, const json*>> rows;

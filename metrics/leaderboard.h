@@ -17,8 +17,11 @@ inline constexpr int kLeaderboardSchemaVersion = 2;
 /// Runs of an older protocol (no validation split) are listed as excluded, never scored.
 inline constexpr int kProtocolVersion = 2;
 
-/// "<learner>" or "<learner>+<variant>": a configuration's run folder and leaderboard row (run --variant).
-std::string learner_label(const std::string& learner, const std::string& variant);
+/// The budget a run's label leaves unsaid.
+inline constexpr const char* kDefaultBudget = "quick";
+/// "<learner>", "<learner>+<variant>" (run --variant), and "@<budget>" after either for a budget other than quick:
+/// a configuration's run folder and leaderboard row.
+std::string learner_label(const std::string& learner, const std::string& variant, const std::string& budget = "");
 
 /// Checks a run file's structure; throws InputError naming `source` and the field.
 void validate_run(const json& run, const std::string& source);

@@ -14,6 +14,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtorch-dev libopenblas0-pthread   # networks, autograd (1.13.1); OpenBLAS or it is 3.5x slower
   libmujoco-dev libqhull-dev          # MuJoCo 2.2.2; its CMake config needs libqhull_r headers
+  chromium                            # the HTML leaderboard's check in a headless browser
 )
 
 missing=()

@@ -9,8 +9,10 @@
 #include <filesystem>
 #include <iostream>
 
+#include "benchmark/campaign.h"
 #include "benchmark/learner.h"
 #include "benchmark/render.h"
+#include "benchmark/report.h"
 #include "benchmark/runner.h"
 #include "metrics/compare.h"
 #include "metrics/curves.h"
@@ -31,16 +33,6 @@ std::string shard_from_environment() {
   if (!env("OMPI_COMM_WORLD_RANK").empty()) return env("OMPI_COMM_WORLD_RANK") + "/" + env("OMPI_COMM_WORLD_SIZE");
   if (!env("PMI_RANK").empty()) return env("PMI_RANK") + "/" + env("PMI_SIZE");
   throw InputError("--shard auto: no SLURM_ARRAY_TASK_ID/COUNT, OMPI_COMM_WORLD_RANK/SIZE or PMI_RANK/SIZE set");
-}
-
-std::vector<std::pair<std::string, std::string>> parse_learner_options(const std::vector<std::string>& flags) {
-  std::vector<std::pair<std::string, std::string>> out;
-  for (const std::string& kv : flags) {
-    const size_t eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0) throw InputError("--learner-option '" + kv + "' must be key=value");
-    out.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-  }
-  return out;
 }
 
 void parse_shard(std::string s, RunRequest& req) {
@@ -71,7 +63,7 @@ Dataset dataset_for(const Suite& suite, const std::string& setting, const std::s
 // --jobs N: N child processes of this binary, each running shard i/N of the plan with one thread, then one
 // leaderboard over everything. Processes, not threads: two torch threads in one process ran several times slower
 // on 2 vCPUs, two one-thread processes each kept full speed.
-int run_jobs(int jobs, int argc, char** argv, const RunRequest& req, bool quiet) {
+int run_jobs(int jobs, int argc, char** argv, const std::string& out_dir, bool quiet, bool shard_children) {
   std::vector<pid_t> children;
   for (int i = 0; i < jobs; ++i) {
     std::vector<std::string> args;
@@ -84,9 +76,8 @@ int run_jobs(int jobs, int argc, char** argv, const RunRequest& req, bool quiet)
       if (s.rfind("--jobs=", 0) == 0 || s.rfind("--shard=", 0) == 0) continue;
       args.push_back(s);
     }
-    for (const std::string& extra : {std::string("--shard"), std::to_string(i) + "/" + std::to_string(jobs),
-                                     std::string("--quiet"), std::string("--no-progress")})
-      args.push_back(extra);
+    if (shard_children) args.insert(args.end(), {"--shard", std::to_string(i) + "/" + std::to_string(jobs)});
+    args.insert(args.end(), {"--quiet", "--no-progress"});
     std::vector<char*> cargs;
     for (std::string& s : args) cargs.push_back(s.data());
     cargs.push_back(nullptr);
@@ -101,12 +92,11 @@ int run_jobs(int jobs, int argc, char** argv, const RunRequest& req, bool quiet)
     ::waitpid(pid, &status, 0);
     failed += !(WIFEXITED(status) && WEXITSTATUS(status) == 0);
   }
-  const metrics::LoadedRuns loaded = metrics::load_runs({req.out_dir});
+  const metrics::LoadedRuns loaded = metrics::load_runs({out_dir});
   const json board = metrics::build_leaderboard(loaded, metrics::BootstrapDef{});
-  write_json_file(req.out_dir + "/leaderboard.json", board);
+  write_json_file(out_dir + "/leaderboard.json", board);
   if (!quiet) std::cout << metrics::format_leaderboard(board, "text") << std::flush;
-  std::fprintf(stderr, "osil-bench: %d worker(s) finished, %d failed; results in %s\n", jobs, failed,
-               req.out_dir.c_str());
+  std::fprintf(stderr, "osil-bench: %d worker(s) finished, %d failed; results in %s\n", jobs, failed, out_dir.c_str());
   return failed ? 1 : 0;
 }
 
@@ -200,6 +190,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   run->add_flag("--no-progress", no_progress, "No progress bar");
   run->add_flag("--quiet", quiet, "Do not print the table");
+  std::string run_plan_path;
+  bool dry_run = false;
+  run->add_option("--plan", run_plan_path,
+                  "Run the cells of this plan file (from `plan --write`) that have no finished run file yet; "
+                  "workers claim cells, so any number of runs may share a plan");
+  run->add_flag("--dry-run", dry_run, "With --plan: list the cells still to run and why, run none");
   int jobs = 1;
   run->add_option("--jobs", jobs, "Worker processes, one thread each (cells are split between them)")
       ->capture_default_str()
@@ -218,11 +214,21 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("--first-seed", first_seed, "First run seed")
       ->capture_default_str()
       ->check(CLI::Range(0, 1000000));
+  std::string plan_write, plan_description;
+  plan_cmd->add_option("--write", plan_write,
+                       "Add these cells to this plan file (created when missing; a cell with the same run file is "
+                       "replaced) instead of printing them");
+  plan_cmd->add_option("--description", plan_description, "With --write: what the plan is for");
 
   std::vector<std::string> inputs;
   auto* lb = app.add_subcommand("leaderboard", "Merge run files into a table (mean ± s.e. and IQM with bootstrap CI)");
   lb->add_option("inputs", inputs, "Run files or folders")->required();
-  lb->add_option("--format", format, "text, md or json")->capture_default_str();
+  lb->add_option("--format", format, "text, md, json or html (one self-contained page with the figures inline)")
+      ->capture_default_str();
+  std::string figures_dir;
+  lb->add_option("--figures", figures_dir,
+                 "Also draw the figures (VPAM: success with and without obstacles per map and coords; learning "
+                 "curves on val per setting) as SVG files into this folder");
   int reps = 50000;
   uint64_t bootstrap_seed = 0;
   lb->add_option("--reps", reps, "Bootstrap repetitions")->capture_default_str()->check(CLI::Range(0, 10000000));
@@ -318,6 +324,31 @@ int main(int argc, char** argv) {
       req.splits = splits;
       return req;
     };
+    if (run->parsed() && !run_plan_path.empty()) {
+      // Everything about a cell comes from the plan; flags that would choose cells are refused, not ignored.
+      for (const char* flag : {"--suite", "--setting", "--learner", "--seeds", "--budget", "--first-seed", "--out",
+                               "--dataset", "--learner-option", "--variant", "--model", "--splits"})
+        if (run->count(flag) > 0)
+          throw InputError(std::string(flag) + " cannot be combined with --plan (the plan file names every cell)");
+      PlanRunOptions po;
+      po.plan_path = run_plan_path;
+      po.progress = !no_progress;
+      po.force = force;
+      po.dry_run = dry_run;
+      RunRequest shard_req;
+      parse_shard(shard, shard_req);
+      po.shard_index = shard_req.shard_index;
+      po.shard_count = shard_req.shard_count;
+      const PlanFile pf = read_plan_file(run_plan_path);  // validate before starting workers
+      if (jobs > 1 && !dry_run) return run_jobs(jobs, argc, argv, pf.out_dir, quiet, /*shard_children=*/false);
+      const int failed = run_plan(po);
+      if (!dry_run && shard.empty()) {
+        const json board = metrics::build_leaderboard(metrics::load_runs({pf.out_dir}), metrics::BootstrapDef{});
+        write_json_file(pf.out_dir + "/leaderboard.json", board);
+      }
+      return failed ? 1 : 0;
+    }
+    if (dry_run) throw InputError("--dry-run needs --plan");
     if (run->parsed()) {
       RunRequest req = base_request();
       req.dataset_path = dataset_path;
@@ -330,7 +361,7 @@ int main(int argc, char** argv) {
       if (jobs > 1) {
         if (!shard.empty()) throw InputError("--jobs and --shard cannot be combined");
         osil::plan(req);  // validate names before starting workers
-        return run_jobs(jobs, argc, argv, req, quiet);
+        return run_jobs(jobs, argc, argv, req.out_dir, quiet, /*shard_children=*/true);
       }
       std::string table;
       const int failed = osil::run(req, &table);
@@ -341,6 +372,13 @@ int main(int argc, char** argv) {
     if (plan_cmd->parsed()) {
       RunRequest req = base_request();
       req.learner_options = parse_learner_options(learner_options);
+      if (!plan_write.empty()) {
+        if (out.empty()) throw InputError("plan --write needs --out (the folder the plan's runs write to)");
+        const auto added = add_to_plan_file(plan_write, req, plan_description);
+        std::fprintf(stderr, "osil-bench: %zu cells in %s\n", added.size(), plan_write.c_str());
+        return 0;
+      }
+      if (!plan_description.empty()) throw InputError("--description needs --write");
       const auto cells = osil::plan(req);
       for (size_t i = 0; i < cells.size(); ++i)
         std::cout << json{{"index", i},
@@ -363,7 +401,27 @@ int main(int argc, char** argv) {
       def.reps = reps;
       def.seed = bootstrap_seed;
       const json board = metrics::build_leaderboard(loaded, def);
-      std::cout << metrics::format_leaderboard(board, format);
+      if (format != "html") {
+        const std::string text = metrics::format_leaderboard(board, format);  // validates --format first
+        if (!figures_dir.empty()) draw_leaderboard_figures(board, figures_dir);
+        std::cout << text;
+        return 0;
+      }
+      // The page embeds the figures; without --figures they are drawn into a temporary folder and removed.
+      const bool keep = !figures_dir.empty();
+      const std::string dir =
+          keep ? figures_dir
+               : (std::filesystem::temp_directory_path() / ("osil-bench-figures-" + std::to_string(::getpid())))
+                     .string();
+      std::string page;
+      try {
+        page = leaderboard_html(board, draw_leaderboard_figures(board, dir));
+      } catch (...) {
+        if (!keep) std::filesystem::remove_all(dir);
+        throw;
+      }
+      if (!keep) std::filesystem::remove_all(dir);
+      std::cout << page;
       return 0;
     }
     if (compare->parsed()) {

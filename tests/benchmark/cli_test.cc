@@ -180,7 +180,7 @@ TEST(Cli, DdtTrainsAndScoresAtSmokeSize) {
   const Result r =
       cli("run --learner ddt --setting single-map/obstacles/coords --budget smoke --seeds 1 --quiet --out " + out);
   EXPECT_EQ(r.code, 0) << r.output;
-  const std::string cell = out + "/vpam/single-map/obstacles/coords/ddt/seed_0";
+  const std::string cell = out + "/vpam/single-map/obstacles/coords/ddt@smoke/seed_0";
   EXPECT_TRUE(fs::exists(cell + ".json"));
   EXPECT_TRUE(fs::exists(cell + ".model/actor.pt"));
   EXPECT_TRUE(fs::exists(cell + ".ckpt/state.json"));
@@ -241,13 +241,13 @@ TEST(Cli, DdtTrainsAndScoresAtSmokeSize) {
   const std::string base = "run --learner ddt --setting single-map/obstacles/coords --budget smoke --quiet ";
   const std::string rescored = tmp("ddt-rescored"), sampled = tmp("ddt-sampled"), sampled2 = tmp("ddt-sampled2");
   for (const std::string& d : {rescored, sampled, sampled2}) fs::remove_all(d);
-  const std::string tail = "/vpam/single-map/obstacles/coords/ddt/seed_0.json";
+  const std::string tail = "/vpam/single-map/obstacles/coords/ddt@smoke/seed_0.json";
   ASSERT_EQ(cli(base + "--seeds 1 --model " + cell + ".model --out " + rescored).code, 0);
   const osil::json again = osil::read_json_file(rescored + tail);
   EXPECT_EQ(again["episodes"], run["episodes"]);
   EXPECT_EQ(again["spec"]["model"]["path"], cell + ".model");
   EXPECT_EQ(again["protocol"]["actions"], "deterministic");
-  EXPECT_FALSE(fs::exists(rescored + "/vpam/single-map/obstacles/coords/ddt/seed_0.model"));  // nothing trained
+  EXPECT_FALSE(fs::exists(rescored + "/vpam/single-map/obstacles/coords/ddt@smoke/seed_0.model"));  // nothing trained
   for (const std::string& d : {sampled, sampled2}) {
     const Result s = cli(base + "--seeds 1 --model " + cell + ".ckpt --learner-option eval_policy=sample --out " + d);
     ASSERT_EQ(s.code, 0) << s.output;
@@ -279,13 +279,13 @@ TEST(Cli, MujocoSuitesRunThroughTheSameRunner) {
       cli("run --suite metaworld --setting sweep/disturbance --learner replay --budget smoke --seeds 1 --quiet --out " +
           out);
   EXPECT_EQ(r.code, 0) << r.output;
-  EXPECT_TRUE(fs::exists(out + "/metaworld/sweep/disturbance/replay/seed_0.json"));
+  EXPECT_TRUE(fs::exists(out + "/metaworld/sweep/disturbance/replay@smoke/seed_0.json"));
   // DDT on other observation and action sizes than VPAM's (10 and 2 -> Pusher's 23 and 7), with the same code.
   r = cli(
       "run --suite gymnasium --setting pusher/no-disturbance --learner ddt --budget smoke --seeds 1 --quiet --out " +
       out);
   EXPECT_EQ(r.code, 0) << r.output;
-  EXPECT_TRUE(fs::exists(out + "/gymnasium/pusher/no-disturbance/ddt/seed_0.model/actor.pt"));
+  EXPECT_TRUE(fs::exists(out + "/gymnasium/pusher/no-disturbance/ddt@smoke/seed_0.model/actor.pt"));
   const std::string png = tmp("mw.png");
   r = cli("render --suite metaworld --setting shelf-place/disturbance --budget smoke --demo 2 --learner match --out " +
           png);
@@ -307,7 +307,7 @@ TEST(Cli, PluginLearnerRunsThroughTheCli) {
       " run --learner tiny-straight --setting single-map/no-obstacles/coords --budget smoke --seeds 1 --quiet --out " +
       out);
   EXPECT_EQ(r.code, 0) << r.output;
-  EXPECT_TRUE(fs::exists(out + "/vpam/single-map/no-obstacles/coords/tiny-straight/seed_0.json"));
+  EXPECT_TRUE(fs::exists(out + "/vpam/single-map/no-obstacles/coords/tiny-straight@smoke/seed_0.json"));
   r = cli("--plugin /nonexistent/libnothing.so list");
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(lines(r.output), 1);
@@ -326,7 +326,7 @@ TEST(Cli, LearnedBaselinesTrainAndScoreAtSmokeSize) {
     const std::string out = tmp(std::string("learned-") + name);
     Result r = cli(std::string("run --learner ") + name + small + " --out " + out);
     EXPECT_EQ(r.code, 0) << r.output;
-    const std::string run = out + "/vpam/single-map/no-obstacles/coords/" + name + "/seed_0.json";
+    const std::string run = out + "/vpam/single-map/no-obstacles/coords/" + name + "@smoke/seed_0.json";
     ASSERT_TRUE(fs::exists(run)) << r.output;
     const osil::json j = osil::read_json_file(run);
     EXPECT_EQ(j["spec"]["learner_config"]["method"], name);
@@ -343,12 +343,68 @@ TEST(Cli, LearnedBaselinesTrainAndScoreAtSmokeSize) {
           "--seeds 1 --quiet --learner-option env_steps=400 --out " +
           mj);
   EXPECT_EQ(on_mujoco.code, 0) << on_mujoco.output;
-  EXPECT_TRUE(fs::exists(mj + "/gymnasium/reacher/disturbance/dcrl/seed_0.json")) << on_mujoco.output;
+  EXPECT_TRUE(fs::exists(mj + "/gymnasium/reacher/disturbance/dcrl@smoke/seed_0.json")) << on_mujoco.output;
   const std::string out = tmp("kit-plugin");
   const Result r = cli(std::string("--plugin ") + OSIL_TEST_KIT_PLUGIN_PATH + " run --learner dcrl-plugin" + small +
                        " --out " + out);
   EXPECT_EQ(r.code, 0) << r.output;
-  EXPECT_TRUE(fs::exists(out + "/vpam/single-map/no-obstacles/coords/dcrl-plugin/seed_0.json")) << r.output;
+  EXPECT_TRUE(fs::exists(out + "/vpam/single-map/no-obstacles/coords/dcrl-plugin@smoke/seed_0.json")) << r.output;
 }
 
 }  // namespace
+
+// A campaign as a lab would run one: a plan file of two learners, two workers, the leaderboard page from the results.
+TEST(Cli, CampaignRunsAPlanWithTwoWorkersAndThePageShowsIt) {
+  const std::string out = tmp("campaign");
+  fs::remove_all(out);
+  const std::string plan = out + "/plans/c.plan.json";
+  const std::string common = " --budget smoke --out " + out + " --write " + plan;
+  ASSERT_EQ(cli("plan --learner replay --setting single-map/no-obstacles/coords --setting single-map/obstacles/coords "
+                "--seeds 2 --description test" +
+                common)
+                .code,
+            0);
+  ASSERT_EQ(cli("plan --learner ddt --setting single-map/obstacles/coords --seeds 1" + common).code, 0);
+  ASSERT_EQ(cli("plan --learner match --setting single-map/obstacles/coords --seeds 1 --first-seed 5" + common).code,
+            0);
+  // Flags that choose cells have no place beside --plan.
+  for (const std::string bad : {" --setting single-map/obstacles/coords", " --learner ddt", " --budget quick"}) {
+    const Result r = cli("run --plan " + plan + bad);
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.output;
+    EXPECT_EQ(lines(r.output), 1) << r.output;
+  }
+  Result dry = cli("run --plan " + plan + " --dry-run");
+  EXPECT_EQ(dry.code, 0);
+  EXPECT_EQ(lines(dry.output), 6) << dry.output;
+  // Run all but match's cell: remove it from the plan for the run, keep it in the committed plan.
+  osil::json partial = osil::read_json_file(plan);
+  partial["cells"].erase(partial["cells"].size() - 1);
+  const std::string run_plan = out + "/run.plan.json";
+  osil::write_json_file(run_plan, partial);
+  const Result r = cli("run --plan " + run_plan + " --jobs 2 --quiet");
+  ASSERT_EQ(r.code, 0) << r.output;
+  dry = cli("run --plan " + run_plan + " --dry-run");
+  EXPECT_EQ(lines(dry.output), 0) << dry.output;
+  EXPECT_TRUE(fs::exists(out + "/vpam/single-map/obstacles/coords/ddt@smoke/seed_0.curve.jsonl"));
+  EXPECT_FALSE(fs::exists(out + "/vpam/single-map/obstacles/coords/ddt@smoke/seed_0.claim"));
+
+  // The leaderboard lists the planned cell still missing; the page shows every learner and setting and the figures.
+  const Result md = cli("leaderboard " + out + "/vpam " + out + "/plans --format md --reps 200");
+  EXPECT_NE(md.output.find("Missing cells (planned, no result yet): 1"), std::string::npos) << md.output;
+  const std::string figures = out + "/figures", page = out + "/page.html";
+  const Result html = cli("leaderboard " + out + "/vpam " + out + "/plans --format html --reps 200 --figures " +
+                          figures + " > " + page);
+  ASSERT_EQ(html.code, 0) << html.output;
+  EXPECT_GT(fs::file_size(figures + "/vpam-single-map-coords-bars.svg"), 1000u);
+  EXPECT_GT(fs::file_size(figures + "/vpam-single-map-obstacles-coords-smoke-curves.svg"), 1000u);
+  const std::string text = osil::read_file(page);
+  for (const char* s : {"replay", "ddt", "single-map/obstacles/coords", "single-map/no-obstacles/coords",
+                        "Missing cells", "data:image/svg+xml;base64,"})
+    EXPECT_NE(text.find(s), std::string::npos) << s;
+  EXPECT_EQ(cli("leaderboard " + out + "/vpam --format pdf").code, 2);
+  // In a real browser: it loads from disk, every figure decodes, no console error.
+  const std::string check = std::string(OSIL_SOURCE_DIR_FOR_TESTS) + "/scripts/check-leaderboard-html.sh " + page +
+                            " replay ddt single-map/obstacles/coords single-map/no-obstacles/coords";
+  const int status = std::system((check + " > " + out + "/check.log 2>&1").c_str());
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 0) << osil::read_file(out + "/check.log");
+}

@@ -115,7 +115,8 @@ TEST(Runner, BadRequestsFailBeforeWriting) {
   EXPECT_FALSE(fs::exists(out));
 }
 
-// A named variant is a folder and a leaderboard row of its own beside the learner's defaults; a name that is not a
+// A named variant is a folder and a leaderboard row of its own beside the learner's defaults (and so is a budget); a
+// name that is not a
 // plain folder name is refused before anything is written.
 TEST(Runner, AVariantIsItsOwnFolderAndLeaderboardRow) {
   const std::string out = fresh_dir("variant");
@@ -126,13 +127,14 @@ TEST(Runner, AVariantIsItsOwnFolderAndLeaderboardRow) {
   ASSERT_EQ(run(base), 0);
   ASSERT_EQ(run(named), 0);
   const Cell cell = plan(named).front();
-  EXPECT_EQ(fs::path(cell.path).parent_path().filename(), "match+ray-length=1.5");
+  // A budget other than quick is part of the name too: a smoke run never sits in a quick run's folder or row.
+  EXPECT_EQ(fs::path(cell.path).parent_path().filename(), "match+ray-length=1.5@smoke");
   EXPECT_EQ(read_json_file(cell.path)["spec"]["variant"], "ray-length=1.5");
   EXPECT_FALSE(read_json_file(plan(base).front().path)["spec"].contains("variant"));
   const json lb = metrics::build_leaderboard(metrics::load_runs({out}), {});
   std::set<std::string> rows;
   for (const json& e : lb["entries"]) rows.insert(e["learner"].get<std::string>());
-  EXPECT_EQ(rows, (std::set<std::string>{"match", "match+ray-length=1.5"}));
+  EXPECT_EQ(rows, (std::set<std::string>{"match@smoke", "match+ray-length=1.5@smoke"}));
   for (const std::string& bad : std::vector<std::string>{"a/b", "..", "x y", std::string(65, 'v')}) {
     RunRequest r = smoke_request(fresh_dir("variant-bad"));
     r.variant = bad;

@@ -78,7 +78,7 @@ TEST(Leaderboard, MeanSeAndIqmOverSeeds) {
 }
 
 TEST(Leaderboard, ConfigurationsOfOneLearnerAreSeparateRows) {
-  // Two DDT configurations with the same seeds: two rows labelled by config hash, not one row and duplicates.
+  // Two DDT configurations with the same seeds: two rows labelled by config hash (#), not one row and duplicates.
   LoadedRuns runs;
   for (int s = 0; s < 2; ++s)
     for (const auto& [hash, seen] : {std::pair<std::string, double>{"aaaaaa11", 0.9}, {"bbbbbb22", 0.3}}) {
@@ -96,7 +96,7 @@ TEST(Leaderboard, ConfigurationsOfOneLearnerAreSeparateRows) {
   std::map<std::string, double> seen;
   for (const json& x : lb["entries"])
     if (x["split"] == "seen" && x["condition"] == "all") seen[x["learner"]] = x["success"]["mean"];
-  EXPECT_EQ(seen, (std::map<std::string, double>{{"ddt@aaaaaa", 0.9}, {"ddt@bbbbbb", 0.3}, {"match", 1.0}}));
+  EXPECT_EQ(seen, (std::map<std::string, double>{{"ddt#aaaaaa", 0.9}, {"ddt#bbbbbb", 0.3}, {"match", 1.0}}));
 }
 
 // Val and test splits are kept apart: in separate tables and separate aggregates.

@@ -1,0 +1,66 @@
+#!/usr/bin/env python3
+"""What a campaign costs: per learner row of a plan file, the cells done, their measured training and evaluation
+time (each run file's `timing`, one process on one core), and what the missing cells would cost at the done cells'
+mean. Usage: scripts/campaign_cost.py results/plans/vpam-leaderboard.plan.json [--md]"""
+import json
+import os
+import sys
+
+
+def label(cell):
+    name = cell["learner"] + ("+" + cell["variant"] if cell.get("variant") else "")
+    return name + ("" if cell.get("budget", "quick") == "quick" else "@" + cell["budget"])
+
+
+def main():
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    md = "--md" in sys.argv
+    if len(args) != 1:
+        sys.exit(__doc__)
+    with open(args[0]) as f:
+        plan = json.load(f)
+    rows = {}
+    for cell in plan["cells"]:
+        row = rows.setdefault(label(cell), {"planned": 0, "done": 0, "train_s": 0.0, "eval_s": 0.0, "cpus": set()})
+        row["planned"] += 1
+        path = cell["path"]
+        if not os.path.exists(path):
+            continue
+        with open(path) as f:
+            run = json.load(f)
+        spec = run.get("spec", {})
+        if run.get("status") != "ok" or spec.get("plan_config_hash", spec.get("learner_config_hash")) != cell[
+                "learner_config_hash"] or spec.get("splits") != cell["splits"]:
+            continue
+        row["done"] += 1
+        row["train_s"] += run["timing"]["train_s"]
+        row["eval_s"] += run["timing"]["eval_s"]
+        row["cpus"].add(run.get("provenance", {}).get("context", {}).get("cpu_model", "?"))
+    header = ["row", "cells done / planned", "train h (done)", "eval h (done)", "h per cell", "h to finish (est.)"]
+    table = []
+    total_done = total_left = 0.0
+    for name, r in rows.items():
+        spent = (r["train_s"] + r["eval_s"]) / 3600
+        per = spent / r["done"] if r["done"] else float("nan")
+        left = per * (r["planned"] - r["done"]) if r["done"] else float("nan")
+        total_done += spent
+        total_left += 0 if left != left else left
+        table.append([name, f"{r['done']} / {r['planned']}", f"{r['train_s'] / 3600:.2f}", f"{r['eval_s'] / 3600:.2f}",
+                      "–" if per != per else f"{per:.2f}", "–" if left != left else f"{left:.1f}"])
+    table.append(["all", f"{sum(r['done'] for r in rows.values())} / {sum(r['planned'] for r in rows.values())}",
+                  "", "", "", f"{total_left:.1f} (rows with a done cell)"])
+    if md:
+        print("| " + " | ".join(header) + " |")
+        print("|" + "---|" * len(header))
+        for t in table:
+            print("| " + " | ".join(t) + " |")
+    else:
+        widths = [max(len(str(x[i])) for x in [header] + table) for i in range(len(header))]
+        for t in [header] + table:
+            print("  ".join(str(x).ljust(w) for x, w in zip(t, widths)))
+    print(f"\ncore-hours spent on done cells: {total_done:.1f}; CPUs: "
+          f"{', '.join(sorted(set().union(*[r['cpus'] for r in rows.values()])))}")
+
+
+if __name__ == "__main__":
+    main()

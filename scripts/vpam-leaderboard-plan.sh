@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Writes the VPAM leaderboard campaign's plan (docs/results-vpam.md): every learner on all eight settings at the quick
+# budget, 3 seeds, one configuration per learner (chosen on val: results/config-choices/, docs/results-vpam.md), plus
+# the labelled extra rows. Run its missing cells with:
+#   ./osil-bench run --plan results/plans/vpam-leaderboard.plan.json --jobs 2
+# and see what is still missing with:
+#   ./osil-bench leaderboard results/vpam results/plans --format md
+set -euo pipefail
+cd "$(dirname "$0")/.."
+plan=results/plans/vpam-leaderboard.plan.json
+rm -f "$plan"
+add() { ./osil-bench plan --suite vpam --out results --seeds 3 --write "$plan" "$@"; }
+
+add --learner replay --budget quick \
+  --description "The VPAM leaderboard: ddt, dcrl, cbmrl, trans4osil, replay and match on all eight settings at the quick budget, 3 seeds, one configuration per learner chosen on val (docs/results-vpam.md); extra rows labelled by variant and budget. Written by scripts/vpam-leaderboard-plan.sh."
+add --learner match --budget quick
+add --learner ddt --budget quick ${OSIL_DDT_CHOICE:-}
+add --learner dcrl --budget quick ${OSIL_DCRL_CHOICE:-}
+add --learner cbmrl --budget quick ${OSIL_CBMRL_CHOICE:-}
+add --learner trans4osil --budget quick ${OSIL_TRANS4OSIL_CHOICE:-}
+# Extra, labelled row: DDT's obstacle recipe at the standard budget on the setting it was built for.
+add --learner ddt --budget standard --variant obstacles-bc --learner-option recipe=obstacles-bc \
+  --setting single-map/obstacles/coords
+echo "osil-bench: wrote $plan" >&2
