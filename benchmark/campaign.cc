@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
 
 #include "metrics/scores.h"
 #include "suites/core/error.h"
@@ -288,8 +289,15 @@ int run_plan(const PlanRunOptions& options) {
   std::vector<size_t> order;
   for (size_t i = 0; i < pf.cells.size(); ++i)
     if (static_cast<int>(i % static_cast<size_t>(options.shard_count)) == options.shard_index) order.push_back(i);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](size_t a, size_t b) { return pf.cells[a].cell.seed < pf.cells[b].cell.seed; });
+  // Seed-major, then setting-major (settings in the order the plan first names them): a partial campaign has whole
+  // seeds, and within a seed every learner of a setting before the next setting.
+  std::map<std::string, size_t> setting_rank;
+  for (const PlanCell& pc : pf.cells) setting_rank.emplace(pc.cell.suite + "|" + pc.cell.setting, setting_rank.size());
+  const auto rank = [&](size_t i) {
+    return std::make_pair(pf.cells[i].cell.seed,
+                          setting_rank.at(pf.cells[i].cell.suite + "|" + pf.cells[i].cell.setting));
+  };
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return rank(a) < rank(b); });
 
   int done = 0, ran = 0, failed = 0, elsewhere = 0;
   for (size_t k = 0; k < order.size(); ++k) {

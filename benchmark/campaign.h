@@ -47,8 +47,9 @@ struct PlanRunOptions {
   bool dry_run = false;  ///< Print the cells that would run, run none.
 };
 
-/// Runs the plan's missing cells one after another, claiming each first. Seed-major order: every cell's seed 0
-/// before any seed 1, so a partial campaign has whole seeds. Returns the number of cells that failed.
+/// Runs the plan's missing cells one after another, claiming each first. Seed-major order (every cell's seed 0
+/// before any seed 1, so a partial campaign has whole seeds), then setting by setting, each setting's learners in
+/// plan order. Returns the number of cells that failed.
 int run_plan(const PlanRunOptions& options);
 
 }  // namespace osil

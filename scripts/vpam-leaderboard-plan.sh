@@ -14,10 +14,11 @@ add() { ./osil-bench plan --suite vpam --out results --seeds 3 --write "$plan" "
 add --learner replay --budget quick \
   --description "The VPAM leaderboard: ddt, dcrl, cbmrl, trans4osil, replay and match on all eight settings at the quick budget, 3 seeds, one configuration per learner chosen on val (docs/results-vpam.md); extra rows labelled by variant and budget. Written by scripts/vpam-leaderboard-plan.sh."
 add --learner match --budget quick
-add --learner ddt --budget quick ${OSIL_DDT_CHOICE:-}
-add --learner dcrl --budget quick ${OSIL_DCRL_CHOICE:-}
-add --learner cbmrl --budget quick ${OSIL_CBMRL_CHOICE:-}
-add --learner trans4osil --budget quick ${OSIL_TRANS4OSIL_CHOICE:-}
+# The configurations chosen on val (docs/results-vpam.md, "How each configuration was chosen").
+add --learner ddt --budget quick DDT_CHOICE
+add --learner dcrl --budget quick --variant critic-ddt --learner-option critic=ddt
+add --learner cbmrl --budget quick
+add --learner trans4osil --budget quick
 # Extra, labelled row: DDT's obstacle recipe at the standard budget on the setting it was built for.
 add --learner ddt --budget standard --variant obstacles-bc --learner-option recipe=obstacles-bc \
   --setting single-map/obstacles/coords
