@@ -15,11 +15,12 @@ add --learner replay --budget quick \
   --description "The VPAM leaderboard: ddt, dcrl, cbmrl, trans4osil, replay and match on all eight settings at the quick budget, 3 seeds, one configuration per learner chosen on val (docs/results-vpam.md); extra rows labelled by variant and budget. Written by scripts/vpam-leaderboard-plan.sh."
 add --learner match --budget quick
 # The configurations chosen on val (docs/results-vpam.md, "How each configuration was chosen").
-add --learner ddt --budget quick DDT_CHOICE
+add --learner ddt --budget quick --variant obstacles-bc --learner-option recipe=obstacles-bc
 add --learner dcrl --budget quick --variant critic-ddt --learner-option critic=ddt
 add --learner cbmrl --budget quick
 add --learner trans4osil --budget quick
-# Extra, labelled row: DDT's obstacle recipe at the standard budget on the setting it was built for.
+# Extra, labelled rows: DDT's quick preset where it was first run, and its obstacle recipe at the standard budget on the setting it was built for.
 add --learner ddt --budget standard --variant obstacles-bc --learner-option recipe=obstacles-bc \
   --setting single-map/obstacles/coords
+add --learner ddt --budget quick --setting single-map/no-obstacles/coords
 echo "osil-bench: wrote $plan" >&2
