@@ -82,8 +82,7 @@ ReportFigure draw_pair_bars(const EntryMap& m, const std::string& map, const std
   cairo_t* cr = surface.cr;
   const std::string title = map + ", " + (coords == "coords" ? "with" : "without") + " coordinates";
   surface.title(title + ": success per learner without and with unforeseen obstacles",
-                "bars: mean over seeds, whiskers: standard error; above each learner: the change of " + test +
-                    " success from no obstacles to obstacles");
+                "bars: mean over seeds, whiskers: standard error; %: " + test + " with obstacles against without");
   const double oy = render_detail::kTitleHeight + kTop, ox = kLeft;
   const auto py = [&](double y) { return oy + kPlotH * (1.0 - y); };
   cairo_set_font_size(cr, 11);
