@@ -15,7 +15,11 @@ add --learner replay --budget quick \
   --description "The VPAM leaderboard: ddt, dcrl, cbmrl, trans4osil, replay and match on all eight settings at the quick budget, 3 seeds, one configuration per learner chosen on val (docs/results-vpam.md); extra rows labelled by variant and budget. Written by scripts/vpam-leaderboard-plan.sh."
 add --learner match --budget quick
 # The configurations chosen on val (docs/results-vpam.md, "How each configuration was chosen").
-add --learner ddt --budget quick --variant obstacles-bc --learner-option recipe=obstacles-bc
+# DDT's recipe needs the agent's position (its attention prior and its nearest-step cloning): the four settings with
+# coordinates. Its configuration without coordinates is still to be chosen on val (docs/results-vpam.md).
+add --learner ddt --budget quick --variant obstacles-bc --learner-option recipe=obstacles-bc \
+  --setting single-map/no-obstacles/coords --setting single-map/obstacles/coords \
+  --setting multi-map/no-obstacles/coords --setting multi-map/obstacles/coords
 add --learner dcrl --budget quick --variant critic-ddt --learner-option critic=ddt
 add --learner cbmrl --budget quick
 add --learner trans4osil --budget quick
