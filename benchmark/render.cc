@@ -12,6 +12,7 @@
 
 #include "benchmark/render_surface.h"
 #include "benchmark/runner.h"
+#include "metrics/table.h"
 #include "suites/core/error.h"
 #include "suites/core/io.h"
 #include "suites/core/rollout.h"
@@ -76,6 +77,25 @@ Surface::~Surface() {
   cairo_surface_destroy(surface_);
   std::error_code ignored;
   std::filesystem::remove(out_ + ".tmp", ignored);
+}
+
+void text_at(cairo_t* cr, double x, double y, const std::string& s, double align) {
+  cairo_text_extents_t e;
+  cairo_text_extents(cr, s.c_str(), &e);
+  cairo_move_to(cr, x - align * e.x_advance, y);
+  cairo_show_text(cr, s.c_str());
+}
+
+void success_axis(cairo_t* cr, double ox, double oy, double w, double h) {
+  cairo_set_line_width(cr, 1);
+  cairo_set_font_size(cr, 11);
+  for (int i = 0; i <= 5; ++i) {
+    const double y = oy + h * (1.0 - i / 5.0);
+    cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
+    cairo_move_to(cr, ox, y), cairo_line_to(cr, ox + w, y), cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    text_at(cr, ox - 6, y + 4, metrics::fixed(i / 5.0, 1), 1.0);
+  }
 }
 
 void Surface::title(const std::string& line1, const std::string& line2) {

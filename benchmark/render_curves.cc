@@ -31,13 +31,6 @@ double tick_step(double hi, int n) {
   return 10 * p;
 }
 
-void text_at(cairo_t* cr, double x, double y, const std::string& s, double align) {
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s.c_str(), &e);
-  cairo_move_to(cr, x - align * e.x_advance, y);
-  cairo_show_text(cr, s.c_str());
-}
-
 }  // namespace
 
 void draw_curves(const json& curves, const std::string& out, const std::string& title) {
@@ -68,26 +61,18 @@ void draw_curves(const json& curves, const std::string& out, const std::string& 
     const auto px = [&](double x) { return ox + kPlotW * x / x_max; };
     const auto py = [&](double y) { return oy + kPlotH * (1.0 - y); };
     // Grid and axes.
-    cairo_set_line_width(cr, 1);
-    cairo_set_font_size(cr, 11);
-    for (int i = 0; i <= 5; ++i) {
-      const double y = i / 5.0;
-      cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
-      cairo_move_to(cr, ox, py(y)), cairo_line_to(cr, ox + kPlotW, py(y)), cairo_stroke(cr);
-      cairo_set_source_rgb(cr, 0, 0, 0);
-      text_at(cr, ox - 6, py(y) + 4, metrics::fixed(y, 1), 1.0);
-    }
+    render_detail::success_axis(cr, ox, oy, kPlotW, kPlotH);
     for (double x = 0; x <= x_max + 1e-9 * x_max; x += step) {
       cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
       cairo_move_to(cr, px(x), oy), cairo_line_to(cr, px(x), oy + kPlotH), cairo_stroke(cr);
       cairo_set_source_rgb(cr, 0, 0, 0);
-      text_at(cr, px(x), oy + kPlotH + 15, metrics::compact_count(x), 0.5);
+      render_detail::text_at(cr, px(x), oy + kPlotH + 15, metrics::compact_count(x), 0.5);
     }
     cairo_set_source_rgb(cr, 0, 0, 0);
     cairo_rectangle(cr, ox, oy, kPlotW, kPlotH), cairo_stroke(cr);
     cairo_set_font_size(cr, 12);
-    text_at(cr, ox + kPlotW / 2, oy - 9, m, 0.5);
-    text_at(cr, ox + kPlotW / 2, oy + kPlotH + 34, curves["x"].get<std::string>(), 0.5);
+    render_detail::text_at(cr, ox + kPlotW / 2, oy - 9, m, 0.5);
+    render_detail::text_at(cr, ox + kPlotW / 2, oy + kPlotH + 34, curves["x"].get<std::string>(), 0.5);
 
     for (size_t gi = 0; gi < groups.size(); ++gi) {
       const json& g = groups[gi];
@@ -128,8 +113,9 @@ void draw_curves(const json& curves, const std::string& out, const std::string& 
     cairo_move_to(cr, 10 + kLeft, y - 4), cairo_line_to(cr, 10 + kLeft + 24, y - 4), cairo_stroke(cr);
     cairo_set_source_rgb(cr, 0, 0, 0);
     const size_t n = groups[gi]["runs"].size();
-    text_at(cr, 10 + kLeft + 32, y,
-            groups[gi]["label"].get<std::string>() + "  (" + std::to_string(n) + (n == 1 ? " run)" : " runs)"), 0.0);
+    render_detail::text_at(
+        cr, 10 + kLeft + 32, y,
+        groups[gi]["label"].get<std::string>() + "  (" + std::to_string(n) + (n == 1 ? " run)" : " runs)"), 0.0);
   }
   surface.finish();
 }

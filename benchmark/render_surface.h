@@ -16,6 +16,12 @@ constexpr double kTitleHeight = 40.0;  // [pixels]
 /// The split holding demo `id` ("seen" when none does).
 std::string split_of(const Dataset& d, int id);
 
+/// Text at (x, y): align 0 starts it there, 0.5 centres it, 1 ends it there.
+void text_at(cairo_t* cr, double x, double y, const std::string& s, double align);
+
+/// The success-rate axis of a plot at (ox, oy), w x h pixels: grid lines and labels at 0, 0.2, ..., 1.
+void success_axis(cairo_t* cr, double ox, double oy, double w, double h);
+
 /// A drawing surface for `out` (.svg or .png; anything else is an InputError). finish() writes `out` through a
 /// temporary file and a rename; a surface destroyed unfinished leaves nothing behind.
 class Surface {

@@ -60,13 +60,6 @@ Bar bar_of(const EntryMap& m, const std::string& setting, const std::string& lea
 constexpr double kBarColours[4][3] = {
     {0.62, 0.79, 0.88}, {0.12, 0.47, 0.71}, {1.00, 0.73, 0.47}, {0.85, 0.37, 0.01}};  // light/dark blue, orange
 
-void text_at(cairo_t* cr, double x, double y, const std::string& s, double align) {
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s.c_str(), &e);
-  cairo_move_to(cr, x - align * e.x_advance, y);
-  cairo_show_text(cr, s.c_str());
-}
-
 // Fig. 5 for one map-and-coords pair: per learner, seen and the test split without obstacles, then with them; the
 // drop is the test split's relative change from the obstacle-free setting to the obstacle setting.
 ReportFigure draw_pair_bars(const EntryMap& m, const std::string& map, const std::string& coords,
@@ -85,15 +78,7 @@ ReportFigure draw_pair_bars(const EntryMap& m, const std::string& map, const std
                 "bars: mean over seeds, whiskers: standard error; %: " + test + " with obstacles against without");
   const double oy = render_detail::kTitleHeight + kTop, ox = kLeft;
   const auto py = [&](double y) { return oy + kPlotH * (1.0 - y); };
-  cairo_set_font_size(cr, 11);
-  cairo_set_line_width(cr, 1);
-  for (int i = 0; i <= 5; ++i) {
-    const double y = i / 5.0;
-    cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
-    cairo_move_to(cr, ox, py(y)), cairo_line_to(cr, ox + plot_w, py(y)), cairo_stroke(cr);
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    text_at(cr, ox - 6, py(y) + 4, metrics::fixed(y, 1), 1.0);
-  }
+  render_detail::success_axis(cr, ox, oy, plot_w, kPlotH);
   for (size_t li = 0; li < learners.size(); ++li) {
     const std::string& l = learners[li];
     const Bar bars[4] = {bar_of(m, free_setting, l, "seen"), bar_of(m, free_setting, l, test),
@@ -122,8 +107,8 @@ ReportFigure draw_pair_bars(const EntryMap& m, const std::string& map, const std
       double top = 0;
       for (const Bar& b : bars)
         if (!std::isnan(b.mean)) top = std::max(top, b.mean + b.se);
-      text_at(cr, gx + 2 * kBarW, py(std::min(top, 1.0)) - 6, (drop >= 0 ? "+" : "") + metrics::fixed(drop, 0) + "%",
-              0.5);
+      render_detail::text_at(cr, gx + 2 * kBarW, py(std::min(top, 1.0)) - 6,
+                             (drop >= 0 ? "+" : "") + metrics::fixed(drop, 0) + "%", 0.5);
     }
     // The label under its group, turned so that long ones (a variant, a budget) do not run into the next.
     cairo_set_font_size(cr, 12);
@@ -149,7 +134,7 @@ ReportFigure draw_pair_bars(const EntryMap& m, const std::string& map, const std
     cairo_set_source_rgb(cr, 0, 0, 0);
     cairo_text_extents_t e;
     cairo_text_extents(cr, names[b].c_str(), &e);
-    text_at(cr, lx + 16, ly, names[b], 0.0);
+    render_detail::text_at(cr, lx + 16, ly, names[b], 0.0);
     lx += 16 + e.x_advance + 18;
   }
   surface.finish();
