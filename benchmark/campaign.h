@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Campaigns: a committed plan file names every cell of a study (learner, variant, options, setting, budget, seed,
-// splits); `run --plan` runs the cells that have no finished run file yet, in any number of processes on any
-// number of sessions. A cell is done when its run file says status "ok" for the same learner configuration, seed,
-// budget and splits: the code commit is not part of that test, so a campaign survives commits between sessions
-// (each run file records its own commit). Workers claim a cell by creating `<run>/seed_<k>.claim` atomically; a
+// splits); `run --plan` runs the cells that have no finished run file yet, in any number of processes, at once or
+// one after another. A cell is done when its run file says status "ok" for the same learner configuration, seed,
+// budget and splits: the code commit is not part of that test, so a campaign spans commits (each run file records
+// its own commit). Workers claim a cell by creating `<run>/seed_<k>.claim` atomically; a
 // claim whose process is gone (killed) is taken over, and the cell resumes from its training checkpoint.
 #pragma once
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Commits each finished cell of a plan at once (its run file, learning curve and trained model), one commit per cell,
-# so a machine lost between sessions loses at most the cells still training. Only the cell's own files enter the
+# so a machine that is lost loses at most the cells still training. Only the cell's own files enter the
 # commit, whatever else is staged. Usage: scripts/commit-finished-cells.sh PLAN [--watch SECONDS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
