@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 page=docs/results-vpam.md
 # Each learner's configuration of the campaign (scripts/vpam-leaderboard-plan.sh): the row the paper's is set beside.
-rows=(--row ddt=ddt+obstacles-bc --row dcrl=dcrl+critic-ddt)
+rows=(--row ddt=ddt+obstacles-bc --row /no-coords:ddt=ddt --row dcrl=dcrl+critic-ddt)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 ./osil-bench leaderboard results/vpam results/plans --format md >"$work/leaderboard"

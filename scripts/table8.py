@@ -4,7 +4,8 @@
 per setting and learner, the paper's seen / new_demo / new_map and osil-bench's (mean over seeds, n seeds), with the
 budget of each row. The paper's numbers are Table 8 as decoded in the reference notes (3 seeds, 20M env steps).
 --row PAPER=LABEL puts the paper's row of a learner beside the leaderboard row that is that learner's configuration
-(e.g. --row ddt=ddt+obstacles-bc)."""
+(e.g. --row ddt=ddt+obstacles-bc); --row SUFFIX:PAPER=LABEL does so on the settings whose name ends with SUFFIX only,
+and wins there over an unscoped --row (e.g. --row /no-coords:ddt=ddt)."""
 import json
 import sys
 
@@ -41,14 +42,25 @@ def fmt(x):
 
 
 def main():
-    args, rows = [], {}
+    args, scoped = [], []  # scoped: (setting suffix, paper learner, label); "" applies everywhere
     it = iter(sys.argv[1:])
     for a in it:
         if a == "--row":
-            paper_name, label = next(it).split("=", 1)
-            rows[label] = paper_name
+            spec = next(it)
+            scope, _, pair = spec.rpartition(":")
+            paper_name, label = pair.split("=", 1)
+            scoped.append((scope, paper_name, label))
         else:
             args.append(a)
+
+    def rows_for(setting):
+        """label -> paper learner on this setting: an unscoped row, replaced by a scoped one of that learner."""
+        best = {}  # paper learner -> (scope length, label)
+        for scope, paper_name, label in scoped:
+            if setting.endswith(scope) and len(scope) >= best.get(paper_name, (-1, ""))[0]:
+                best[paper_name] = (len(scope), label)
+        return {label: name for name, (_, label) in best.items()}
+
     board = json.load(open(args[0]) if args else sys.stdin)
     ours = {}  # (setting, label) -> split -> (mean, n)
     for e in board["entries"]:
@@ -57,6 +69,7 @@ def main():
     print("| setting | learner | paper: seen / new_demo / new_map | osil-bench: seen / new_demo / new_map | seeds |")
     print("|---|---|---|---|---|")
     for setting in PAPER:
+        rows = rows_for(setting)
         paper_of = {l: l for l in PAPER[setting] if l not in rows.values()}
         paper_of.update({label: name for label, name in rows.items()})
         labels = sorted({l for (s, l) in ours if s == setting} | set(paper_of), key=rank)

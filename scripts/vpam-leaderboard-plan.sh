@@ -16,10 +16,14 @@ add --learner replay --budget quick \
 add --learner match --budget quick
 # The configurations chosen on val (docs/results-vpam.md, "How each configuration was chosen").
 # DDT's recipe needs the agent's position (its attention prior and its nearest-step cloning): the four settings with
-# coordinates. Its configuration without coordinates is still to be chosen on val (docs/results-vpam.md).
+# coordinates. Without coordinates DDT runs its quick preset (the recipe without its position-based parts scored lower
+# on val).
 add --learner ddt --budget quick --variant obstacles-bc --learner-option recipe=obstacles-bc \
   --setting single-map/no-obstacles/coords --setting single-map/obstacles/coords \
   --setting multi-map/no-obstacles/coords --setting multi-map/obstacles/coords
+add --learner ddt --budget quick \
+  --setting single-map/no-obstacles/no-coords --setting single-map/obstacles/no-coords \
+  --setting multi-map/no-obstacles/no-coords --setting multi-map/obstacles/no-coords
 add --learner dcrl --budget quick --variant critic-ddt --learner-option critic=ddt
 add --learner cbmrl --budget quick
 add --learner trans4osil --budget quick
