@@ -155,6 +155,18 @@ int main(int argc, char** argv) {
   demos->add_option("--budget", budget, "smoke gives a small dataset for tests")->capture_default_str();
   demos->add_option("--out", out, "Output file (.json or .cbor)")->required();
 
+  auto* experts = app.add_subcommand(
+      "experts", "How often the suite's expert succeeds on its task's start distribution, with and without the "
+                 "disturbance, per region (JSON)");
+  experts->add_option("--suite", suite_name, "Suite")->capture_default_str();
+  std::vector<std::string> expert_settings;
+  experts->add_option("--setting", expert_settings, "Setting(s); default: every setting of the suite");
+  int expert_variants = 300;
+  experts->add_option("--variants", expert_variants, "Variants to try (a dataset's first draws)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  experts->add_option("--seed", seed, "Dataset seed whose variants are tried")->capture_default_str();
+
   std::vector<std::string> settings;
   auto* run =
       app.add_subcommand("run", "Train and evaluate a learner on every split; write run files and a leaderboard");
@@ -308,6 +320,16 @@ int main(int argc, char** argv) {
       const Dataset d = suite->generate_dataset(setting, seed, parse_budget(budget).dataset_scale);
       save_dataset(d, out);
       std::fprintf(stderr, "osil-bench: wrote %zu demos (%s) to %s\n", d.demos.size(), setting.c_str(), out.c_str());
+      return 0;
+    }
+    if (experts->parsed()) {
+      auto suite = SuiteRegistry::instance().create(suite_name);
+      if (expert_settings.empty())
+        for (const SettingInfo& i : suite->settings()) expert_settings.push_back(i.name);
+      for (const std::string& s : expert_settings) {
+        suite->require_setting(s.substr(0, s.find(':')));
+        std::cout << suite->expert_report(s, expert_variants, seed).dump() << std::endl;
+      }
       return 0;
     }
     // The request `run` and `plan` share.

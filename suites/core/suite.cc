@@ -16,6 +16,10 @@ void Suite::require_setting(const std::string& setting) const {
   throw InputError("unknown setting '" + setting + "' for suite '" + name() + "'; expected one of: " + join(known));
 }
 
+json Suite::expert_report(const std::string&, int, uint64_t) const {
+  throw InputError("suite '" + name() + "' has no expert report (the MuJoCo suites have one)");
+}
+
 SuiteRegistry& SuiteRegistry::instance() {
   static SuiteRegistry registry;
   return registry;

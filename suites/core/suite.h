@@ -34,6 +34,10 @@ class Suite {
   /// Checks a dataset belongs to this suite and setting (dimensions, worlds); throws InputError.
   virtual void validate_dataset(const Dataset& d, const std::string& setting) const = 0;
   virtual std::unique_ptr<Env> make_env(const std::string& setting, const Dataset& d) const = 0;
+  /// How often the suite's expert succeeds on `variants` fresh task variants of a setting (the start distribution
+  /// the dataset generator draws from, before it drops failures), with and without the disturbance, per region of
+  /// the variant space. Throws InputError for a suite without one.
+  virtual json expert_report(const std::string& setting, int variants, uint64_t dataset_seed) const;
   /// Throws InputError listing the known settings when `setting` is not one of them.
   void require_setting(const std::string& setting) const;
 };

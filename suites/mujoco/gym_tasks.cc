@@ -209,8 +209,10 @@ class Pusher : public MjTask {
     for (const char* j : joints) act.push_back(std::string(j) + " torque [N m]");
     d.act_space = box(7, -2, 2, act);
     d.sim_dim = 23;
-    d.start_noise = o.start_noise >= 0 ? o.start_noise : 0.1;
-    d.start_noise_unit = "rad, uniform per arm joint";
+    // Gymnasium's Pusher reset draws no joint angles, only the arm's joint velocities, U(+-0.005) rad/s: an
+    // evaluation episode starts at its demo's state with those velocities drawn again.
+    d.start_noise = o.start_noise >= 0 ? o.start_noise : 0.005;
+    d.start_noise_unit = "rad/s, arm joint velocities redrawn uniform in +-noise (Gymnasium's reset)";
     return d;
   }
 
@@ -231,11 +233,8 @@ class Pusher : public MjTask {
     for (int i = 0; i < m.nv; ++i) d.qvel[i] = i < kPusherArmDofs ? rng.uniform(-0.005, 0.005) : 0.0;
   }
 
-  void perturb_start(double noise, Rng& rng, const mjModel& m, mjData& d) const override {
-    for (int i = 0; i < kPusherArmDofs; ++i) {
-      const double lo = m.jnt_range[2 * i], hi = m.jnt_range[2 * i + 1];
-      d.qpos[i] = std::clamp(d.qpos[i] + rng.uniform(-noise, noise), lo, hi);
-    }
+  void perturb_start(double noise, Rng& rng, const mjModel&, mjData& d) const override {
+    for (int i = 0; i < kPusherArmDofs; ++i) d.qvel[i] = rng.uniform(-noise, noise);
   }
 
   void apply_action(const float* a, const mjModel&, mjData& d) const override {
@@ -245,9 +244,11 @@ class Pusher : public MjTask {
   void observe(const mjModel&, const mjData& d, const EpisodeState&, float* o) const override {
     for (int i = 0; i < 7; ++i) o[i] = static_cast<float>(d.qpos[i]);
     for (int i = 0; i < 7; ++i) o[7 + i] = static_cast<float>(d.qvel[i]);
+    // Gymnasium's get_body_com returns the body's origin (xpos), not its centre of mass: for tips_arm they are
+    // 0.1 m apart along the wrist's x axis.
     int k = 14;
     for (int b : {tips_, object_, goal_})
-      for (int c = 0; c < 3; ++c) o[k++] = static_cast<float>(d.xipos[3 * b + c]);
+      for (int c = 0; c < 3; ++c) o[k++] = static_cast<float>(d.xpos[3 * b + c]);
   }
 
   void sim_state(const float* obs, double* out) const override {
@@ -255,17 +256,24 @@ class Pusher : public MjTask {
   }
 
   double object_goal(const mjData& d) const {
-    return std::hypot(d.xipos[3 * object_] - d.xipos[3 * goal_], d.xipos[3 * object_ + 1] - d.xipos[3 * goal_ + 1]);
+    return std::hypot(d.xpos[3 * object_] - d.xpos[3 * goal_], d.xpos[3 * object_ + 1] - d.xpos[3 * goal_ + 1]);
   }
   bool success(const mjModel&, const mjData& d) const override { return object_goal(d) < kPusherSuccessRadius; }
   void disturb(float*, const mjModel&, mjData& d, EpisodeState& ep) const override { kPush.apply(d, ep); }
   json disturbance_definition() const override { return kPush.to_json(); }
   TrackedPoints tracked(const mjModel&, const mjData& d) const override {
     TrackedPoints p;
-    for (int i = 0; i < 3; ++i)
-      p.effector[i] = d.xipos[3 * tips_ + i], p.object[i] = d.xipos[3 * object_ + i],
-      p.goal[i] = d.xipos[3 * goal_ + i];
+    for (int i = 0; i < 3; ++i)  // the effector: the scoop tips' centre (tips_arm's centre of mass)
+      p.effector[i] = d.xipos[3 * tips_ + i], p.object[i] = d.xpos[3 * object_ + i],
+      p.goal[i] = d.xpos[3 * goal_ + i];
     return p;
+  }
+  // Where the object starts, on a 3 x 3 grid over the start box (world x 0.25-0.65 m, y -0.35 to -0.05 m; the arm's
+  // base is at (0, -0.6)): "x<i>y<j>", i and j from 0 (nearest the base) to 2.
+  std::string variant_region(const std::vector<double>& p) const override {
+    const int i = std::clamp(static_cast<int>((p[1] + 0.2) / (0.4 / 3)), 0, 2);  // x slide in [-0.2, 0.2]
+    const int j = std::clamp(static_cast<int>((p[0] + 0.3) / 0.1), 0, 2);        // y slide in [-0.3, 0]
+    return "x" + std::to_string(i) + "y" + std::to_string(j);
   }
   json success_definition() const override {
     return {{"name", "object_near_goal"},

@@ -90,6 +90,9 @@ class MjTask {
   virtual std::unique_ptr<Expert> make_expert() const = 0;
   virtual std::string expert_name() const = 0;
   virtual int expert_version() const { return 1; }
+  /// The region of the variant space a variant lies in, for per-region expert success (e.g. where Pusher's object
+  /// starts); one region by default.
+  virtual std::string variant_region(const std::vector<double>& params) const { return "all"; }
 
  private:
   MjTaskDef def_;

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "suites/mujoco/mj_suite.h"
 
+#include <array>
+#include <map>
+
 #include "suites/core/error.h"
 #include "suites/core/rng.h"
 
@@ -11,7 +14,7 @@ constexpr int kSmokeDemos = 12;  // smoke datasets: 6 seen + 6 new_demo, then 4 
 constexpr int kSmokeSeen = 6;
 constexpr int kSmokeVal = 4;
 constexpr int kMaxAttemptsPerDemo = 20;  // an expert that fails this often on one task has a bug
-const char* kOptionKeys = "horizon, start_noise, demos, seen, val, random_action_max";
+const char* kOptionKeys = "horizon, start_noise, demos, seen, val, style, random_action_p, random_action_max";
 
 }  // namespace
 
@@ -85,9 +88,16 @@ MjSetting MjSuite::parse(const std::string& setting) const {
       s.options.horizon = static_cast<int>(parse_integer_in(what, value, 1, 100000));
     else if (key == "start_noise")
       s.options.start_noise = parse_number_in(what, value, 0, 1);
-    else if (key == "random_action_max") {
+    else if (key == "random_action_max" || key == "random_action_p" || key == "style") {
       if (s.task != "sweep") throw InputError(what + " applies to sweep only");
-      s.options.random_action_max = static_cast<int>(parse_integer_in(what, value, 0, 100000));
+      if (key == "random_action_max")
+        s.options.random_action_max = static_cast<int>(parse_integer_in(what, value, 0, 100000));
+      else if (key == "random_action_p")
+        s.options.random_action_p = parse_number_in(what, value, 0, 1);
+      else if (value == "carry" || value == "push")
+        s.options.sweep_style = value;
+      else
+        throw InputError(what + ": '" + value + "' is not a sweep style; expected carry (Meta-World's) or push");
     } else if (key == "demos")
       s.demos = static_cast<int>(parse_integer_in(what, value, 2, 100000));
     else if (key == "seen")
@@ -143,6 +153,56 @@ bool record_expert_demo(MjEnv& env, const std::vector<double>& params, uint64_t 
   return success;
 }
 
+bool run_expert_episode(MjEnv& env, const std::vector<double>& params, uint64_t seed, bool disturb) {
+  std::unique_ptr<MjTask::Expert> expert = env.task().make_expert();
+  expert->reset(params);
+  env.reset_variant(params, seed, disturb);
+  std::vector<float> action(env.task().def().act_space.dim());
+  while (true) {
+    expert->act(env.model(), env.mutable_data(), action.data());
+    const StepResult& r = env.step(action.data());
+    if (r.terminated || r.truncated) return r.info.success;
+  }
+}
+
+namespace {
+uint64_t variant_seed(uint64_t dataset_seed, const std::string& task, int demo, int attempt) {
+  return derive_seed(dataset_seed, "mujoco/" + task + "/variant", static_cast<uint64_t>(demo),
+                     static_cast<uint64_t>(attempt));
+}
+uint64_t start_seed(uint64_t dataset_seed, const std::string& task, int demo, int attempt) {
+  return derive_seed(dataset_seed, "mujoco/" + task + "/start", static_cast<uint64_t>(demo),
+                     static_cast<uint64_t>(attempt));
+}
+}  // namespace
+
+json mj_expert_report(const MjSuite& suite, const std::string& setting, int variants, uint64_t dataset_seed) {
+  const MjSetting s = suite.parse(setting);
+  const auto task = make_task(s.task, s.options);
+  MjEnv env(task, s.disturb);
+  std::map<std::string, std::array<int, 3>> regions;  // region -> {variants, successes, successes disturbed}
+  std::array<int, 3> total = {0, 0, 0};
+  for (int i = 0; i < variants; ++i) {
+    Rng rng(variant_seed(dataset_seed, s.task, i, 0));
+    const std::vector<double> params = task->sample_variant(rng);
+    const uint64_t start = start_seed(dataset_seed, s.task, i, 0);
+    const std::array<int, 3> one = {1, run_expert_episode(env, params, start, false) ? 1 : 0,
+                                    s.disturb && run_expert_episode(env, params, start, true) ? 1 : 0};
+    std::array<int, 3>& r = regions[task->variant_region(params)];
+    for (int k = 0; k < 3; ++k) r[k] += one[k], total[k] += one[k];
+  }
+  const auto rates = [&](const std::array<int, 3>& r) {
+    json j = {{"variants", r[0]}, {"success", r[1]}, {"success_rate", static_cast<double>(r[1]) / r[0]}};
+    if (s.disturb) j["success_disturbed"] = r[2], j["success_rate_disturbed"] = static_cast<double>(r[2]) / r[0];
+    return j;
+  };
+  json per_region = json::object();
+  for (const auto& [name, r] : regions) per_region[name] = rates(r);
+  return {{"suite", suite.name()},     {"setting", setting},       {"expert", task->expert_name()},
+          {"expert_version", task->expert_version()}, {"dataset_seed", dataset_seed}, {"overall", rates(total)},
+          {"regions", per_region}};
+}
+
 Dataset MjSuite::generate_dataset(const std::string& setting, uint64_t seed, const std::string& scale) const {
   if (scale != "full" && scale != "smoke")
     throw InputError("unknown dataset scale '" + scale + "'; expected one of: full, smoke");
@@ -171,13 +231,9 @@ Dataset MjSuite::generate_dataset(const std::string& setting, uint64_t seed, con
     Demo demo;
     bool ok = false;
     for (int attempt = 0; attempt < kMaxAttemptsPerDemo && !ok; ++attempt) {
-      Rng rng(
-          derive_seed(seed, "mujoco/" + s.task + "/variant", static_cast<uint64_t>(i), static_cast<uint64_t>(attempt)));
+      Rng rng(variant_seed(seed, s.task, i, attempt));
       const std::vector<double> params = task->sample_variant(rng);
-      ok = record_expert_demo(
-          env, params,
-          derive_seed(seed, "mujoco/" + s.task + "/start", static_cast<uint64_t>(i), static_cast<uint64_t>(attempt)),
-          demo);
+      ok = record_expert_demo(env, params, start_seed(seed, s.task, i, attempt), demo);
       if (!ok) ++rejected;
     }
     if (!ok)
@@ -222,6 +278,11 @@ void MjSuite::validate_dataset(const Dataset& d, const std::string& setting) con
       throw InputError("dataset demo " + std::to_string(demo.id) + " has " +
                        std::to_string(demo.variant.params.size()) + " variant params; task '" + s.task + "' uses " +
                        std::to_string(params));
+}
+
+json MjSuite::expert_report(const std::string& setting, int variants, uint64_t dataset_seed) const {
+  if (variants < 1) throw InputError("expert report: variants must be at least 1");
+  return mj_expert_report(*this, setting, variants, dataset_seed);
 }
 
 std::unique_ptr<Env> MjSuite::make_env(const std::string& setting, const Dataset&) const {

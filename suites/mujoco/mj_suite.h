@@ -36,6 +36,7 @@ class MjSuite : public Suite {
   Dataset generate_dataset(const std::string& setting, uint64_t seed, const std::string& scale) const override;
   void validate_dataset(const Dataset& d, const std::string& setting) const override;
   std::unique_ptr<Env> make_env(const std::string& setting, const Dataset& d) const override;
+  json expert_report(const std::string& setting, int variants, uint64_t dataset_seed) const override;
 
   /// Parses a setting of this suite; throws InputError naming the bad part.
   MjSetting parse(const std::string& setting) const;
@@ -48,5 +49,13 @@ class MjSuite : public Suite {
 
 /// Records one expert demonstration of a variant (no disturbance). Returns false when the expert failed.
 bool record_expert_demo(MjEnv& env, const std::vector<double>& params, uint64_t seed, Demo& out);
+
+/// Runs the expert on one variant from a fresh start; `disturb` applies the env's disturbance when it has one.
+bool run_expert_episode(MjEnv& env, const std::vector<double>& params, uint64_t seed, bool disturb);
+
+/// The expert's success on the first `variants` variants a dataset of `dataset_seed` draws (each variant's first
+/// draw, so on the task's own start distribution, before the generator drops failures), without and, when the
+/// setting has one, with its disturbance; overall and per MjTask::variant_region.
+json mj_expert_report(const MjSuite& suite, const std::string& setting, int variants, uint64_t dataset_seed);
 
 }  // namespace osil::mujoco

@@ -24,9 +24,12 @@ constexpr double kMocapLow[3] = {-0.55, 0.35, 0.0}, kMocapHigh[3] = {0.6, 1.0, 0
 constexpr size_t kFrame = 18;  // one frame block of the observation: hand 3, opening 1, object 1 pos+quat 7, object 2 7
 constexpr double kShelfBoardTop = 0.28;  // [m] above the shelf base
 constexpr double kHoleHeight = 0.13;     // [m] peg hole centre above the block base
+constexpr double kHoleEntrance = 0.066;  // [m] hole entrance in front of the success target, along +x (Meta-World's)
+constexpr double kPegLineUp = 0.10;      // [m] where the expert lines the head up, in front of the target
 constexpr double kSweepGoalX = 0.5;      // [m]
-constexpr double kDropLift = 0.005;  // [m] rise that triggers the drop (the authors': ~1 mm, obs z >= 0.021 from 0.02)
+constexpr double kSweepGoalZ = 0.01;     // [m] Meta-World's goal height, 1 cm below the cube's centre at rest
 constexpr double kDropLanded = 0.001;  // [m] above rest: the drop is over
+constexpr double kRandomActionP = 0.5;  // the paper's probability per step (App. E.4); the authors' code uses 0.6
 
 struct KindInfo {
   const char* name;
@@ -34,18 +37,25 @@ struct KindInfo {
   double object_rest_z;   // [m] object centre at rest on its support
   double object_width;    // [m] across the fingers when grasped
   double success_radius;  // [m]
+  // [m] rise above rest that triggers the drop: the authors' drop policies fire at obs z >= 0.021 from 0.02 (shelf,
+  // hole) and at a grasp-site rise of 5 mm (peg).
+  double drop_lift;
+  // The object quaternion's order in the observation: Meta-World v2 writes scipy's (x, y, z, w) for shelf-place and
+  // peg-insert-side and MuJoCo's (w, x, y, z) for the others.
+  bool quat_xyzw;
 };
 
-KindInfo info(Kind k) {
+KindInfo info(Kind k, const std::string& sweep_style = "carry") {
   switch (k) {
     case Kind::kShelfPlace:
-      return {"shelf-place", "mw_shelf_place", 0.02, 0.04, 0.07};
+      return {"shelf-place", "mw_shelf_place", 0.02, 0.04, 0.07, 0.001, true};
     case Kind::kPegInsertSide:
-      return {"peg-insert-side", "mw_peg_insert_side", 0.015, 0.03, 0.07};
+      return {"peg-insert-side", "mw_peg_insert_side", 0.015, 0.03, 0.07, 0.005, true};
     case Kind::kPickPlaceHole:
-      return {"pick-place-hole", "mw_pick_place_hole", 0.03, 0.036, 0.07};
+      return {"pick-place-hole", "mw_pick_place_hole", 0.02, 0.04, 0.07, 0.001, false};
     case Kind::kSweep:
-      return {"sweep", "mw_sweep", 0.01, 0.04, 0.05};
+      if (sweep_style == "push") return {"sweep", "mw_sweep_push", 0.01, 0.04, 0.05, 0, false};
+      return {"sweep", "mw_sweep", 0.02, 0.04, 0.05, 0, false};
   }
   return {};
 }
@@ -59,7 +69,12 @@ double norm3(const double* a, const double* b, const double w[3] = nullptr) {
 class MetaWorldTask : public MjTask {
  public:
   MetaWorldTask(Kind kind, const TaskOptions& o)
-      : MjTask(def(kind, o)), kind_(kind), k_(info(kind)), random_action_max_(o.random_action_max) {
+      : MjTask(def(kind, o)),
+        kind_(kind),
+        k_(info(kind, o.sweep_style)),
+        push_sweep_(kind == Kind::kSweep && o.sweep_style == "push"),
+        random_action_max_(o.random_action_max),
+        random_action_p_(o.random_action_p >= 0 ? o.random_action_p : kRandomActionP) {
     const mjModel& m = *bundled_model(k_.model);
     hand_ = object_id(m, mjOBJ_BODY, "hand");
     finger_l_ = object_id(m, mjOBJ_BODY, "finger_l");
@@ -80,9 +95,12 @@ class MetaWorldTask : public MjTask {
   }
 
   static MjTaskDef def(Kind kind, const TaskOptions& o) {
+    if (kind == Kind::kSweep && !o.sweep_style.empty() && o.sweep_style != "carry" && o.sweep_style != "push")
+      throw InputError("sweep style '" + o.sweep_style + "' is unknown; expected carry or push");
+    const KindInfo k = info(kind, o.sweep_style);
     MjTaskDef d;
-    d.name = info(kind).name;
-    d.model = info(kind).model;
+    d.name = k.name;
+    d.model = k.model;
     d.frame_skip = 5;                             // 5 x 2.5 ms = 12.5 ms per env step
     d.horizon = o.horizon > 0 ? o.horizon : 150;  // the authors' TimeLimit; Meta-World's max_path_length is 500
     std::vector<std::string> names;
@@ -91,7 +109,9 @@ class MetaWorldTask : public MjTask {
       names.push_back(std::string(when) + "gripper opening [gap / 0.1 m]");
       for (int obj = 1; obj <= 2; ++obj) {
         const std::string p = std::string(when) + "object " + std::to_string(obj) + " ";
-        for (const char* c : {"x [m]", "y [m]", "z [m]", "quat w", "quat x", "quat y", "quat z"})
+        for (const char* c : {"x [m]", "y [m]", "z [m]"}) names.push_back(p + c);
+        for (const char* c : k.quat_xyzw ? std::vector<const char*>{"quat x", "quat y", "quat z", "quat w"}
+                                         : std::vector<const char*>{"quat w", "quat x", "quat y", "quat z"})
           names.push_back(p + c);
       }
     }
@@ -118,14 +138,14 @@ class MetaWorldTask : public MjTask {
         return {rng.uniform(0.0, 0.2), rng.uniform(0.5, 0.7), rng.uniform(-0.35, -0.25), rng.uniform(0.4, 0.7)};
       case Kind::kPickPlaceHole:  // goal x, y, z (the object starts in the hole)
         return {rng.uniform(-0.1, 0.1), rng.uniform(0.5, 0.6), rng.uniform(0.15, 0.3)};
-      case Kind::kSweep:  // puck x, y; goal y
-        return {rng.uniform(-0.1, 0.1), rng.uniform(0.6, 0.7), rng.uniform(0.6, 0.7)};
+      case Kind::kSweep:  // object x, y (the goal shares its y: Meta-World v2 sets _target_pos[1] = obj_pos[1])
+        return {rng.uniform(-0.1, 0.1), rng.uniform(0.6, 0.7)};
     }
     return {};
   }
 
   void reset_to_variant(const std::vector<double>& p, Rng&, const mjModel& m, mjData& d) const override {
-    if (p.size() != (kind_ == Kind::kPickPlaceHole || kind_ == Kind::kSweep ? 3u : 4u))
+    if (p.size() != (kind_ == Kind::kPickPlaceHole ? 3u : kind_ == Kind::kSweep ? 2u : 4u))
       throw InputError(std::string("task '") + k_.name + "' got a variant with " + std::to_string(p.size()) +
                        " params");
     for (int i = 0; i < 3; ++i) d.mocap_pos[3 * hand_mocap_ + i] = d.qpos[hand_qpos_ + i] = kHandStart[i];
@@ -146,7 +166,7 @@ class MetaWorldTask : public MjTask {
         break;
       case Kind::kSweep:
         obj[0] = p[0], obj[1] = p[1];
-        goal[0] = kSweepGoalX, goal[1] = p[2], goal[2] = k_.object_rest_z;
+        goal[0] = kSweepGoalX, goal[1] = p[1], goal[2] = kSweepGoalZ;
         break;
     }
     // A free object takes its position in qpos directly; the planar puck's x, y slides start at the world origin.
@@ -174,19 +194,20 @@ class MetaWorldTask : public MjTask {
 
   void disturb(float* a, const mjModel&, mjData& d, EpisodeState& ep) const override {
     if (kind_ == Kind::kSweep) {
-      // Sudden random action: with probability 0.5 per step the hand's xyz command is replaced (paper App. E.4).
+      // Sudden random action: with probability p per step the hand's xyz command is replaced (paper App. E.4),
+      // for the whole episode (so do the authors: their try_threshold only marks an episode for statistics).
       if (random_action_max_ >= 0 && ep.disturbances >= random_action_max_) return;
-      if (ep.rng.bernoulli(0.5)) {
+      if (ep.rng.bernoulli(random_action_p_)) {
         for (int i = 0; i < 3; ++i) a[i] = static_cast<float>(ep.rng.uniform(-1, 1));
         ++ep.disturbances;
       }
       return;
     }
-    // Drop the object once: after it rose kDropLift, force the gripper open until it is back at its rest height
-    // (or 25 steps passed). A later trigger (2 cm) let the peg fall over inside the hole, where no top grasp can
-    // pick it up again.
+    // Drop the object once: after it rose drop_lift with the gripper not fully open (the authors' condition, so a
+    // bump does not count as a lift), force the gripper open until it is back at its rest height (or 25 steps
+    // passed). A later trigger (2 cm) let the peg fall over inside the hole, where no top grasp can pick it up again.
     const double z = d.xpos[3 * object_ + 2];
-    if (ep.phase == 0 && z > k_.object_rest_z + kDropLift) {
+    if (ep.phase == 0 && z > k_.object_rest_z + k_.drop_lift && opening(d) <= 0.98) {
       ep.phase = 1;
       ep.phase_since = ep.t;
       ++ep.disturbances;
@@ -200,12 +221,17 @@ class MetaWorldTask : public MjTask {
     }
   }
 
+  double opening(const mjData& d) const {
+    const double gap = d.xpos[3 * finger_l_ + 1] - d.xpos[3 * finger_r_ + 1];
+    return std::clamp(gap / kFingerSpan, 0.0, 1.0);
+  }
+
   void frame(const mjData& d, float* f) const {
     for (int i = 0; i < 3; ++i) f[i] = static_cast<float>(d.xpos[3 * hand_ + i]);
-    const double gap = d.xpos[3 * finger_l_ + 1] - d.xpos[3 * finger_r_ + 1];
-    f[3] = static_cast<float>(std::clamp(gap / kFingerSpan, 0.0, 1.0));
+    f[3] = static_cast<float>(opening(d));
     for (int i = 0; i < 3; ++i) f[4 + i] = static_cast<float>(d.xpos[3 * object_ + i]);
-    for (int i = 0; i < 4; ++i) f[7 + i] = static_cast<float>(d.xquat[4 * object_ + i]);
+    const double* q = d.xquat + 4 * object_;  // MuJoCo's (w, x, y, z)
+    for (int i = 0; i < 4; ++i) f[7 + i] = static_cast<float>(k_.quat_xyzw ? q[(i + 1) % 4] : q[i]);
     for (int i = 11; i < 18; ++i) f[i] = 0;  // no second object
   }
 
@@ -256,20 +282,27 @@ class MetaWorldTask : public MjTask {
   json disturbance_definition() const override {
     if (kind_ == Kind::kSweep)
       return {{"name", "sudden_random_action"},
-              {"description", "each step, with probability 0.5, the hand's xyz command is replaced by U(-1, 1)^3"},
+              {"description", "each step, with probability p, the hand's xyz command is replaced by U(-1, 1)^3"},
+              {"probability", random_action_p_},
               {"max_per_episode", random_action_max_ < 0 ? json(nullptr) : json(random_action_max_)}};
     return {{"name", "drop_object"},
             {"description",
-             "once, after the object rose 5 mm above its rest height, the gripper is forced open "
-             "until the object is back within 1 mm of that height or 25 steps passed"}};
+             "once, after the object rose lift_m above its rest height with the gripper not fully open, the gripper "
+             "is forced open until the object is back within 1 mm of that height or 25 steps passed"},
+            {"lift_m", k_.drop_lift}};
   }
 
   std::unique_ptr<MjTask::Expert> make_expert() const override;
-  std::string expert_name() const override { return std::string("mw-phases-") + k_.name; }
+  std::string expert_name() const override {
+    return std::string("mw-phases-") + k_.name + (push_sweep_ ? "-push" : "");
+  }
+  int expert_version() const override { return 2; }  // 2: Meta-World's peg block, sweep and pick-out-of-hole
 
   Kind kind_;
   KindInfo k_;
+  bool push_sweep_;
   int random_action_max_;
+  double random_action_p_;
   int hand_ = -1, finger_l_ = -1, finger_r_ = -1, object_ = -1, peg_head_ = -1;
   int hand_mocap_ = -1, goal_mocap_ = -1, fixture_mocap_ = -1;
   int hand_qpos_ = -1, object_qpos_ = -1, fingers_qpos_[2] = {-1, -1};
@@ -296,7 +329,7 @@ class MetaWorldExpert : public MjTask::Expert {
     const double gap = d.xpos[3 * t_.finger_l_ + 1] - d.xpos[3 * t_.finger_r_ + 1];
     double target[3] = {hand[0], hand[1], hand[2]};
     double grip = -1;
-    if (t_.kind_ == Kind::kSweep) {
+    if (t_.push_sweep_) {
       sweep(hand, obj, goal, target, grip);
     } else {
       pick_and_place(hand, obj, goal, gap, d, target, grip);
@@ -348,9 +381,10 @@ class MetaWorldExpert : public MjTask::Expert {
     if (t_.kind_ == Kind::kPegInsertSide) {
       const double* head = d.site_xpos + 3 * t_.peg_head_;
       for (int i = 0; i < 3; ++i) off[i] = hand[i] - head[i];
-      // Line up with the hole 6 cm in front of it, then slide in along -x.
+      // Line up with the hole 3.4 cm in front of its entrance (the target lies 6.6 cm inside), then slide in along
+      // -x until the head is 2 cm past the target.
       const bool aligned = std::abs(head[1] - goal[1]) < 0.01 && std::abs(head[2] - goal[2]) < 0.01;
-      const double x = aligned ? goal[0] - 0.02 : std::max(goal[0] + 0.06, head[0]);
+      const double x = aligned ? goal[0] - 0.02 : std::max(goal[0] + kPegLineUp, head[0]);
       target[0] = x + off[0], target[1] = goal[1] + off[1], target[2] = goal[2] + off[2];
       return;
     }
@@ -365,7 +399,13 @@ class MetaWorldExpert : public MjTask::Expert {
       }
       return;
     }
-    // pick-place-hole: straight up out of the tube, then to the goal.
+    if (t_.kind_ == Kind::kSweep) {
+      // Carry the cube 2 cm above the table to the goal (Meta-World's script holds it too).
+      for (int i = 0; i < 2; ++i) target[i] = goal[i] + off[i];
+      target[2] = t_.k_.object_rest_z + 0.02 + off[2];
+      return;
+    }
+    // pick-place-hole: straight up out of the recess, then to the goal.
     if (obj[2] < 0.09 && std::hypot(obj[0] - goal[0], obj[1] - goal[1]) > 0.05) {
       target[0] = hand[0], target[1] = hand[1], target[2] = 0.12 + off[2];
     } else {

@@ -1,16 +1,13 @@
-<!-- sweep: push a puck across the table to a goal near its +x edge (x = 0.5 m; the table ends at 0.6 m). The puck
-     moves in the table plane (x, y slides and a yaw hinge): a free puck tipped under the pads and was crushed into
-     the table by the weld, which a sweep of a flat puck should not model. -->
+<!-- sweep (Meta-World v2's sweep-v2): move a 4 cm cube along +x to a goal near the table's +x edge (x = 0.5 m, the
+     cube's own y; the table ends at 0.6 m). The cube is free (Meta-World's block.xml, 100 g); Meta-World's scripted
+     policy grasps it and carries it, as the expert here does. -->
 <mujoco model="osil-mw-sweep">
   <include file="mw_scene.xml"/>
   <worldbody>
     <include file="mw_gripper.xml"/>
-    <body name="object" pos="0 0 0.01">
-      <joint name="object" type="slide" axis="1 0 0" damping="0.05"/>
-      <joint name="object_y" type="slide" axis="0 1 0" damping="0.05"/>
-      <joint name="object_yaw" type="hinge" axis="0 0 1" damping="0.001"/>
-      <geom name="object" type="cylinder" size="0.02 0.01" mass="0.02" friction="0.5 0.005 0.0001"
-            rgba="0.2 0.2 0.2 1"/>
+    <body name="object" pos="0 0.65 0.02">
+      <freejoint name="object"/>
+      <geom name="object" type="box" size="0.02 0.02 0.02" mass="0.1" rgba="0.2 0.2 0.2 1"/>
     </body>
     <body name="goal" mocap="true" pos="0.5 0.65 0.01">
       <geom class="marker" type="cylinder" size="0.03 0.001"/>
