@@ -130,9 +130,12 @@ std::string render(const Suite& suite, const RenderRequest& req) {
   if (req.demo < 0 || req.demo >= static_cast<int>(d.demos.size()))
     throw InputError("--demo " + std::to_string(req.demo) + " is outside the dataset's 0.." +
                      std::to_string(d.demos.size() - 1));
+  const bool mujoco = suite.name() == "gymnasium" || suite.name() == "metaworld";
+  if (!mujoco && (!req.scene_steps.empty() || !req.video.empty()))
+    throw InputError("--scene-frames and --video render MuJoCo scenes: the gymnasium and metaworld suites only");
   if (suite.name() == "vpam") return render_vpam(suite, req);
   if (!req.q_probe.empty()) throw InputError("--q-probe is written for the vpam suite only");
-  if (suite.name() == "gymnasium" || suite.name() == "metaworld") return render_mujoco(suite, req);
+  if (mujoco) return render_mujoco(suite, req);
   throw InputError("render does not know how to draw suite '" + suite.name() + "'");
 }
 

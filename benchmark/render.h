@@ -24,6 +24,11 @@ struct RenderRequest {
   /// nearest demo step's action and of the best of 32 probe moves (16 directions x 0.5 and 1 world unit), and the
   /// distance to the nearest demo state.
   std::string q_probe;
+  /// MuJoCo suites: MuJoCo's own view of the scene, rendered offscreen (benchmark/render_scene.h): at each of these
+  /// steps a PNG `<out stem>-scene-<step>.png` of the demo and, beside it, the rollout at the same step.
+  std::vector<int> scene_steps;
+  std::string video;                          ///< MuJoCo suites: the same, every step, as an MP4 (real time).
+  int scene_width = 640, scene_height = 480;  ///< [pixels] of each view
 };
 
 /// Draws the request with the suite's renderer; returns a one-line summary of the episode. Throws InputError on bad
@@ -32,7 +37,7 @@ std::string render(const Suite& suite, const RenderRequest& request);
 /// VPAM: the maze, the episode's obstacles, the demo path, start and goal, the rays at a step, the rollout.
 std::string render_vpam(const Suite& suite, const RenderRequest& request);
 /// MuJoCo suites: end-effector and object paths of the demo and the rollout, top and side views (benchmark/
-/// render_mujoco.cc; no offscreen GL on these machines).
+/// render_mujoco.cc); with scene_steps or video, MuJoCo's rendered view of both as well.
 std::string render_mujoco(const Suite& suite, const RenderRequest& request);
 
 /// Learning curves (metrics::build_curves' document) as one panel per metric (benchmark/render_curves.cc); `out` is

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Pictures of MuJoCo episodes with cairo: no offscreen GL works on these machines (no GPU, and Debian's MuJoCo 2.2
-// offers no OSMesa backend), so the picture is the paths that matter, drawn from the simulator: the end effector
-// and the object, demo (solid) and rollout (dashed), in a top view (x, y) and a side view (x, z).
+// Pictures of MuJoCo episodes. With cairo, the paths that matter, drawn from the simulator: the end effector and the
+// object, demo (solid) and rollout (dashed), in a top view (x, y) and a side view (x, z). On request, MuJoCo's own
+// view of the demo and the rollout side by side, rendered offscreen (render_scene.h), as PNG frames and an MP4.
 #include <cairo.h>
 
 #include <algorithm>
@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "benchmark/render.h"
+#include "benchmark/render_scene.h"
 #include "benchmark/render_surface.h"
 #include "benchmark/runner.h"
 #include "suites/core/error.h"
@@ -22,9 +23,15 @@ namespace {
 using Track = std::vector<mujoco::TrackedPoints>;
 using render_detail::Surface;
 
+// The episode's full simulator states, one per step from the start (for the rendered view).
 Track rollout(mujoco::MjEnv& env, const EpisodeSpec& spec, const Learner* learner, const Demo& demo,
-              std::string& outcome, std::vector<int>& disturbed_steps) {
+              std::string& outcome, std::vector<int>& disturbed_steps, std::vector<std::vector<double>>* states) {
   Track track;
+  const auto keep_state = [&] {
+    if (!states) return;
+    states->emplace_back(env.full_state_dim());
+    env.full_state(states->back().data());
+  };
   std::unique_ptr<Imitator> im;
   if (learner) {
     im = learner->imitator(demo);
@@ -32,7 +39,7 @@ Track rollout(mujoco::MjEnv& env, const EpisodeSpec& spec, const Learner* learne
   }
   int steps = 0, disturbances = 0;
   const auto act = [&](const float* obs, float* action) {
-    if (steps == 0) track.push_back(env.tracked());  // the start, after reset
+    if (steps == 0) track.push_back(env.tracked()), keep_state();  // the start, after reset
     if (im)
       im->act(obs, action);
     else  // the demo itself, replayed from its first state
@@ -42,6 +49,7 @@ Track rollout(mujoco::MjEnv& env, const EpisodeSpec& spec, const Learner* learne
   const auto after_step = [&](const float*, const float*, const StepResult& r) {
     ++steps;
     track.push_back(env.tracked());
+    keep_state();
     if (r.info.disturbances > disturbances) disturbed_steps.push_back(steps);
     disturbances = r.info.disturbances;
     return im || steps < demo.length;
@@ -135,6 +143,55 @@ void panel(cairo_t* cr, const View& v, const Track& demo, const Track* roll, con
   cairo_show_text(cr, "10 cm");
 }
 
+void check_scene_request(const RenderRequest& req) {
+  if (!req.video.empty() && std::filesystem::path(req.video).extension() != ".mp4")
+    throw InputError("--video must name an .mp4 file (got '" + req.video + "')");
+  if (req.scene_width < 16 || req.scene_height < 16 || req.scene_width > 4096 || req.scene_height > 4096)
+    throw InputError("scene views must be 16 to 4096 pixels a side");
+  for (int step : req.scene_steps)
+    if (step < 0) throw InputError("--scene-frames steps must be >= 0");
+}
+
+// MuJoCo's view of the demo (left) and the rollout (right) at the requested steps and as a video; an episode that
+// ended earlier holds its last frame.
+void render_scenes(const mujoco::MjEnv& env, const RenderRequest& req, const std::vector<const Track*>& tracks,
+                   const std::vector<std::vector<double>>& demo_states,
+                   const std::vector<std::vector<double>>& roll_states) {
+  const int w = req.scene_width, h = req.scene_height;
+  render_scene::SceneRenderer renderer(env.model(), w, h);
+  std::vector<const double*> points;
+  for (const Track* t : tracks)
+    for (const auto& p : *t) points.insert(points.end(), {p.effector, p.object, p.goal});
+  const render_scene::CameraDef camera = render_scene::frame_points(points);
+  std::unique_ptr<mjData, void (*)(mjData*)> scratch(mj_makeData(&env.model()), mj_deleteData);
+  const auto view = [&](const std::vector<std::vector<double>>& states, int step, const std::string& who) {
+    const size_t k = std::min(static_cast<size_t>(step), states.size() - 1);
+    mujoco::set_full_state(env.model(), states[k].data(), *scratch);
+    mj_forward(&env.model(), scratch.get());
+    return renderer.frame(*scratch, camera, who + " step " + std::to_string(k));
+  };
+  const bool both = !roll_states.empty();
+  const auto frame = [&](int step) {
+    std::vector<uint8_t> demo_view = view(demo_states, step, "demo");
+    return both ? render_scene::side_by_side(demo_view, view(roll_states, step, "rollout"), w, h) : demo_view;
+  };
+  const int width = both ? 2 * w : w;
+  const std::filesystem::path out(req.out);
+  for (int step : req.scene_steps) {
+    const std::string path =
+        (out.parent_path() / (out.stem().string() + "-scene-" + std::to_string(step) + ".png")).string();
+    render_scene::write_png(frame(step), width, h, path);
+  }
+  if (!req.video.empty()) {
+    const size_t steps = std::max(demo_states.size(), roll_states.size());
+    std::vector<std::vector<uint8_t>> frames;
+    for (size_t t = 0; t < steps; ++t) frames.push_back(frame(static_cast<int>(t)));
+    const mjModel& m = env.model();
+    const double step_s = m.opt.timestep * env.task().def().frame_skip;
+    render_scene::write_video(frames, width, h, 1.0 / step_s, req.video);
+  }
+}
+
 }  // namespace
 
 std::string render_mujoco(const Suite& suite, const RenderRequest& req) {
@@ -142,6 +199,7 @@ std::string render_mujoco(const Suite& suite, const RenderRequest& req) {
   const Demo& demo = d.demos[static_cast<size_t>(req.demo)];
   const std::string split = render_detail::split_of(d, demo.id);
   if (req.attention) throw InputError("--attention is drawn for VPAM only");
+  check_scene_request(req);
   std::unique_ptr<Env> env_base = suite.make_env(req.setting, d);
   auto* env = dynamic_cast<mujoco::MjEnv*>(env_base.get());
   if (!env) throw InputError("suite '" + suite.name() + "' has no MuJoCo env to draw");
@@ -152,13 +210,15 @@ std::string render_mujoco(const Suite& suite, const RenderRequest& req) {
   demo_spec.disturb = false;
   std::string demo_outcome, roll_outcome = "demo only";
   std::vector<int> none, disturbed;
-  const Track demo_track = rollout(*env, demo_spec, nullptr, demo, demo_outcome, none);
+  const bool scene = !req.scene_steps.empty() || !req.video.empty();
+  std::vector<std::vector<double>> demo_states, roll_states;
+  const Track demo_track = rollout(*env, demo_spec, nullptr, demo, demo_outcome, none, scene ? &demo_states : nullptr);
   Track roll_track;
   if (req.learner) {
     EpisodeSpec spec;
     spec.demo = &demo;
     spec.seed = episode_seed(req.run_seed, req.setting, split, demo.id, req.episode);
-    roll_track = rollout(*env, spec, req.learner, demo, roll_outcome, disturbed);
+    roll_track = rollout(*env, spec, req.learner, demo, roll_outcome, disturbed, scene ? &roll_states : nullptr);
     roll_outcome = "rollout: " + roll_outcome + ", " + std::to_string(disturbed.size()) + " disturbance events";
   }
   const Track* roll = req.learner ? &roll_track : nullptr;
@@ -186,6 +246,7 @@ std::string render_mujoco(const Suite& suite, const RenderRequest& req) {
   const std::string line2 = roll_outcome + "   (demo solid, rollout dashed, disturbances red x)";
   s.title(line1, line2);
   s.finish();
+  if (scene) render_scenes(*env, req, all, demo_states, roll_states);
   return line1 + "  " + line2;
 }
 

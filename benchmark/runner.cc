@@ -191,6 +191,7 @@ std::vector<Cell> plan(const RunRequest& req) {
   std::unique_ptr<Suite> suite = SuiteRegistry::instance().create(req.suite);
   std::unique_ptr<Learner> learner = LearnerRegistry::instance().create(req.learner);
   const Budget budget = parse_budget(req.budget);
+  learner->set_domain(suite->domain());
   learner->set_budget(budget);
   learner->set_options(req.learner_options);
   std::vector<std::string> settings = req.settings;
@@ -352,6 +353,7 @@ int run(const RunRequest& req, std::string* table_out) {
     run_json["kind"] = "osil-bench-run";
     run_json["cell_id"] = c.cell_id;
     std::unique_ptr<Learner> learner = LearnerRegistry::instance().create(c.learner);
+    learner->set_domain(suite->domain());
     learner->set_budget(budget);
     learner->set_options(req.learner_options);
     run_json["spec"] = {{"suite", c.suite},

@@ -146,6 +146,14 @@ json DdtConfig::to_json() const {
                    {"goal", reward.goal_reward},
                    {"death", reward.death_reward},
                    {"scale", reward.scale}};
+  if (reward.variant == RewardVariant::kAuthors && reward.goal_reward != 100)
+    reward_json["goal"] = reward.goal_reward;  // absent = the maze's 100: older configs keep their hashes
+  if (reward.variant == RewardVariant::kAuthorsRobot)
+    reward_json = {{"variant", to_string(reward.variant)},
+                   {"eta", reward.eta},
+                   {"goal", reward.goal_reward},
+                   {"progress_bonus", reward.progress_bonus},
+                   {"scale", reward.scale}};
   if (!reward.bonus_on_timeout) reward_json["progress_bonus_at"] = "termination";  // absent = every end
   json j{{"preset", preset},
          {"network_format", kNetworkFormat},
@@ -170,10 +178,11 @@ json DdtConfig::to_json() const {
          {"start_noise", start_noise},
          {"reward", reward_json},
          {"curriculum", curriculum ? "failure-rate" : "uniform"}};
-  if (timeouts_terminal) j["timeouts"] = "terminal";          // absent = bootstrapped: older configs keep their hashes
-  if (stall_end > 0) j["stall_end"] = stall_end;              // absent = off
-  if (n_step > 1) j["n_step"] = n_step;                       // absent = one-step targets
-  if (mean_rollouts > 0) j["mean_rollouts"] = mean_rollouts;  // absent = every training episode samples
+  if (timeouts_terminal) j["timeouts"] = "terminal";  // absent = bootstrapped: older configs keep their hashes
+  if (stall_end > 0) j["stall_end"] = stall_end;      // absent = off
+  if (disturbed_episodes < 1) j["disturbed_episodes"] = disturbed_episodes;  // absent = every episode
+  if (n_step > 1) j["n_step"] = n_step;                                      // absent = one-step targets
+  if (mean_rollouts > 0) j["mean_rollouts"] = mean_rollouts;                 // absent = every training episode samples
   if (mean_rollouts > 0 && mean_rollout_n_step > 0) j["mean_rollout_n_step"] = mean_rollout_n_step;  // absent = n_step
   if (bc_weight > 0) j["bc_weight"] = {{"weight", bc_weight}, {"filter", "q"}};  // absent = SAC's actor loss
   if (bc_weight > 0 && bc_nearest_rows) j["bc_weight"]["rows"] = "nearest";      // absent = the demo rows
@@ -754,9 +763,10 @@ void DdtLearner::train(const TrainContext& ctx) {
       di = pick_by_failure_rate(rate, S.rng.uniform());
     }
     const Demo& d = *tasks[static_cast<size_t>(di)];
-    const EpisodeSpec spec{&d, static_cast<int>(S.rng.index(static_cast<uint64_t>(d.length))), c.start_noise,
-                           S.rng.next(), true};
-    const bool acts_mean = c.mean_rollouts > 0 && S.rng.bernoulli(c.mean_rollouts);  // no draw when off
+    EpisodeSpec spec{&d, static_cast<int>(S.rng.index(static_cast<uint64_t>(d.length))), c.start_noise, S.rng.next(),
+                     true};
+    if (c.disturbed_episodes < 1) spec.disturb = S.rng.bernoulli(c.disturbed_episodes);  // no draw at 1
+    const bool acts_mean = c.mean_rollouts > 0 && S.rng.bernoulli(c.mean_rollouts);      // no draw when off
     const int n_step = acts_mean && c.mean_rollout_n_step > 0 ? c.mean_rollout_n_step : c.n_step;
     const float* o = env.reset(spec);
     return Episode{&env,
@@ -1155,10 +1165,23 @@ void apply_method_preset(DdtConfig& c, Method method) {
   }
 }
 
+void apply_domain_preset(DdtConfig& c, const std::string& domain) {
+  if (domain != "robotics") return;
+  // The paper's robotics reward (Table 5: alpha = 200) and the authors' Meta-World reward (R_task = 200, their
+  // robot r_il); the RL baselines' task reward on the same scale.
+  c.reward.alpha = 200;
+  c.reward.goal_reward = 200;
+  c.reward.death_reward = 0;  // the MuJoCo tasks have no death
+  if (c.reward.variant == RewardVariant::kAuthors) c.reward.variant = RewardVariant::kAuthorsRobot;
+}
+
+void DdtLearner::set_domain(const std::string& domain) { domain_ = domain; }
+
 void DdtLearner::set_budget(const Budget& budget) {
   if (!config_fixed_) {
     config_ = ddt_preset(budget.name, config_.actor.obs_dim, config_.actor.act_dim);
     apply_method_preset(config_, method_);
+    apply_domain_preset(config_, domain_);
   }
   apply_options();
 }

@@ -40,6 +40,9 @@ struct DdtConfig {
   int64_t warmup_steps = 1000;  ///< Env steps before the first update.
   int num_envs = 8;             ///< Episodes stepped together with one batched actor forward.
   double start_noise = -1;      ///< Start noise at training, in the setting's units; < 0: the setting's own (VPAM 0.1).
+  /// The share of training episodes with the setting's disturbance on (option disturbed_episodes; default 1, every
+  /// episode; the authors disturb 10% of their Meta-World training episodes).
+  double disturbed_episodes = 1;
   OsilRewardDef reward;
   bool curriculum = false;  ///< The authors' failure-rate curriculum over demos.
   /// Time-outs in the TD target: false bootstraps them (the rule, a time-out is not a failure); true treats
@@ -126,6 +129,9 @@ class DdtLearner : public Learner {
   ~DdtLearner() override;
   json config() const override;
   void set_budget(const Budget& budget) override;
+  /// "robotics" (the MuJoCo suites) sets the robotics reward preset before the options: alpha 200, the authors'
+  /// robot reward with R_task 200 (kAuthorsRobot), the baselines' task reward on that scale.
+  void set_domain(const std::string& domain) override;
   void set_options(const std::vector<std::pair<std::string, std::string>>& options) override;
   std::vector<LearnerOption> options() const override;
   void setup(const TaskSpaces& spaces) override;
@@ -176,6 +182,7 @@ class DdtLearner : public Learner {
   Method method_ = kDdt;
   DdtConfig config_;
   bool config_fixed_ = false;
+  std::string domain_ = "maze";
   std::vector<std::pair<std::string, std::string>> options_;
   std::unique_ptr<State> state_;
   bool critics_loaded_ = false;  ///< load() read critics.pt (q_values works); training sets its own.

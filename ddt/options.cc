@@ -89,8 +89,9 @@ std::vector<OptionDef> make_options() {
       integer("mean_rollout_n_step", 0, 100000, sac, "the n of the mean-action episodes' returns (0: n_step)",
               [](DdtConfig& c, int64_t v) { c.mean_rollout_n_step = static_cast<int>(v); }),
       // The reward. DDT's OSIL reward is DDT's; the RL baselines take the task reward only.
-      choice("reward", {"paper", "authors", "task", "task-authors"}, kDdt,
-             "ddt: paper (Eq. 3), authors (the authors' code, default), task (alpha R_task), task-authors",
+      choice("reward", {"paper", "authors", "task", "task-authors", "authors-robot"}, kDdt,
+             "ddt: paper (Eq. 3), authors (the authors' code, default), task (alpha R_task), task-authors, "
+             "authors-robot (the authors' Meta-World reward, default on the MuJoCo suites)",
              [](DdtConfig& c, const std::string& v) { c.reward.variant = parse_reward_variant(v); }),
       choice("task_reward", {"task-authors", "task"}, kDcrl | kCbmrl,
              "task-authors: (+100 goal, -20 death) / 10 (default, the authors' baselines); task: +-100",
@@ -101,6 +102,9 @@ std::vector<OptionDef> make_options() {
       choice("progress_bonus_at", {"end", "termination"}, kDdt,
              "where the authors' progress bonus is paid: every episode end, or success and death only",
              [](DdtConfig& c, const std::string& v) { c.reward.bonus_on_timeout = v == "end"; }),
+      number("disturbed_episodes", 0, 1, sac,
+             "share of training episodes with the setting's disturbance on (default 1; the authors' Meta-World: 0.1)",
+             [](DdtConfig& c, double v) { c.disturbed_episodes = v; }),
       integer("stall_end", 0, 1000, kDdt, "end stalled training episodes as deaths after this many steps (0: off)",
               [](DdtConfig& c, int64_t v) { c.stall_end = static_cast<int>(v); }),
       number("bc_weight", 0, 1e4, kDdt, "Q-filtered behaviour cloning in the actor loss (0: off)",

@@ -12,10 +12,13 @@ RewardVariant parse_reward_variant(const std::string& name) {
   if (name == "authors") return RewardVariant::kAuthors;
   if (name == "task") return RewardVariant::kTaskOnly;
   if (name == "task-authors") return RewardVariant::kTaskAuthors;
-  throw InputError("unknown reward '" + name + "'; expected one of: paper, authors, task, task-authors");
+  if (name == "authors-robot") return RewardVariant::kAuthorsRobot;
+  throw InputError("unknown reward '" + name + "'; expected one of: paper, authors, task, task-authors, authors-robot");
 }
 
-bool has_imitation_term(RewardVariant v) { return v == RewardVariant::kPaper || v == RewardVariant::kAuthors; }
+bool has_imitation_term(RewardVariant v) {
+  return v == RewardVariant::kPaper || v == RewardVariant::kAuthors || v == RewardVariant::kAuthorsRobot;
+}
 
 std::string to_string(RewardVariant v) {
   switch (v) {
@@ -25,6 +28,8 @@ std::string to_string(RewardVariant v) {
       return "authors";
     case RewardVariant::kTaskAuthors:
       return "task-authors";
+    case RewardVariant::kAuthorsRobot:
+      return "authors-robot";
     default:
       return "task";
   }
@@ -55,8 +60,10 @@ OsilRewardTerms osil_reward(const OsilRewardDef& def, const Demo& demo, size_t s
     out.imitation = 1.0 - std::min(best + da2 / std::exp(best), def.eta);
     out.reward = out.imitation + def.alpha * task_reward;
   } else {
-    const double m = out.state_dist + std::exp(-out.state_dist) * out.action_dist;
-    out.imitation = 1.0 - std::min(m, def.eta);
+    const double weighted_action = std::exp(-out.state_dist) * out.action_dist;  // d_a'
+    const double m = out.state_dist + weighted_action;
+    out.imitation = def.variant == RewardVariant::kAuthorsRobot ? 1.0 - std::min(m, def.eta) / def.eta - weighted_action
+                                                                : 1.0 - std::min(m, def.eta);
     if (terminal_or_end && m <= def.eta) out.imitation += def.progress_bonus * (out.nearest + 1) / demo.length;
     const double task = task_reward > 0 ? def.goal_reward : task_reward < 0 ? def.death_reward : 0.0;
     out.reward = (out.imitation + task) / def.scale;

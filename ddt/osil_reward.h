@@ -18,9 +18,12 @@ namespace osil::ddt {
 /// kTaskOnly: alpha R_task (Eq. 3 without W). kTaskAuthors: the task reward on the authors' scale, (goal_reward on
 /// success, death_reward on a death, 0 otherwise) / scale, as the DDT authors train their RL baselines (DCRL, CbMRL:
 /// `add_bc_reward=False`); no imitation term, no progress bonus.
-enum class RewardVariant { kPaper, kAuthors, kTaskOnly, kTaskAuthors };
+/// kAuthorsRobot: the authors' Meta-World reward (their ROBOTOSILRewardFunc): with d_a' = exp(-d_s) d_a and
+/// m = d_s + d_a', r_il = 1 - min(m, eta) / eta - d_a', the same progress bonus, (r_il + goal_reward on success) /
+/// scale with goal_reward 200.
+enum class RewardVariant { kPaper, kAuthors, kTaskOnly, kTaskAuthors, kAuthorsRobot };
 
-/// "paper", "authors", "task", "task-authors"; throws InputError.
+/// "paper", "authors", "task", "task-authors", "authors-robot"; throws InputError.
 RewardVariant parse_reward_variant(const std::string& name);
 bool has_imitation_term(RewardVariant v);
 std::string to_string(RewardVariant v);

@@ -15,6 +15,8 @@ packages=(
   libtorch-dev libopenblas0-pthread   # networks, autograd (1.13.1); OpenBLAS or it is 3.5x slower
   libmujoco-dev libqhull-dev          # MuJoCo 2.2.2; its CMake config needs libqhull_r headers
   chromium                            # the HTML leaderboard's check in a headless browser
+  libegl-dev libegl-mesa0 libgl1-mesa-dri  # MuJoCo's offscreen view: EGL on Mesa's software rasteriser
+  ffmpeg                              # rollout videos
 )
 
 missing=()

@@ -155,9 +155,10 @@ int main(int argc, char** argv) {
   demos->add_option("--budget", budget, "smoke gives a small dataset for tests")->capture_default_str();
   demos->add_option("--out", out, "Output file (.json or .cbor)")->required();
 
-  auto* experts = app.add_subcommand(
-      "experts", "How often the suite's expert succeeds on its task's start distribution, with and without the "
-                 "disturbance, per region (JSON)");
+  auto* experts =
+      app.add_subcommand("experts",
+                         "How often the suite's expert succeeds on its task's start distribution, with and without the "
+                         "disturbance, per region (JSON)");
   experts->add_option("--suite", suite_name, "Suite")->capture_default_str();
   std::vector<std::string> expert_settings;
   experts->add_option("--setting", expert_settings, "Setting(s); default: every setting of the suite");
@@ -292,6 +293,14 @@ int main(int argc, char** argv) {
   render->add_option("--model", model_dir,
                      "Trained model folder (a run's seed_<k>.model, or its training checkpoint seed_<k>.ckpt) for a "
                      "trainable learner");
+  std::vector<int> scene_frames;
+  render
+      ->add_option("--scene-frames", scene_frames,
+                   "MuJoCo suites: also write MuJoCo's rendered view of the demo and the rollout side by side at "
+                   "these steps, as <out stem>-scene-<step>.png")
+      ->delimiter(',');
+  std::string video;
+  render->add_option("--video", video, "MuJoCo suites: the same views, every step, as an MP4 (real time)");
   render->add_flag("--attention", attention, "Draw the attention over demo steps beside the rollout (DDT)");
   render->add_option("--learner-option", learner_options,
                      "Learner option key=value, as for run (e.g. DDT eval_policy=sample); repeatable");
@@ -487,6 +496,7 @@ int main(int argc, char** argv) {
       std::unique_ptr<Learner> learner;
       if (!render_learner.empty()) {
         learner = LearnerRegistry::instance().create(render_learner);
+        learner->set_domain(suite->domain());
         learner->set_budget(parse_budget(budget));
         if (!learner_options.empty()) learner->set_options(parse_learner_options(learner_options));
         auto env = suite->make_env(setting, d);
@@ -506,6 +516,8 @@ int main(int argc, char** argv) {
       req.attention = attention;
       req.out = out;
       req.q_probe = q_probe;
+      req.scene_steps = scene_frames;
+      req.video = video;
       std::cout << osil::render(*suite, req) << "\n";
       return 0;
     }

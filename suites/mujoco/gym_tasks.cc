@@ -264,8 +264,7 @@ class Pusher : public MjTask {
   TrackedPoints tracked(const mjModel&, const mjData& d) const override {
     TrackedPoints p;
     for (int i = 0; i < 3; ++i)  // the effector: the scoop tips' centre (tips_arm's centre of mass)
-      p.effector[i] = d.xipos[3 * tips_ + i], p.object[i] = d.xpos[3 * object_ + i],
-      p.goal[i] = d.xpos[3 * goal_ + i];
+      p.effector[i] = d.xipos[3 * tips_ + i], p.object[i] = d.xpos[3 * object_ + i], p.goal[i] = d.xpos[3 * goal_ + i];
     return p;
   }
   // Where the object starts, on a 3 x 3 grid over the start box (world x 0.25-0.65 m, y -0.35 to -0.05 m; the arm's
@@ -282,50 +281,146 @@ class Pusher : public MjTask {
             {"when", "final step (the episode never terminates early)"}};
   }
 
-  // Operational-space pushing with MuJoCo's Jacobians: a point in the scoop (the middle of its U, in the wrist
-  // frame) follows phase targets (above the approach point, down behind the object, then through the object
-  // towards the goal) by tau = Jp^T (Kp e - Kd v) + Jr^T (orientation) - joint damping, clipped to +-2 N m.
+  // How the expert pushes: which side of the scoop meets the object (the scoop's yaw about the push direction: 0
+  // pushes with the inside of the U, pi with the back of its bar, +-pi/2 with a prong's outer side), how far behind
+  // the object it comes down, how hard it holds the scoop level, and an optional first leg to a via point.
+  struct PushPlan {
+    double yaw = 0;        // [rad]
+    double behind = 0.12;  // [m] approach point behind the object's centre, along the push
+    double level = 1;      // weight of the "scoop level" (wrist z up) term
+    double hover = 0.2;    // [m] above the object's centre while moving to the approach point
+    bool via = false;
+    double via_xy[2] = {0, 0};  // [m, world] first push the object here, then to the goal
+  };
+
+  // Operational-space pushing with MuJoCo's Jacobians: the contact point of the scoop follows phase targets (above
+  // the approach point, down behind the object, then through the object towards its leg's end) by
+  // tau = Jp^T (Kp e - Kd v) + Jr^T (orientation), clipped to +-2 N m.
+  class PushController {
+   public:
+    PushController(const Pusher& task, const PushPlan& plan) : t_(task), plan_(plan) {}
+    void act(const mjModel& m, mjData& d, float* a);
+
+   private:
+    const Pusher& t_;
+    PushPlan plan_;
+    int phase_ = 0;
+    bool leg2_ = false;  // on the via plan's second leg
+    bool ref_init_ = false;
+    double ref_[3] = {0, 0, 0}, hold_[2] = {0, 0};
+  };
+
+  // The expert is privileged and the simulator deterministic: before its first step it simulates the episode under
+  // each push plan in a fixed order on a copy of the simulator (the env's own step: clipped torques, frame_skip
+  // mj_steps, kinematics) and executes the first plan that succeeds (the closest one if none does), so the demo it
+  // records is that simulation step for step.
   class Expert : public MjTask::Expert {
    public:
     explicit Expert(const Pusher& task) : t_(task) {}
-    void reset(const std::vector<double>&) override {
-      phase_ = 0;
-      ref_init_ = false;
-    }
+    void reset(const std::vector<double>&) override { chosen_.reset(); }
     void act(const mjModel& m, mjData& d, float* a) override;
 
    private:
     const Pusher& t_;
-    int phase_ = 0;
-    bool ref_init_ = false;
-    double ref_[3] = {0, 0, 0}, hold_[2] = {0, 0};
+    std::unique_ptr<PushController> chosen_;
   };
   std::unique_ptr<MjTask::Expert> make_expert() const override { return std::make_unique<Expert>(*this); }
   std::string expert_name() const override { return "pusher-jacobian-push"; }
+  int expert_version() const override { return 2; }  // 2: simulate-and-select over push plans
+
+  /// The push plans the expert tries, in order, for an object at `obj` [m, world].
+  std::vector<PushPlan> push_plans(const double* obj) const;
 
   int tips_ = -1, object_ = -1, goal_ = -1, wrist_ = -1, shoulder_ = -1;
   static constexpr ArmPush kPush{20, 60, kPusherArmDofs, 2.0};
 };
 
+std::vector<Pusher::PushPlan> Pusher::push_plans(const double* obj) const {
+  std::vector<PushPlan> plans;
+  const double yaws[] = {0, 0.5, -0.5, 1.0, -1.0, M_PI / 2, -M_PI / 2, M_PI};
+  for (double hover : {0.2, 0.35})
+    for (double level : {1.0, 0.2, 0.0})
+      for (double behind : {0.12, 0.18})
+        for (double yaw : yaws) {
+          PushPlan p;
+          p.yaw = yaw, p.behind = behind, p.level = level, p.hover = hover;
+          plans.push_back(p);
+        }
+  // Two legs: first move the object away from the arm's base (along x, along y, or radially from the shoulder),
+  // then to the goal.
+  const double goal_xy[2] = {0.45, -0.05}, shoulder_xy[2] = {0.1, -0.6};
+  const double rl = std::hypot(obj[0] - shoulder_xy[0], obj[1] - shoulder_xy[1]);
+  const double away[3][2] = {{1, 0}, {0, 1}, {(obj[0] - shoulder_xy[0]) / rl, (obj[1] - shoulder_xy[1]) / rl}};
+  for (double leg : {0.1, 0.16})
+    for (const auto& dir : away)
+      for (double yaw : {0.0, 0.5, -0.5, M_PI}) {
+        PushPlan p;
+        p.yaw = yaw, p.via = true;
+        p.via_xy[0] = obj[0] + leg * dir[0], p.via_xy[1] = obj[1] + leg * dir[1];
+        if (std::hypot(p.via_xy[0] - goal_xy[0], p.via_xy[1] - goal_xy[1]) > 0.05) plans.push_back(p);
+      }
+  return plans;
+}
+
 void Pusher::Expert::act(const mjModel& m, mjData& d, float* a) {
+  if (!chosen_) {
+    const double* obj = d.xpos + 3 * t_.object_;
+    const std::vector<PushPlan> plans = t_.push_plans(obj);
+    std::unique_ptr<mjData, void (*)(mjData*)> sim(mj_makeData(&m), mj_deleteData);
+    std::vector<float> action(kPusherArmDofs);
+    double best = INFINITY;
+    size_t best_plan = 0;
+    for (size_t i = 0; i < plans.size() && best >= kPusherSuccessRadius; ++i) {
+      mj_copyData(sim.get(), &m, &d);
+      PushController c(t_, plans[i]);
+      for (int step = 0; step < t_.MjTask::def().horizon; ++step) {
+        c.act(m, *sim, action.data());
+        t_.apply_action(action.data(), m, *sim);
+        for (int k = 0; k < t_.MjTask::def().frame_skip; ++k) mj_step(&m, sim.get());
+        mj_kinematics(&m, sim.get());
+      }
+      const double miss = t_.object_goal(*sim);
+      if (miss < best) best = miss, best_plan = i;
+    }
+    chosen_ = std::make_unique<PushController>(t_, plans[best_plan]);
+  }
+  chosen_->act(m, d, a);
+}
+
+void Pusher::PushController::act(const mjModel& m, mjData& d, float* a) {
   mj_comPos(&m, &d);  // Jacobians need cdof
 
   const double* R = d.xmat + 9 * t_.wrist_;  // wrist frame, row-major: column j is the frame's axis j in world
-  const double local[3] = {0.05, 0.0, 0.0};  // the middle of the U [m, wrist frame]
+  const double* obj = d.xpos + 3 * t_.object_;
+  const double* goal = d.xpos + 3 * t_.goal_;
+  const bool to_via = plan_.via && !leg2_;
+  const double end[2] = {to_via ? plan_.via_xy[0] : goal[0], to_via ? plan_.via_xy[1] : goal[1]};
+  double u[2] = {end[0] - obj[0], end[1] - obj[1]};
+  const double ul = std::max(1e-6, std::hypot(u[0], u[1]));
+  u[0] /= ul, u[1] /= ul;
+  // The wrist's x axis is the push direction turned by yaw; in the wrist frame the push direction is then
+  // (cos yaw, -sin yaw). The object sits 0.07 m (its radius and the capsule's) beyond the scoop face that meets it,
+  // and the tracked point 0.02 m behind the object's centre.
+  const double cy = std::cos(plan_.yaw), sy = std::sin(plan_.yaw);
+  const double uw[2] = {cy, -sy};
+  double face[2];  // the scoop point that meets the object [m, wrist frame]
+  if (std::abs(plan_.yaw) < 1.2) {
+    face[0] = 0.0, face[1] = 0.0;  // the inside of the bar
+  } else if (std::abs(plan_.yaw) > 2.5) {
+    face[0] = 0.0, face[1] = 0.0;  // the back of the bar
+  } else {
+    face[0] = 0.05, face[1] = plan_.yaw > 0 ? -0.1 : 0.1;  // a prong's outer side
+  }
+  const double local[3] = {face[0] + 0.05 * uw[0], face[1] + 0.05 * uw[1], 0.0};
   double p[3];
   for (int r = 0; r < 3; ++r)
     p[r] = d.xpos[3 * t_.wrist_ + r] + R[3 * r] * local[0] + R[3 * r + 1] * local[1] + R[3 * r + 2] * local[2];
-  const double* obj = d.xipos + 3 * t_.object_;
-  const double* goal = d.xipos + 3 * t_.goal_;
-  double u[2] = {goal[0] - obj[0], goal[1] - obj[1]};
-  const double ul = std::max(1e-6, std::hypot(u[0], u[1]));
-  u[0] /= ul, u[1] /= ul;
   const double z_push = obj[2];
-  const double behind = 0.12;  // [m] approach point behind the object centre, along -u
+  const double behind = plan_.behind;
   const double ax = obj[0] - behind * u[0], ay = obj[1] - behind * u[1];
   double target[3];
   if (phase_ == 0) {
-    target[0] = ax, target[1] = ay, target[2] = z_push + 0.2;  // hover well above the object's top
+    target[0] = ax, target[1] = ay, target[2] = z_push + plan_.hover;  // well above the object's top
     if (std::hypot(p[0] - target[0], p[1] - target[1]) < 0.04 && std::abs(p[2] - target[2]) < 0.05) phase_ = 1;
   }
   if (phase_ == 1) {
@@ -333,20 +428,24 @@ void Pusher::Expert::act(const mjModel& m, mjData& d, float* a) {
     if (std::abs(p[2] - z_push) < 0.03 && std::hypot(p[0] - ax, p[1] - ay) < 0.05) phase_ = 2;
   }
   if (phase_ == 2) {
-    // Lost the object (it slid along the bar or got past the scoop): approach again from behind.
+    // Lost the object (it slid along the scoop or got past it): approach again from behind.
     const double rx = obj[0] - p[0], ry = obj[1] - p[1];
     const double along = rx * u[0] + ry * u[1], lateral = std::abs(rx * u[1] - ry * u[0]);
     if (along < -0.03 || lateral > 0.07) phase_ = 0;
   }
   if (phase_ == 2) {
-    // Push the scoop's middle to just past the object centre, re-aimed at the goal every step.
-    // The U's middle sits 0.02 m behind the object centre when the object touches the bar.
-    const double to_goal = std::hypot(goal[0] - obj[0], goal[1] - obj[1]);
-    const double lead = std::min(0.08, to_goal) - 0.02;
+    // Push the contact point to just past the object centre, re-aimed at the leg's end every step.
+    const double to_end = std::hypot(end[0] - obj[0], end[1] - obj[1]);
+    const double lead = std::min(0.08, to_end) - 0.02;
     target[0] = obj[0] + lead * u[0], target[1] = obj[1] + lead * u[1], target[2] = z_push;
-    if (to_goal < 0.02) {
-      phase_ = 3;
-      for (int r = 0; r < 2; ++r) hold_[r] = p[r] - 0.04 * u[r];
+    if (to_end < 0.02) {
+      if (to_via) {
+        leg2_ = true;  // the second leg starts with a new approach from behind
+        phase_ = 0;
+      } else {
+        phase_ = 3;
+        for (int r = 0; r < 2; ++r) hold_[r] = p[r] - 0.04 * u[r];
+      }
     }
   }
   if (phase_ == 3) {
@@ -377,9 +476,9 @@ void Pusher::Expert::act(const mjModel& m, mjData& d, float* a) {
     }
   const double kp = 60, kd = 6;
   for (int r = 0; r < 3; ++r) f[r] = kp * (target[r] - p[r]) - kd * vel[r];
-  // Orientation: the wrist's x axis (the U's opening) along the push direction, its z axis up.
+  // Orientation: the wrist's x axis along the push direction turned by yaw, its z axis up (weighted by level).
   const double xw[3] = {R[0], R[3], R[6]}, zw[3] = {R[2], R[5], R[8]};
-  const double xd[3] = {u[0], u[1], 0}, zd[3] = {0, 0, 1};
+  const double xd[3] = {u[0] * cy - u[1] * sy, u[0] * sy + u[1] * cy, 0}, zd[3] = {0, 0, plan_.level};
   double e[3];
   e[0] = xw[1] * xd[2] - xw[2] * xd[1] + zw[1] * zd[2] - zw[2] * zd[1];
   e[1] = xw[2] * xd[0] - xw[0] * xd[2] + zw[2] * zd[0] - zw[0] * zd[2];

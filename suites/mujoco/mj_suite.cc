@@ -198,8 +198,9 @@ json mj_expert_report(const MjSuite& suite, const std::string& setting, int vari
   };
   json per_region = json::object();
   for (const auto& [name, r] : regions) per_region[name] = rates(r);
-  return {{"suite", suite.name()},     {"setting", setting},       {"expert", task->expert_name()},
-          {"expert_version", task->expert_version()}, {"dataset_seed", dataset_seed}, {"overall", rates(total)},
+  return {{"suite", suite.name()},         {"setting", setting},
+          {"expert", task->expert_name()}, {"expert_version", task->expert_version()},
+          {"dataset_seed", dataset_seed},  {"overall", rates(total)},
           {"regions", per_region}};
 }
 

@@ -37,6 +37,7 @@ class MjSuite : public Suite {
   void validate_dataset(const Dataset& d, const std::string& setting) const override;
   std::unique_ptr<Env> make_env(const std::string& setting, const Dataset& d) const override;
   json expert_report(const std::string& setting, int variants, uint64_t dataset_seed) const override;
+  std::string domain() const override { return "robotics"; }
 
   /// Parses a setting of this suite; throws InputError naming the bad part.
   MjSetting parse(const std::string& setting) const;

@@ -12,9 +12,9 @@ namespace osil::mujoco {
 
 /// Options a setting may override (":key=value"); < 0 keeps the task's default.
 struct TaskOptions {
-  int horizon = -1;            ///< Env steps before truncation.
-  double start_noise = -1;     ///< Start perturbation at evaluation (task unit).
-  int random_action_max = -1;  ///< Sweep: most random-action replacements per episode; < 0: no limit (the paper).
+  int horizon = -1;             ///< Env steps before truncation.
+  double start_noise = -1;      ///< Start perturbation at evaluation (task unit).
+  int random_action_max = -1;   ///< Sweep: most random-action replacements per episode; < 0: no limit (the paper).
   double random_action_p = -1;  ///< Sweep: probability per step of a random action; < 0: the paper's 0.5.
   std::string sweep_style;      ///< Sweep: "carry" (Meta-World's task and script, the default) or "push".
 };

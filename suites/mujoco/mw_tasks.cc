@@ -28,8 +28,8 @@ constexpr double kHoleEntrance = 0.066;  // [m] hole entrance in front of the su
 constexpr double kPegLineUp = 0.10;      // [m] where the expert lines the head up, in front of the target
 constexpr double kSweepGoalX = 0.5;      // [m]
 constexpr double kSweepGoalZ = 0.01;     // [m] Meta-World's goal height, 1 cm below the cube's centre at rest
-constexpr double kDropLanded = 0.001;  // [m] above rest: the drop is over
-constexpr double kRandomActionP = 0.5;  // the paper's probability per step (App. E.4); the authors' code uses 0.6
+constexpr double kDropLanded = 0.001;    // [m] above rest: the drop is over
+constexpr double kRandomActionP = 0.5;   // the paper's probability per step (App. E.4); the authors' code uses 0.6
 
 struct KindInfo {
   const char* name;

@@ -165,6 +165,24 @@ TEST(Cli, RenderWritesSvgAndPng) {
   }
   EXPECT_EQ(cli("render --setting single-map/obstacles/coords --budget smoke --demo 2 --out " + tmp("fig.gif")).code,
             2);
+  // MuJoCo's rendered view of the demo beside a rollout, as frames and a video; VPAM has none.
+  const std::string paths = tmp("reach.png"), video = tmp("reach.mp4");
+  const Result scene =
+      cli("render --suite gymnasium --setting reacher/disturbance --budget smoke --demo 1 --learner match "
+          "--scene-frames 0,20 --video " +
+          video + " --out " + paths);
+  EXPECT_EQ(scene.code, 0) << scene.output;
+  EXPECT_GT(fs::file_size(tmp("reach-scene-0.png")), 1000u);
+  EXPECT_GT(fs::file_size(tmp("reach-scene-20.png")), 1000u);
+  EXPECT_GT(fs::file_size(video), 1000u);
+  EXPECT_EQ(cli("render --setting single-map/obstacles/coords --budget smoke --demo 2 --scene-frames 3 --out " +
+                tmp("maze.png"))
+                .code,
+            2);
+  EXPECT_EQ(cli("render --suite gymnasium --setting reacher/disturbance --budget smoke --demo 1 --video " +
+                tmp("reach.gif") + " --out " + paths)
+                .code,
+            2);
 }
 
 TEST(Cli, PlanListsCellsInAStableOrder) {

@@ -570,6 +570,12 @@ TEST(DdtLearner, DefaultOffOptionsChangeTrainingDeterministically) {
          EXPECT_FALSE(j["actor"].contains("value_attention_layers"));
        },
        {{"critic_value_attention", "65"}}},
+      // A share of the training episodes with the setting's disturbance (the authors' Meta-World: 10%).
+      {"disturbed_episodes",
+       "single-map/obstacles/coords",
+       [](DdtConfig& c) { c.disturbed_episodes = 0.5; },
+       [](const json& j) { EXPECT_DOUBLE_EQ(j.value("disturbed_episodes", 1.0), 0.5); },
+       {{"disturbed_episodes", "1.5"}, {"disturbed_episodes", "-0.1"}}},
       // n-step returns in the replay rows.
       {"n_step",
        "single-map/no-obstacles/coords",
@@ -768,6 +774,33 @@ TEST(DdtLearner, RecipesResolveToTheConfigOfTheirCommittedRuns) {
     l.set_options({{"recipe", recipe}});
     EXPECT_EQ(hex64(fnv1a64(l.config().dump())), hash) << recipe;
   }
+}
+
+// On the MuJoCo suites (domain "robotics") the rewards are the paper's robotics ones (Table 5: alpha 200) and the
+// authors' Meta-World reward (R_task 200); the maze keeps its constants, and options still override.
+TEST(DdtLearner, RoboticsDomainSetsTheRobotRewards) {
+  const auto config = [](const std::string& learner, const std::string& domain,
+                         const std::vector<std::pair<std::string, std::string>>& options) {
+    auto l = LearnerRegistry::instance().create(learner);
+    l->set_domain(domain);
+    l->set_budget(Budget{"quick"});
+    l->set_options(options);
+    return l->config();
+  };
+  const json robot = config("ddt", "robotics", {});
+  EXPECT_EQ(robot["reward"]["variant"], "authors-robot");
+  EXPECT_EQ(robot["reward"]["goal"], 200.0);
+  const json maze = config("ddt", "maze", {});
+  EXPECT_EQ(maze["reward"]["variant"], "authors");
+  EXPECT_EQ(maze, config("ddt", "", {}));  // no domain is the maze's: committed hashes stay
+  EXPECT_EQ(config("ddt", "robotics", {{"reward", "paper"}})["reward"]["alpha"], 200.0);
+  EXPECT_EQ(config("ddt", "maze", {{"reward", "paper"}})["reward"]["alpha"], 100.0);
+  EXPECT_EQ(config("ddt", "robotics", {{"reward", "authors"}})["reward"]["variant"], "authors");
+  const json dcrl = config("dcrl", "robotics", {});
+  EXPECT_EQ(dcrl["reward"]["variant"], "task-authors");
+  EXPECT_EQ(dcrl["reward"]["goal"], 200.0);
+  EXPECT_EQ(dcrl["reward"]["death"], 0.0);
+  EXPECT_EQ(config("dcrl", "maze", {})["reward"]["goal"], 100.0);
 }
 
 // Options the development set rejected and no preset or recipe uses were removed; naming one is an error that

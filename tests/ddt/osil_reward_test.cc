@@ -64,6 +64,27 @@ TEST(OsilReward, AuthorsVariantByHand) {
   EXPECT_NEAR(r(2, 0, 1, 0, 1, true), 12.1, 1e-12);
 }
 
+// The authors' Meta-World reward: r_il = 1 - min(m, 2) / 2 - d_a' with d_a' = exp(-d_s) d_a, R_task 200, all / 10.
+TEST(OsilReward, AuthorsRobotVariantByHand) {
+  const Demo d = line();
+  OsilRewardDef def;
+  def.variant = parse_reward_variant("authors-robot");
+  def.goal_reward = 200;
+  EXPECT_TRUE(has_imitation_term(def.variant));
+  EXPECT_EQ(to_string(def.variant), "authors-robot");
+  const auto r = [&](double x, double y, float ax, float ay, double task, bool end) {
+    const double s[2] = {x, y};
+    const float a[2] = {ax, ay};
+    return osil_reward(def, d, 2, 2, s, a, task, end).reward;
+  };
+  EXPECT_NEAR(r(1, 0, 1, 0, 0, false), 0.1, 1e-12);  // perfect tracking: (1 - 0 - 0) / 10
+  const double da = std::exp(-1.0) * std::sqrt(2.0), m = 1.0 + da;
+  EXPECT_NEAR(r(1, 1, 0, -1, 0, false), (1 - m / 2 - da) / 10, 1e-12);
+  EXPECT_NEAR(r(2, 0, 1, 0, 1, true), (1 + 20 + 200) / 10.0, 1e-12);  // the goal from the last demo state
+  // Far off (m > eta): the clipped penalty, no progress bonus.
+  EXPECT_NEAR(r(1, 5, 1, 0, 0, true), (1 - 1 - std::exp(-5.0) * 0) / 10, 1e-12);
+}
+
 // Waiting on the demo path (zero action, |a_bar| = 1) earns 1 - 0 - 1 = 0 per step; a time-out there pays the
 // progress bonus only under progress_bonus_at=end (the authors'); success and death pay it either way.
 TEST(OsilReward, ProgressBonusOnTimeOutsIsAnOption) {

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "suites/core/error.h"
@@ -84,31 +86,141 @@ TEST(MjEnv, TasksHaveTheDocumentedSizes) {
 }
 
 TEST(MjEnv, ExpertsSucceedOnRandomVariants) {
-  // Meta-World-like tasks and Reacher: at least 90% of 100 random variants (the bar). The Pusher expert is
-  // weaker (it cannot get behind objects placed close to the arm's base; docs/suites/mujoco.md): at least 60%.
+  // At least 95 of 100 random variants of each task's own start distribution: below that, the generator's dropping
+  // of failures would leave part of the distribution out of the splits.
   for (const std::string& name : all_tasks()) {
     MjEnv env(make_task(name), false);
     int ok = 0;
     for (int i = 0; i < 100; ++i) ok += run_expert(env, static_cast<uint64_t>(i), false).success;
-    EXPECT_GE(ok, name == "pusher" ? 60 : 90) << name;
+    EXPECT_GE(ok, 95) << name;
+  }
+}
+
+TEST(MjSuite, ExpertReportCountsPerRegion) {
+  const auto gym = SuiteRegistry::instance().create("gymnasium");
+  const json r = gym->expert_report("pusher/disturbance", 40, 0);
+  int variants = 0, success = 0;
+  for (const auto& [region, v] : r["regions"].items()) {
+    EXPECT_EQ(region.size(), 4u) << region;  // x<i>y<j>
+    variants += v["variants"].get<int>();
+    success += v["success"].get<int>();
+    EXPECT_LE(v["success_disturbed"].get<int>(), v["variants"].get<int>());
+  }
+  EXPECT_EQ(variants, 40);
+  EXPECT_EQ(r["overall"]["success"].get<int>(), success);
+  EXPECT_GE(r["regions"].size(), 5u);  // the start box's 3 x 3 grid, less the cells the 0.17 m exclusion empties
+  EXPECT_FALSE(gym->expert_report("reacher/no-disturbance", 3, 0)["overall"].contains("success_disturbed"));
+  EXPECT_THROW(SuiteRegistry::instance().create("vpam")->expert_report("single-map/obstacles/coords", 3, 0),
+               InputError);
+}
+
+TEST(MjEnv, PegInsertSideSucceedsOnlyWithThePegInTheHole) {
+  MjEnv env(make_task("peg-insert-side"), false);
+  const mjModel& m = env.model();
+  const int head = mj_name2id(&m, mjOBJ_SITE, "peg_head"), entrance = mj_name2id(&m, mjOBJ_SITE, "hole_entrance");
+  ASSERT_GE(head, 0);
+  ASSERT_GE(entrance, 0);
+  for (uint64_t seed = 0; seed < 10; ++seed) {
+    Rng rng(derive_seed(seed, "test/variant"));
+    const std::vector<double> params = env.task().sample_variant(rng);
+    auto expert = env.task().make_expert();
+    expert->reset(params);
+    env.reset_variant(params, seed, false);
+    std::vector<float> a(4);
+    bool success = false;
+    for (int t = 0; t < env.horizon() && !success; ++t) {
+      expert->act(env.model(), env.mutable_data(), a.data());
+      success = env.step(a.data()).info.success;
+    }
+    ASSERT_TRUE(success) << "seed " << seed;
+    // At success the head is at most 4 mm outside the entrance face (Meta-World's geometry) and inside its section.
+    const double* h = env.data().site_xpos + 3 * head;
+    const double* e = env.data().site_xpos + 3 * entrance;
+    EXPECT_LT(h[0], e[0] + 0.0045) << "seed " << seed;
+    EXPECT_LT(std::abs(h[1] - e[1]), 0.03) << "seed " << seed;
+    EXPECT_LT(std::abs(h[2] - e[2]), 0.03) << "seed " << seed;
+  }
+  // The peg lined up 3 cm in front of the entrance, as the expert holds it before sliding in, is no success.
+  Rng rng(3);
+  env.reset_variant(env.task().sample_variant(rng), 3, false);
+  mjData& d = env.mutable_data();
+  const int peg_qpos = m.jnt_qposadr[mj_name2id(&m, mjOBJ_JOINT, "object")];
+  const double* e = d.site_xpos + 3 * entrance;
+  const double placed[3] = {e[0] + 0.03 + 0.07, e[1], e[2]};  // the head is 0.07 m from the peg's centre along -x
+  for (int i = 0; i < 3; ++i) d.qpos[peg_qpos + i] = placed[i];
+  mj_kinematics(&m, &d);
+  EXPECT_FALSE(env.task().success(m, d));
+  d.qpos[peg_qpos] -= 0.03;  // head at the entrance
+  mj_kinematics(&m, &d);
+  EXPECT_TRUE(env.task().success(m, d));
+}
+
+TEST(MjEnv, SweepIsMetaWorldsCarryToAGoalOnTheObjectsLine) {
+  MjEnv env(make_task("sweep"), false);
+  const mjModel& m = env.model();
+  const int object = mj_name2id(&m, mjOBJ_BODY, "object"), goal = mj_name2id(&m, mjOBJ_BODY, "goal");
+  for (uint64_t seed = 0; seed < 5; ++seed) {
+    Rng rng(seed);
+    const std::vector<double> params = env.task().sample_variant(rng);
+    ASSERT_EQ(params.size(), 2u);
+    env.reset_variant(params, seed, false);
+    const double* g = env.data().mocap_pos + 3 * m.body_mocapid[goal];
+    EXPECT_EQ(g[0], 0.5);
+    EXPECT_EQ(g[1], env.data().xpos[3 * object + 1]);  // Meta-World v2: _target_pos[1] = obj_pos[1]
+    // The expert grasps the cube and carries it: it leaves the table on the way.
+    const EpisodeOutcome e = run_expert(env, seed, false);
+    EXPECT_TRUE(e.success);
+    EXPECT_GT(*std::max_element(e.object_z.begin(), e.object_z.end()), 0.02 + 0.01) << "seed " << seed;
+  }
+  // The push style keeps a puck on slides and an expert that never lifts it.
+  MjEnv push(make_task("sweep", {-1, -1, -1, -1, "push"}), false);
+  const EpisodeOutcome e = run_expert(push, 1, false);
+  EXPECT_TRUE(e.success);
+  EXPECT_LT(*std::max_element(e.object_z.begin(), e.object_z.end()), 0.011);
+  EXPECT_EQ(push.task().expert_name(), "mw-phases-sweep-push");
+}
+
+TEST(MjEnv, PusherObservesBodyOriginsAsGymnasium) {
+  MjEnv env(make_task("pusher"), false);
+  Rng rng(2);
+  const float* obs = env.reset_variant(env.task().sample_variant(rng), 2, false);
+  const mjModel& m = env.model();
+  const int tips = mj_name2id(&m, mjOBJ_BODY, "tips_arm");
+  // get_body_com is data.body(name).xpos: the body origin, 0.1 m from tips_arm's centre of mass.
+  for (int c = 0; c < 3; ++c) EXPECT_EQ(obs[14 + c], static_cast<float>(env.data().xpos[3 * tips + c])) << c;
+  const double* com = env.data().xipos + 3 * tips;
+  EXPECT_NEAR(std::hypot(obs[14] - com[0], obs[15] - com[1], obs[16] - com[2]), 0.1, 1e-6);
+}
+
+TEST(MjEnv, MetaWorldQuaternionOrderIsPerTask) {
+  // Meta-World v2 writes scipy's (x, y, z, w) for shelf-place and peg-insert-side, MuJoCo's (w, x, y, z) otherwise;
+  // an object at rest is unrotated, so its w of 1 sits at [10] or at [7].
+  for (const auto& [name, w_index] : std::vector<std::pair<std::string, int>>{
+           {"shelf-place", 10}, {"peg-insert-side", 10}, {"pick-place-hole", 7}, {"sweep", 7}}) {
+    MjEnv env(make_task(name), false);
+    Rng rng(1);
+    const float* obs = env.reset_variant(env.task().sample_variant(rng), 1, false);
+    EXPECT_NEAR(obs[w_index], 1.0f, 1e-6) << name;
+    EXPECT_NE(env.observation_space().names[w_index].find("quat w"), std::string::npos) << name;
   }
 }
 
 TEST(MjEnv, DropDisturbanceFiresOnceAfterTheLiftAndOnlyWhenOn) {
   const struct {
     const char* name;
-    double rest_z;  // [m] the object's nominal rest height, from which the 5 mm lift is measured
-  } tasks[] = {{"shelf-place", 0.02}, {"peg-insert-side", 0.015}, {"pick-place-hole", 0.03}};
-  for (const auto& [name, rest] : tasks) {
+    double rest_z;  // [m] the object's nominal rest height, from which the lift is measured
+    double lift;    // [m] the authors' triggers: 1 mm (shelf, hole), 5 mm (peg)
+  } tasks[] = {{"shelf-place", 0.02, 0.001}, {"peg-insert-side", 0.015, 0.005}, {"pick-place-hole", 0.02, 0.001}};
+  for (const auto& [name, rest, lift] : tasks) {
     MjEnv env(make_task(name), /*disturb=*/true);
     for (uint64_t seed = 0; seed < 5; ++seed) {
       const EpisodeOutcome off = run_expert(env, seed, /*disturb=*/false);
       EXPECT_EQ(off.disturbances, 0) << name;
       const EpisodeOutcome on = run_expert(env, seed, /*disturb=*/true);
       ASSERT_EQ(on.disturbances, 1) << name << " seed " << seed;
-      // Before the object rose 5 mm the expert's gripper command is untouched; then it is forced open (-1).
+      // Before the object rose `lift` the expert's gripper command is untouched; then it is forced open (-1).
       size_t lifted = 0;
-      while (lifted < on.object_z.size() && on.object_z[lifted] <= rest + 0.005) ++lifted;
+      while (lifted < on.object_z.size() && on.object_z[lifted] <= rest + lift) ++lifted;
       ASSERT_LT(lifted + 1, on.gripper_commands.size());
       for (size_t t = 0; t <= lifted; ++t)
         EXPECT_EQ(on.gripper_commands[t], off.gripper_commands[t]) << name << " t " << t;
@@ -127,8 +239,16 @@ TEST(MjEnv, RandomActionAndArmPushDisturbances) {
   EXPECT_GT(e.disturbances, e.steps / 4);
   EXPECT_LT(e.disturbances, 3 * e.steps / 4);
   EXPECT_EQ(run_expert(sweep, 7, false).disturbances, 0);
-  MjEnv capped(make_task("sweep", {-1, -1, 5}), true);  // the authors' "up to 5 times"
+  MjEnv capped(make_task("sweep", {-1, -1, 5}), true);  // an optional cap (neither the paper's nor the authors')
   EXPECT_EQ(run_expert(capped, 7, true).disturbances, 5);
+  // The authors' code replaces the action with probability 0.6; the option's count follows it.
+  MjEnv authors(make_task("sweep", {-1, -1, -1, 0.6}), true);
+  int replaced = 0, steps = 0;
+  for (uint64_t seed = 0; seed < 4; ++seed) {
+    const EpisodeOutcome o = run_expert(authors, seed, true);
+    replaced += o.disturbances, steps += o.steps;
+  }
+  EXPECT_NEAR(static_cast<double>(replaced) / steps, 0.6, 0.06);
   for (const char* name : {"reacher", "pusher"}) {
     MjEnv env(make_task(name), true);
     EXPECT_EQ(run_expert(env, 2, true).disturbances, 1) << name;  // one push per episode
@@ -209,6 +329,18 @@ TEST(MjEnv, StartNoisePerturbsOnlyTheRobot) {
   EXPECT_EQ(obs[4], demo.states[4]);  // target x stays
   EXPECT_EQ(obs[5], demo.states[5]);  // target y stays
   EXPECT_LE(std::abs(env.data().qpos[0] - demo.full_states[1]), 0.1 + 1e-12);
+  // Pusher: Gymnasium's reset draws only the arm's joint velocities (U(+-0.005) rad/s); the angles stay the demo's.
+  MjEnv pusher(make_task("pusher"), false);
+  Demo push_demo;
+  Rng push_rng(9);
+  ASSERT_TRUE(record_expert_demo(pusher, pusher.task().sample_variant(push_rng), 9, push_demo));
+  spec.demo = &push_demo;
+  const float* p = pusher.reset(spec);
+  for (int j = 0; j < 7; ++j) {
+    EXPECT_EQ(p[j], push_demo.states[j]) << j;  // angles exact
+    EXPECT_LE(std::abs(pusher.data().qvel[j]), 0.005) << j;
+  }
+  EXPECT_NE(p[7], push_demo.states[7]);
 }
 
 TEST(MjEnv, NonFiniteActionsDoNotPoisonTheSimulator) {
@@ -228,11 +360,11 @@ TEST(MjSuite, GoldenDatasetChecksums) {
     const char* setting;
     const char* checksum;
   } golden[] = {{"gymnasium", "reacher/no-disturbance", "16be53127ed23900"},
-                {"gymnasium", "pusher/no-disturbance", "f37419d1837ab997"},
-                {"metaworld", "shelf-place/no-disturbance", "38808ef8fa25b1b7"},
-                {"metaworld", "peg-insert-side/no-disturbance", "1cafe8791385d984"},
-                {"metaworld", "pick-place-hole/no-disturbance", "38e5f2311ec0a7bc"},
-                {"metaworld", "sweep/no-disturbance", "a04e23bc03f9d052"}};
+                {"gymnasium", "pusher/no-disturbance", "6eacf3ca288f7464"},
+                {"metaworld", "shelf-place/no-disturbance", "6fb9bea1da234148"},
+                {"metaworld", "peg-insert-side/no-disturbance", "f40ff58e0e9872d1"},
+                {"metaworld", "pick-place-hole/no-disturbance", "2caa9cd02b7b3686"},
+                {"metaworld", "sweep/no-disturbance", "683e09051c30bf87"}};
   for (const auto& g : golden) {
     const auto suite = SuiteRegistry::instance().create(g.suite);
     const Dataset a = suite->generate_dataset(g.setting, 0, "smoke");
@@ -279,6 +411,11 @@ TEST(MjSuite, BadSettingsAndDatasetsGiveClearErrors) {
   expect_error("sweep/disturbance:speed=2", "unknown option 'speed'");
   expect_error("sweep/disturbance:horizon", "must be key=value");
   expect_error("sweep/disturbance:demos=10,seen=10", "must be below demos");
+  expect_error("sweep/disturbance:style=fling", "not a sweep style");
+  expect_error("shelf-place/disturbance:style=push", "applies to sweep only");
+  expect_error("sweep/disturbance:random_action_p=1.5", "random_action_p");
+  EXPECT_EQ(mw->setting_config("sweep/disturbance:random_action_p=0.6")["disturbance_definition"]["probability"], 0.6);
+  EXPECT_EQ(mw->setting_config("sweep/no-disturbance:style=push")["model"], "mw_sweep_push");
   EXPECT_EQ(mw->setting_config("sweep/disturbance:horizon=500")["horizon"], 500);
   // A dataset of another task is refused, naming both.
   const Dataset d = mw->generate_dataset("sweep/no-disturbance", 0, "smoke");

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Writes the MuJoCo campaign's plan (docs/results-mujoco.md): every learner on the twelve settings of the gymnasium
+# and metaworld suites at the quick budget, 3 seeds, one configuration per learner (docs/results-mujoco.md, "How each
+# configuration was chosen"). Run its missing cells with:
+#   ./osil-bench run --plan results/plans/mujoco-leaderboard.plan.json --jobs 2
+# and see what is still missing with:
+#   ./osil-bench leaderboard results/gymnasium results/metaworld results/plans --format md
+set -euo pipefail
+cd "$(dirname "$0")/.."
+plan=results/plans/mujoco-leaderboard.plan.json
+rm -f "$plan"
+first=1
+for suite in gymnasium metaworld; do
+  add() { ./osil-bench plan --suite "$suite" --out results --seeds 3 --budget quick --write "$plan" "$@"; }
+  if [ "$first" = 1 ]; then
+    add --learner replay \
+      --description "The MuJoCo leaderboard: ddt, dcrl, cbmrl, trans4osil, replay and match on the twelve gymnasium and metaworld settings at the quick budget, 3 seeds, one configuration per learner (docs/results-mujoco.md). Written by scripts/mujoco-leaderboard-plan.sh."
+    first=0
+  else
+    add --learner replay
+  fi
+  add --learner match
+  # DDT with the MuJoCo suites' robotics reward (its domain preset); the RL baselines' task reward on that scale.
+  add --learner ddt
+  add --learner dcrl --variant critic-ddt --learner-option critic=ddt
+  add --learner cbmrl
+  add --learner trans4osil
+done
+echo "osil-bench: wrote $plan" >&2
