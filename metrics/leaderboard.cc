@@ -61,6 +61,20 @@ void validate_run(const json& run, const std::string& source) {
   }
 }
 
+namespace {
+bool is_plan_file(const std::string& name) {
+  return name.size() >= 9 && name.compare(name.size() - 9, 9, "plan.json") == 0;
+}
+void add_plan(const std::string& path, LoadedRuns& out) {
+  const json plan = read_json_file(path);
+  if (!plan.contains("cells") || !plan["cells"].is_array())
+    throw InputError("plan file '" + path + "' has no 'cells' array");
+  // A plan of an older protocol names cells that protocol no longer has.
+  if (plan.value("protocol_version", 1) >= kProtocolVersion)
+    for (const json& c : plan["cells"]) out.planned.push_back(c);
+}
+}  // namespace
+
 LoadedRuns load_runs(const std::vector<std::string>& inputs) {
   namespace fs = std::filesystem;
   LoadedRuns out;
@@ -73,19 +87,16 @@ LoadedRuns load_runs(const std::vector<std::string>& inputs) {
         if (!it->is_regular_file()) continue;
         const std::string p = it->path().string();
         const std::string name = it->path().filename().string();
-        if (name.size() >= 9 && name.compare(name.size() - 9, 9, "plan.json") == 0) {
-          const json plan = read_json_file(p);
-          if (!plan.contains("cells") || !plan["cells"].is_array())
-            throw InputError("plan file '" + p + "' has no 'cells' array");
-          // A plan of an older protocol names cells that protocol no longer has.
-          if (plan.value("protocol_version", 1) >= kProtocolVersion)
-            for (const json& c : plan["cells"]) out.planned.push_back(c);
+        if (is_plan_file(name)) {
+          add_plan(p, out);
         } else if (name.rfind("seed_", 0) == 0 && it->path().extension() == ".json") {
           found.push_back(p);
         }
       }
       std::sort(found.begin(), found.end());
       files.insert(files.end(), found.begin(), found.end());
+    } else if (fs::exists(in, ec) && is_plan_file(fs::path(in).filename().string())) {
+      add_plan(in, out);  // one plan named: its cells alone, not every plan of its folder
     } else if (fs::exists(in, ec)) {
       files.push_back(in);
     } else {

@@ -4,7 +4,7 @@
 # configuration was chosen"). Run its missing cells with:
 #   ./osil-bench run --plan results/plans/mujoco-leaderboard.plan.json --jobs 2
 # and see what is still missing with:
-#   ./osil-bench leaderboard results/gymnasium results/metaworld results/plans --format md
+#   ./osil-bench leaderboard results/gymnasium results/metaworld results/plans/mujoco-leaderboard.plan.json --format md
 set -euo pipefail
 cd "$(dirname "$0")/.."
 plan=results/plans/mujoco-leaderboard.plan.json

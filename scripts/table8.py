@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The paper's Table 8 beside osil-bench's leaderboard, row by row (docs/results-vpam.md). Reads a leaderboard JSON
-(`osil-bench leaderboard results/vpam results/plans --format json`) on stdin or from a file and prints a Markdown table:
+(`osil-bench leaderboard results/vpam results/plans/vpam-leaderboard.plan.json --format json`) on stdin or from a file and prints a Markdown table:
 per setting and learner, the paper's seen / new_demo / new_map and osil-bench's (mean over seeds, n seeds), with the
 budget of each row. The paper's numbers are Table 8 as decoded in the reference notes (3 seeds, 20M env steps).
 --row PAPER=LABEL puts the paper's row of a learner beside the leaderboard row that is that learner's configuration

@@ -4,7 +4,7 @@
 # the labelled extra rows. Run its missing cells with:
 #   ./osil-bench run --plan results/plans/vpam-leaderboard.plan.json --jobs 2
 # and see what is still missing with:
-#   ./osil-bench leaderboard results/vpam results/plans --format md
+#   ./osil-bench leaderboard results/vpam results/plans/vpam-leaderboard.plan.json --format md
 set -euo pipefail
 cd "$(dirname "$0")/.."
 plan=results/plans/vpam-leaderboard.plan.json

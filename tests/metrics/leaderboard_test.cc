@@ -10,6 +10,7 @@
 
 #include "metrics/schema.h"
 #include "suites/core/error.h"
+#include "suites/core/io.h"
 
 namespace osil::metrics {
 namespace {
@@ -229,6 +230,30 @@ TEST(Leaderboard, InvalidRunFilesAreNamed) {
   json r = fake_run("a", "b", 0, 1.5, 0.5);
   EXPECT_THROW(validate_run(r, "range.json"), InputError);
   EXPECT_THROW(load_runs({"/nonexistent/folder"}), InputError);
+}
+
+// A folder's plans all count; a plan file named on its own counts alone (one campaign's missing cells, not every
+// plan beside it).
+TEST(Leaderboard, ANamedPlanFileCountsAloneAndAFolderCountsAll) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "osil_leaderboard_plans";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "runs");
+  write_json_file((dir / "runs/seed_0.json").string(), fake_run("a/b/c", "match", 0, 0.5, 0.5));
+  const auto plan = [&](const std::string& name, const std::string& suite) {
+    write_json_file((dir / name).string(),
+                    {{"kind", "osil-bench-plan"},
+                     {"protocol_version", 2},
+                     {"cells", {{{"suite", suite}, {"setting", "x"}, {"learner", "match"}, {"seed", 0}}}}});
+  };
+  plan("vpam.plan.json", "vpam");
+  plan("mujoco.plan.json", "metaworld");
+  EXPECT_EQ(load_runs({(dir / "runs").string(), dir.string()}).planned.size(), 2u);
+  const LoadedRuns one = load_runs({(dir / "runs").string(), (dir / "vpam.plan.json").string()});
+  ASSERT_EQ(one.planned.size(), 1u);
+  EXPECT_EQ(one.planned[0]["suite"], "vpam");
+  EXPECT_EQ(one.runs.size(), 1u);
+  fs::remove_all(dir);
 }
 
 TEST(Schema, ValidatorCatchesViolations) {
