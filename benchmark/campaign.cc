@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <map>
 
+#include "benchmark/provenance.h"
 #include "metrics/scores.h"
 #include "suites/core/error.h"
 #include "suites/core/io.h"
@@ -108,12 +109,6 @@ RunRequest request_for(const PlanCell& pc, const std::string& out_dir) {
   req.force = true;  // the campaign decided that it runs
   req.write_summaries = false;
   return req;
-}
-
-std::string host_name() {
-  char host[256] = {0};
-  ::gethostname(host, sizeof host - 1);
-  return host;
 }
 
 std::string claim_path(const Cell& c) { return c.path.substr(0, c.path.size() - 5) + ".claim"; }

@@ -66,9 +66,14 @@ const TreeState& tree_state() {
 
 std::string git_commit() { return tree_state().commit; }
 
-json provenance() {
+std::string host_name() {
   char host[256] = {0};
   ::gethostname(host, sizeof host - 1);
+  return host;
+}
+
+json provenance() {
+  const std::string host = host_name();
   const TreeState& tree = tree_state();
   return {{"producer",
            {{"name", "osil-bench"}, {"version", OSIL_VERSION}, {"git_commit", tree.commit}, {"dirty", tree.dirty}}},

@@ -11,5 +11,7 @@ namespace osil {
 json provenance();
 /// The git commit of the source tree ("unknown" outside a git checkout).
 std::string git_commit();
+/// This machine's host name (the provenance's `host`; campaign claims name it too).
+std::string host_name();
 
 }  // namespace osil
