@@ -184,11 +184,10 @@ void render_scenes(const mujoco::MjEnv& env, const RenderRequest& req, const std
   }
   if (!req.video.empty()) {
     const size_t steps = std::max(demo_states.size(), roll_states.size());
-    std::vector<std::vector<uint8_t>> frames;
-    for (size_t t = 0; t < steps; ++t) frames.push_back(frame(static_cast<int>(t)));
-    const mjModel& m = env.model();
-    const double step_s = m.opt.timestep * env.task().def().frame_skip;
-    render_scene::write_video(frames, width, h, 1.0 / step_s, req.video);
+    const double step_s = env.model().opt.timestep * env.task().def().frame_skip;  // [s] per env step: real time
+    render_scene::VideoWriter video(req.video, width, h, 1.0 / step_s);
+    for (size_t t = 0; t < steps; ++t) video.add(frame(static_cast<int>(t)));
+    video.finish();
   }
 }
 

@@ -185,10 +185,10 @@ void write_png(const std::vector<uint8_t>& rgb, int width, int height, const std
   std::filesystem::rename(tmp, path);
 }
 
-void write_video(const std::vector<std::vector<uint8_t>>& frames, int width, int height, double fps,
-                 const std::string& path) {
-  if (frames.empty()) throw std::runtime_error("no frames for " + path);
-  const std::string tmp = path + ".tmp" + std::to_string(getpid()) + ".mp4";
+VideoWriter::VideoWriter(const std::string& path, int width, int height, double fps)
+    : path_(path),
+      tmp_(path + ".tmp" + std::to_string(getpid()) + ".mp4"),
+      frame_bytes_(static_cast<size_t>(width) * height * 3) {
   char fps_text[32];
   std::snprintf(fps_text, sizeof fps_text, "%g", fps);
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
@@ -196,7 +196,7 @@ void write_video(const std::vector<std::vector<uint8_t>>& frames, int width, int
   std::vector<std::string> args = {
       "ffmpeg",   "-loglevel", "error", "-y",      "-f", "rawvideo", "-pix_fmt", "rgb24",
       "-s",       size,        "-r",    fps_text,  "-i", "-",        "-vf",      "scale=trunc(iw/2)*2:trunc(ih/2)*2",
-      "-pix_fmt", "yuv420p",   "-c:v",  "libx264", tmp};
+      "-pix_fmt", "yuv420p",   "-c:v",  "libx264", tmp_};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -214,28 +214,52 @@ void write_video(const std::vector<std::vector<uint8_t>>& frames, int width, int
     close(fds[1]);
     throw std::runtime_error("cannot run ffmpeg for " + path + " (install it: scripts/install-deps.sh)");
   }
+  fd_ = fds[1];
+  pid_ = pid;
+}
+
+void VideoWriter::add(const std::vector<uint8_t>& rgb) {
+  if (rgb.size() != frame_bytes_) throw std::runtime_error("a video frame of the wrong size for " + path_);
   // A failing ffmpeg closes its end early: ignore SIGPIPE while writing, so that is an error here, not a kill.
   void (*previous)(int) = std::signal(SIGPIPE, SIG_IGN);
-  bool written = true;
-  for (const auto& f : frames) {
-    size_t done = 0;
-    while (written && done < f.size()) {
-      const ssize_t n = write(fds[1], f.data() + done, f.size() - done);
-      if (n <= 0)
-        written = false;
-      else
-        done += static_cast<size_t>(n);
-    }
+  size_t done = 0;
+  while (ok_ && done < rgb.size()) {
+    const ssize_t n = write(fd_, rgb.data() + done, rgb.size() - done);
+    if (n <= 0)
+      ok_ = false;
+    else
+      done += static_cast<size_t>(n);
   }
-  close(fds[1]);
   std::signal(SIGPIPE, previous);
+  if (!ok_) throw std::runtime_error("ffmpeg stopped reading frames for " + path_);
+  ++frames_;
+}
+
+int VideoWriter::wait_ffmpeg() {
+  if (fd_ >= 0) close(fd_);
+  fd_ = -1;
   int status = 0;
-  waitpid(pid, &status, 0);
-  if (!written || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::filesystem::remove(tmp);
-    throw std::runtime_error("ffmpeg failed writing " + path);
+  if (pid_ > 0) waitpid(static_cast<pid_t>(pid_), &status, 0);
+  pid_ = 0;
+  return status;
+}
+
+void VideoWriter::finish() {
+  const int status = wait_ffmpeg();
+  if (frames_ == 0 || !ok_ || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::filesystem::remove(tmp_);
+    throw std::runtime_error(frames_ == 0 ? "no frames for " + path_ : "ffmpeg failed writing " + path_);
   }
-  std::filesystem::rename(tmp, path);
+  std::filesystem::rename(tmp_, path_);
+  tmp_.clear();
+}
+
+VideoWriter::~VideoWriter() {
+  if (pid_ > 0) wait_ffmpeg();
+  if (!tmp_.empty()) {
+    std::error_code ec;
+    std::filesystem::remove(tmp_, ec);
+  }
 }
 
 }  // namespace osil::render_scene

@@ -51,9 +51,26 @@ void write_png(const std::vector<uint8_t>& rgb, int width, int height, const std
 /// Places frames side by side (same height): [a | b].
 std::vector<uint8_t> side_by_side(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b, int width, int height);
 
-/// Encodes frames as an H.264 MP4 with Debian's ffmpeg (through a temporary file); throws std::runtime_error when
-/// ffmpeg is missing or fails.
-void write_video(const std::vector<std::vector<uint8_t>>& frames, int width, int height, double fps,
-                 const std::string& path);
+/// Encodes RGB frames as an H.264 MP4 with Debian's ffmpeg, streamed as they come (a long side-by-side episode
+/// would not fit in memory as a whole). finish() renames the temporary file to `path`; a writer destroyed
+/// unfinished removes it. Throws std::runtime_error when ffmpeg is missing or fails.
+class VideoWriter {
+ public:
+  VideoWriter(const std::string& path, int width, int height, double fps);
+  ~VideoWriter();
+  VideoWriter(const VideoWriter&) = delete;
+  VideoWriter& operator=(const VideoWriter&) = delete;
+  void add(const std::vector<uint8_t>& rgb);
+  void finish();
+
+ private:
+  int wait_ffmpeg();
+  std::string path_, tmp_;
+  size_t frame_bytes_;
+  int fd_ = -1;
+  long pid_ = 0;
+  int frames_ = 0;
+  bool ok_ = true;
+};
 
 }  // namespace osil::render_scene

@@ -60,11 +60,22 @@ TEST(SceneRenderer, FramesShowTheSceneAndFollowTheState) {
   in.read(magic, 8);
   EXPECT_EQ(std::string(magic + 1, 3), "PNG");
   const std::string mp4 = (dir / "episode.mp4").string();
-  write_video({a, a, a}, 96, 72, 25, mp4);
+  {
+    VideoWriter video(mp4, 96, 72, 25);
+    for (int i = 0; i < 3; ++i) video.add(a);
+    EXPECT_THROW(video.add(std::vector<uint8_t>(10)), std::runtime_error);  // a frame of another size
+    video.finish();
+  }
   EXPECT_GT(fs::file_size(mp4), 100u);
+  {
+    VideoWriter unfinished((dir / "unfinished.mp4").string(), 96, 72, 25);
+    unfinished.add(a);
+  }  // destroyed unfinished: nothing is left behind
+  EXPECT_FALSE(fs::exists(dir / "unfinished.mp4"));
   for (const auto& e : fs::directory_iterator(dir))  // atomic writes leave no temporary files
     EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
-  EXPECT_THROW(write_video({}, 96, 72, 25, mp4), std::runtime_error);
+  VideoWriter empty((dir / "empty.mp4").string(), 96, 72, 25);
+  EXPECT_THROW(empty.finish(), std::runtime_error);  // no frames
 }
 
 TEST(SceneRenderer, FramingCoversThePoints) {
