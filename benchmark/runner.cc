@@ -478,7 +478,7 @@ int run(const RunRequest& req, std::string* table_out) {
   }
   bar.finish();
 
-  if (!req.write_summaries) {
+  if (!req.write_summaries || !req.write_leaderboard) {
     if (table_out) table_out->clear();
     return failures;
   }

@@ -44,6 +44,8 @@ struct RunRequest {
   /// Write out_dir/plans/<suite>-<learner>-<budget>.plan.json and out_dir/leaderboard.json (a campaign's workers
   /// run one cell at a time and leave both to the campaign).
   bool write_summaries = true;
+  /// Write out_dir/leaderboard.json (off in `--jobs` workers: the parent writes it once they are all done).
+  bool write_leaderboard = true;
 };
 
 /// "key=value" flags as (key, value) pairs; throws InputError naming a flag without '='.

@@ -77,7 +77,7 @@ int run_jobs(int jobs, int argc, char** argv, const std::string& out_dir, bool q
       args.push_back(s);
     }
     if (shard_children) args.insert(args.end(), {"--shard", std::to_string(i) + "/" + std::to_string(jobs)});
-    args.insert(args.end(), {"--quiet", "--no-progress"});
+    args.insert(args.end(), {"--quiet", "--no-progress", "--worker"});
     std::vector<char*> cargs;
     for (std::string& s : args) cargs.push_back(s.data());
     cargs.push_back(nullptr);
@@ -209,6 +209,8 @@ int main(int argc, char** argv) {
                   "Run the cells of this plan file (from `plan --write`) that have no finished run file yet; "
                   "workers claim cells, so any number of runs may share a plan");
   run->add_flag("--dry-run", dry_run, "With --plan: list the cells still to run and why, run none");
+  bool worker = false;  // set by --jobs for its children: the parent writes the leaderboard once
+  run->add_flag("--worker", worker, "")->group("");
   int jobs = 1;
   run->add_option("--jobs", jobs, "Worker processes, one thread each (cells are split between them)")
       ->capture_default_str()
@@ -373,7 +375,7 @@ int main(int argc, char** argv) {
       const PlanFile pf = read_plan_file(run_plan_path);  // validate before starting workers
       if (jobs > 1 && !dry_run) return run_jobs(jobs, argc, argv, pf.out_dir, quiet, /*shard_children=*/false);
       const int failed = run_plan(po);
-      if (!dry_run && shard.empty()) {
+      if (!dry_run && shard.empty() && !worker) {
         const json board = metrics::build_leaderboard(metrics::load_runs({pf.out_dir}), metrics::BootstrapDef{});
         write_json_file(pf.out_dir + "/leaderboard.json", board);
       }
@@ -389,6 +391,7 @@ int main(int argc, char** argv) {
       parse_shard(shard, req);
       req.learner_options = parse_learner_options(learner_options);
       req.model_dir = run_model;
+      req.write_leaderboard = !worker;
       if (jobs > 1) {
         if (!shard.empty()) throw InputError("--jobs and --shard cannot be combined");
         osil::plan(req);  // validate names before starting workers

@@ -399,8 +399,21 @@ TEST(Cli, CampaignRunsAPlanWithTwoWorkersAndThePageShowsIt) {
   partial["cells"].erase(partial["cells"].size() - 1);
   const std::string run_plan = out + "/run.plan.json";
   osil::write_json_file(run_plan, partial);
+  // A worker (what --jobs starts) leaves the leaderboard to its parent, which writes it once.
+  const std::string solo = tmp("worker");
+  fs::remove_all(solo);
+  const std::string one =
+      "run --learner replay --setting single-map/no-obstacles/coords --budget smoke --seeds 1 "
+      "--quiet --out " +
+      solo;
+  ASSERT_EQ(cli(one + " --worker").code, 0);
+  EXPECT_TRUE(fs::exists(solo + "/vpam/single-map/no-obstacles/coords/replay@smoke/seed_0.json"));
+  EXPECT_FALSE(fs::exists(solo + "/leaderboard.json"));
+  ASSERT_EQ(cli(one).code, 0);
+  EXPECT_TRUE(fs::exists(solo + "/leaderboard.json"));
   const Result r = cli("run --plan " + run_plan + " --jobs 2 --quiet");
   ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out + "/leaderboard.json"));
   dry = cli("run --plan " + run_plan + " --dry-run");
   EXPECT_EQ(lines(dry.output), 0) << dry.output;
   EXPECT_TRUE(fs::exists(out + "/vpam/single-map/obstacles/coords/ddt@smoke/seed_0.curve.jsonl"));
