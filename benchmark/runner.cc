@@ -186,14 +186,20 @@ void validate_variant(const std::string& variant) {
                      "' must be at most 64 letters, digits, '.', '_', '-' or '=' (it names a folder)");
 }
 
+std::unique_ptr<Learner> configured_learner(const std::string& name, const Suite& suite, const Budget& budget,
+                                            const std::vector<std::pair<std::string, std::string>>& options) {
+  std::unique_ptr<Learner> learner = LearnerRegistry::instance().create(name);
+  learner->set_domain(suite.domain());
+  learner->set_budget(budget);
+  learner->set_options(options);
+  return learner;
+}
+
 std::vector<Cell> plan(const RunRequest& req) {
   validate_variant(req.variant);
   std::unique_ptr<Suite> suite = SuiteRegistry::instance().create(req.suite);
-  std::unique_ptr<Learner> learner = LearnerRegistry::instance().create(req.learner);
   const Budget budget = parse_budget(req.budget);
-  learner->set_domain(suite->domain());
-  learner->set_budget(budget);
-  learner->set_options(req.learner_options);
+  std::unique_ptr<Learner> learner = configured_learner(req.learner, *suite, budget, req.learner_options);
   std::vector<std::string> settings = req.settings;
   if (settings.empty())
     for (const SettingInfo& s : suite->settings()) settings.push_back(s.name);
@@ -352,10 +358,7 @@ int run(const RunRequest& req, std::string* table_out) {
     run_json["schema_version"] = metrics::kRunSchemaVersion;
     run_json["kind"] = "osil-bench-run";
     run_json["cell_id"] = c.cell_id;
-    std::unique_ptr<Learner> learner = LearnerRegistry::instance().create(c.learner);
-    learner->set_domain(suite->domain());
-    learner->set_budget(budget);
-    learner->set_options(req.learner_options);
+    std::unique_ptr<Learner> learner = configured_learner(c.learner, *suite, budget, req.learner_options);
     run_json["spec"] = {{"suite", c.suite},
                         {"setting", c.setting},
                         {"setting_config", suite->setting_config(c.setting)},

@@ -51,6 +51,10 @@ struct RunRequest {
 /// "key=value" flags as (key, value) pairs; throws InputError naming a flag without '='.
 std::vector<std::pair<std::string, std::string>> parse_learner_options(const std::vector<std::string>& flags);
 
+/// A registered learner configured as every run configures it: the suite's domain, then the budget, then the options.
+std::unique_ptr<Learner> configured_learner(const std::string& name, const Suite& suite, const Budget& budget,
+                                            const std::vector<std::pair<std::string, std::string>>& options);
+
 /// The split names `spec` ("val", "test", "all" or a comma-separated list) stands for, in display order; throws
 /// InputError naming a bad one.
 std::vector<std::string> parse_splits(const std::string& spec);

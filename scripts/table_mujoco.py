@@ -8,6 +8,8 @@ own Meta-World and demos."""
 import json
 import sys
 
+from table8 import ORDER, rank  # the leaderboard's learner order, shared with the VPAM table
+
 METAWORLD = ["shelf-place", "peg-insert-side", "pick-place-hole", "sweep"]
 GYM = ["reacher", "pusher"]
 # Table 9: (no disturbance, disturbance) -> learner -> per task (seen, new_demo).
@@ -27,14 +29,6 @@ TABLE9 = {
 }
 TABLE10 = {"ddt": [(0.98, 0.95), (0.96, 0.94)], "dcrl": [(0.65, 0.50), (0.89, 0.87)],
            "trans4osil": [(0.63, 0.59), (0.20, 0.08)], "cbmrl": [(0.90, 0.87), (0.91, 0.85)]}
-ORDER = ["ddt", "dcrl", "cbmrl", "trans4osil", "replay", "match"]
-
-
-def rank(label):
-    base = label.split("+")[0].split("@")[0]
-    return (ORDER.index(base) if base in ORDER else len(ORDER), label)
-
-
 def pair(p):
     return "–" if p is None else f"{p[0]:.2f} / {p[1]:.2f}"
 

@@ -498,10 +498,8 @@ int main(int argc, char** argv) {
       const Dataset d = dataset_for(*suite, setting, dataset_path, seed, budget);
       std::unique_ptr<Learner> learner;
       if (!render_learner.empty()) {
-        learner = LearnerRegistry::instance().create(render_learner);
-        learner->set_domain(suite->domain());
-        learner->set_budget(parse_budget(budget));
-        if (!learner_options.empty()) learner->set_options(parse_learner_options(learner_options));
+        learner =
+            configured_learner(render_learner, *suite, parse_budget(budget), parse_learner_options(learner_options));
         auto env = suite->make_env(setting, d);
         learner->setup({env->observation_space(), env->action_space(), env->horizon()});
         if (!model_dir.empty()) learner->load(model_dir);

@@ -328,14 +328,14 @@ class Pusher : public MjTask {
   std::string expert_name() const override { return "pusher-jacobian-push"; }
   int expert_version() const override { return 2; }  // 2: simulate-and-select over push plans
 
-  /// The push plans the expert tries, in order, for an object at `obj` [m, world].
-  std::vector<PushPlan> push_plans(const double* obj) const;
+  /// The push plans the expert tries, in order, for the scene in `d` (where the object, the goal and the shoulder are).
+  std::vector<PushPlan> push_plans(const mjData& d) const;
 
   int tips_ = -1, object_ = -1, goal_ = -1, wrist_ = -1, shoulder_ = -1;
   static constexpr ArmPush kPush{20, 60, kPusherArmDofs, 2.0};
 };
 
-std::vector<Pusher::PushPlan> Pusher::push_plans(const double* obj) const {
+std::vector<Pusher::PushPlan> Pusher::push_plans(const mjData& d) const {
   std::vector<PushPlan> plans;
   const double yaws[] = {0, 0.5, -0.5, 1.0, -1.0, M_PI / 2, -M_PI / 2, M_PI};
   for (double hover : {0.2, 0.35})
@@ -348,7 +348,7 @@ std::vector<Pusher::PushPlan> Pusher::push_plans(const double* obj) const {
         }
   // Two legs: first move the object away from the arm's base (along x, along y, or radially from the shoulder),
   // then to the goal.
-  const double goal_xy[2] = {0.45, -0.05}, shoulder_xy[2] = {0.1, -0.6};
+  const double *obj = d.xpos + 3 * object_, *goal_xy = d.xpos + 3 * goal_, *shoulder_xy = d.xpos + 3 * shoulder_;
   const double rl = std::hypot(obj[0] - shoulder_xy[0], obj[1] - shoulder_xy[1]);
   const double away[3][2] = {{1, 0}, {0, 1}, {(obj[0] - shoulder_xy[0]) / rl, (obj[1] - shoulder_xy[1]) / rl}};
   for (double leg : {0.1, 0.16})
@@ -364,8 +364,7 @@ std::vector<Pusher::PushPlan> Pusher::push_plans(const double* obj) const {
 
 void Pusher::Expert::act(const mjModel& m, mjData& d, float* a) {
   if (!chosen_) {
-    const double* obj = d.xpos + 3 * t_.object_;
-    const std::vector<PushPlan> plans = t_.push_plans(obj);
+    const std::vector<PushPlan> plans = t_.push_plans(d);
     std::unique_ptr<mjData, void (*)(mjData*)> sim(mj_makeData(&m), mj_deleteData);
     std::vector<float> action(kPusherArmDofs);
     double best = INFINITY;
@@ -403,14 +402,10 @@ void Pusher::PushController::act(const mjModel& m, mjData& d, float* a) {
   // and the tracked point 0.02 m behind the object's centre.
   const double cy = std::cos(plan_.yaw), sy = std::sin(plan_.yaw);
   const double uw[2] = {cy, -sy};
-  double face[2];  // the scoop point that meets the object [m, wrist frame]
-  if (std::abs(plan_.yaw) < 1.2) {
-    face[0] = 0.0, face[1] = 0.0;  // the inside of the bar
-  } else if (std::abs(plan_.yaw) > 2.5) {
-    face[0] = 0.0, face[1] = 0.0;  // the back of the bar
-  } else {
-    face[0] = 0.05, face[1] = plan_.yaw > 0 ? -0.1 : 0.1;  // a prong's outer side
-  }
+  // The scoop point that meets the object [m, wrist frame]: the bar's middle (its inside, or its back at a yaw
+  // near pi), or a prong's outer side at a yaw near +-pi/2.
+  const bool prong = std::abs(plan_.yaw) >= 1.2 && std::abs(plan_.yaw) <= 2.5;
+  const double face[2] = {prong ? 0.05 : 0.0, prong ? (plan_.yaw > 0 ? -0.1 : 0.1) : 0.0};
   const double local[3] = {face[0] + 0.05 * uw[0], face[1] + 0.05 * uw[1], 0.0};
   double p[3];
   for (int r = 0; r < 3; ++r)

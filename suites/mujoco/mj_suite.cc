@@ -118,51 +118,41 @@ json MjSuite::setting_config(const std::string& setting) const {
   return s.to_json(*make_task(s.task, s.options));
 }
 
-bool record_expert_demo(MjEnv& env, const std::vector<double>& params, uint64_t seed, Demo& out) {
+bool run_expert_episode(MjEnv& env, const std::vector<double>& params, uint64_t seed, bool disturb, Demo* record) {
   const MjTask& task = env.task();
-  const size_t od = task.def().obs_space.dim(), ad = task.def().act_space.dim(), sd = task.def().sim_dim;
-  const size_t fd = env.full_state_dim();
+  const size_t od = task.def().obs_space.dim(), sd = task.def().sim_dim, fd = env.full_state_dim();
   std::unique_ptr<MjTask::Expert> expert = task.make_expert();
   expert->reset(params);
-  const float* obs = env.reset_variant(params, seed, /*disturb=*/false);
-  out.variant.world = 0;
-  out.variant.params = params;
-  out.states.clear(), out.actions.clear(), out.sim_states.clear(), out.full_states.clear();
-  std::vector<float> action(ad);
+  const float* obs = env.reset_variant(params, seed, disturb);
+  if (record) {
+    record->variant.world = 0;
+    record->variant.params = params;
+    record->states.clear(), record->actions.clear(), record->sim_states.clear(), record->full_states.clear();
+  }
+  std::vector<float> action(task.def().act_space.dim());
   std::vector<double> sim(sd), full(fd);
-  int t = 0;
-  bool success = false;
-  while (true) {
-    out.states.insert(out.states.end(), obs, obs + od);
-    env.sim_state(sim.data());
-    out.sim_states.insert(out.sim_states.end(), sim.begin(), sim.end());
-    env.full_state(full.data());
-    out.full_states.insert(out.full_states.end(), full.begin(), full.end());
+  for (int t = 1;; ++t) {
+    if (record) {
+      record->states.insert(record->states.end(), obs, obs + od);
+      env.sim_state(sim.data());
+      record->sim_states.insert(record->sim_states.end(), sim.begin(), sim.end());
+      env.full_state(full.data());
+      record->full_states.insert(record->full_states.end(), full.begin(), full.end());
+    }
     expert->act(env.model(), env.mutable_data(), action.data());
     const StepResult& r = env.step(action.data());
     // Record the action the env applied (clipped), so replaying the demo reproduces it exactly.
-    out.actions.insert(out.actions.end(), env.applied_action().begin(), env.applied_action().end());
-    ++t;
+    if (record) record->actions.insert(record->actions.end(), env.applied_action().begin(), env.applied_action().end());
     obs = r.obs;
     if (r.terminated || r.truncated) {
-      success = r.info.success;
-      break;
+      if (record) record->length = t;
+      return r.info.success;
     }
   }
-  out.length = t;
-  return success;
 }
 
-bool run_expert_episode(MjEnv& env, const std::vector<double>& params, uint64_t seed, bool disturb) {
-  std::unique_ptr<MjTask::Expert> expert = env.task().make_expert();
-  expert->reset(params);
-  env.reset_variant(params, seed, disturb);
-  std::vector<float> action(env.task().def().act_space.dim());
-  while (true) {
-    expert->act(env.model(), env.mutable_data(), action.data());
-    const StepResult& r = env.step(action.data());
-    if (r.terminated || r.truncated) return r.info.success;
-  }
+bool record_expert_demo(MjEnv& env, const std::vector<double>& params, uint64_t seed, Demo& out) {
+  return run_expert_episode(env, params, seed, /*disturb=*/false, &out);
 }
 
 namespace {
@@ -176,8 +166,9 @@ uint64_t start_seed(uint64_t dataset_seed, const std::string& task, int demo, in
 }
 }  // namespace
 
-json mj_expert_report(const MjSuite& suite, const std::string& setting, int variants, uint64_t dataset_seed) {
-  const MjSetting s = suite.parse(setting);
+json MjSuite::expert_report(const std::string& setting, int variants, uint64_t dataset_seed) const {
+  if (variants < 1) throw InputError("expert report: variants must be at least 1");
+  const MjSetting s = parse(setting);
   const auto task = make_task(s.task, s.options);
   MjEnv env(task, s.disturb);
   std::map<std::string, std::array<int, 3>> regions;  // region -> {variants, successes, successes disturbed}
@@ -198,9 +189,12 @@ json mj_expert_report(const MjSuite& suite, const std::string& setting, int vari
   };
   json per_region = json::object();
   for (const auto& [name, r] : regions) per_region[name] = rates(r);
-  return {{"suite", suite.name()},         {"setting", setting},
-          {"expert", task->expert_name()}, {"expert_version", task->expert_version()},
-          {"dataset_seed", dataset_seed},  {"overall", rates(total)},
+  return {{"suite", name()},
+          {"setting", setting},
+          {"expert", task->expert_name()},
+          {"expert_version", task->expert_version()},
+          {"dataset_seed", dataset_seed},
+          {"overall", rates(total)},
           {"regions", per_region}};
 }
 
@@ -279,11 +273,6 @@ void MjSuite::validate_dataset(const Dataset& d, const std::string& setting) con
       throw InputError("dataset demo " + std::to_string(demo.id) + " has " +
                        std::to_string(demo.variant.params.size()) + " variant params; task '" + s.task + "' uses " +
                        std::to_string(params));
-}
-
-json MjSuite::expert_report(const std::string& setting, int variants, uint64_t dataset_seed) const {
-  if (variants < 1) throw InputError("expert report: variants must be at least 1");
-  return mj_expert_report(*this, setting, variants, dataset_seed);
 }
 
 std::unique_ptr<Env> MjSuite::make_env(const std::string& setting, const Dataset&) const {

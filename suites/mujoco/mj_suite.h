@@ -52,11 +52,8 @@ class MjSuite : public Suite {
 bool record_expert_demo(MjEnv& env, const std::vector<double>& params, uint64_t seed, Demo& out);
 
 /// Runs the expert on one variant from a fresh start; `disturb` applies the env's disturbance when it has one.
-bool run_expert_episode(MjEnv& env, const std::vector<double>& params, uint64_t seed, bool disturb);
-
-/// The expert's success on the first `variants` variants a dataset of `dataset_seed` draws (each variant's first
-/// draw, so on the task's own start distribution, before the generator drops failures), without and, when the
-/// setting has one, with its disturbance; overall and per MjTask::variant_region.
-json mj_expert_report(const MjSuite& suite, const std::string& setting, int variants, uint64_t dataset_seed);
+/// With `record`, the episode is written into it as a demo. Returns whether the episode succeeded.
+bool run_expert_episode(MjEnv& env, const std::vector<double>& params, uint64_t seed, bool disturb,
+                        Demo* record = nullptr);
 
 }  // namespace osil::mujoco

@@ -24,7 +24,6 @@ constexpr double kMocapLow[3] = {-0.55, 0.35, 0.0}, kMocapHigh[3] = {0.6, 1.0, 0
 constexpr size_t kFrame = 18;  // one frame block of the observation: hand 3, opening 1, object 1 pos+quat 7, object 2 7
 constexpr double kShelfBoardTop = 0.28;  // [m] above the shelf base
 constexpr double kHoleHeight = 0.13;     // [m] peg hole centre above the block base
-constexpr double kHoleEntrance = 0.066;  // [m] hole entrance in front of the success target, along +x (Meta-World's)
 constexpr double kPegLineUp = 0.10;      // [m] where the expert lines the head up, in front of the target
 constexpr double kSweepGoalX = 0.5;      // [m]
 constexpr double kSweepGoalZ = 0.01;     // [m] Meta-World's goal height, 1 cm below the cube's centre at rest
