@@ -43,7 +43,8 @@ target_link_libraries(osil_vpam PUBLIC osil_core box2d::box2d fcl)
 # MuJoCo suites (Debian libmujoco-dev 2.2.2: headers in /usr/include/mujoco, no CMake package).
 find_library(MUJOCO_LIBRARY mujoco REQUIRED)
 add_library(osil_mujoco OBJECT suites/mujoco/mj_model.cc suites/mujoco/mj_env.cc suites/mujoco/gym_tasks.cc
-                               suites/mujoco/mw_tasks.cc suites/mujoco/mj_tasks.cc suites/mujoco/mj_suite.cc)
+                               suites/mujoco/mw_tasks.cc suites/mujoco/manip_tasks.cc suites/mujoco/mj_tasks.cc
+                               suites/mujoco/mj_suite.cc)
 target_link_libraries(osil_mujoco PUBLIC osil_core ${MUJOCO_LIBRARY})
 target_compile_definitions(osil_mujoco PRIVATE OSIL_MUJOCO_ASSETS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/suites/mujoco/assets")
 

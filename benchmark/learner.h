@@ -92,7 +92,7 @@ class Learner {
  public:
   virtual ~Learner() = default;
   /// The run's budget, given before config() is read: learners size themselves from it (DDT's presets).
-  /// The suite's domain (Suite::domain: "maze", "robotics"), before set_budget: a learner may keep presets per domain
+  /// The suite's domain (Suite::domain: "maze", "robotics", "manipulation"), before set_budget: a learner may keep presets per domain
   /// (DDT's robotics reward).
   virtual void set_domain(const std::string& domain) {}
   virtual void set_budget(const Budget& budget) {}

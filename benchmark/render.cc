@@ -16,6 +16,7 @@
 #include "suites/core/error.h"
 #include "suites/core/io.h"
 #include "suites/core/rollout.h"
+#include "suites/mujoco/mj_suite.h"
 #include "suites/vpam/vpam_env.h"
 
 namespace osil {
@@ -130,9 +131,11 @@ std::string render(const Suite& suite, const RenderRequest& req) {
   if (req.demo < 0 || req.demo >= static_cast<int>(d.demos.size()))
     throw InputError("--demo " + std::to_string(req.demo) + " is outside the dataset's 0.." +
                      std::to_string(d.demos.size() - 1));
-  const bool mujoco = suite.name() == "gymnasium" || suite.name() == "metaworld";
+  const bool mujoco = dynamic_cast<const mujoco::MjSuite*>(&suite) != nullptr;
   if (!mujoco && (!req.scene_steps.empty() || !req.video.empty()))
-    throw InputError("--scene-frames and --video render MuJoCo scenes: the gymnasium and metaworld suites only");
+    throw InputError(
+        "--scene-frames and --video render MuJoCo scenes: the gymnasium, metaworld and manipulation "
+        "suites only");
   if (suite.name() == "vpam") return render_vpam(suite, req);
   if (!req.q_probe.empty()) throw InputError("--q-probe is written for the vpam suite only");
   if (mujoco) return render_mujoco(suite, req);

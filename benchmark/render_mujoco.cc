@@ -16,6 +16,7 @@
 #include "suites/core/error.h"
 #include "suites/core/rollout.h"
 #include "suites/mujoco/mj_env.h"
+#include "suites/mujoco/mj_suite.h"
 
 namespace osil {
 namespace {
@@ -201,6 +202,7 @@ std::string render_mujoco(const Suite& suite, const RenderRequest& req) {
   check_scene_request(req);
   std::unique_ptr<Env> env_base = suite.make_env(req.setting, d);
   auto* env = dynamic_cast<mujoco::MjEnv*>(env_base.get());
+  if (auto* multi = dynamic_cast<mujoco::MultiTaskEnv*>(env_base.get())) env = &multi->task_env(demo.variant.world);
   if (!env) throw InputError("suite '" + suite.name() + "' has no MuJoCo env to draw");
   // The demo: its own first state, no start noise, no disturbance.
   EpisodeSpec demo_spec;

@@ -154,6 +154,10 @@ json DdtConfig::to_json() const {
                    {"goal", reward.goal_reward},
                    {"progress_bonus", reward.progress_bonus},
                    {"scale", reward.scale}};
+  if (reward.variant == RewardVariant::kAuthorsRobot && reward.death_reward != 0)
+    reward_json["death"] = reward.death_reward;  // absent = no death (Gymnasium, Meta-World): their hashes stay
+  if (reward.variant == RewardVariant::kAuthors && reward.death_reward != -20)
+    reward_json["death"] = reward.death_reward;  // absent = the maze's -20: older configs keep their hashes
   if (!reward.bonus_on_timeout) reward_json["progress_bonus_at"] = "termination";  // absent = every end
   json j{{"preset", preset},
          {"network_format", kNetworkFormat},
@@ -1166,12 +1170,14 @@ void apply_method_preset(DdtConfig& c, Method method) {
 }
 
 void apply_domain_preset(DdtConfig& c, const std::string& domain) {
-  if (domain != "robotics") return;
+  if (domain != "robotics" && domain != "manipulation") return;
   // The paper's robotics reward (Table 5: alpha = 200) and the authors' Meta-World reward (R_task = 200, their
   // robot r_il); the RL baselines' task reward on the same scale.
   c.reward.alpha = 200;
   c.reward.goal_reward = 200;
-  c.reward.death_reward = 0;  // the MuJoCo tasks have no death
+  // Gymnasium's and Meta-World's tasks have no death; the desk tasks fail (an object off the desk, a blocker
+  // touched) with the paper's -c (App. E.2), c the success reward.
+  c.reward.death_reward = domain == "manipulation" ? -200 : 0;
   if (c.reward.variant == RewardVariant::kAuthors) c.reward.variant = RewardVariant::kAuthorsRobot;
 }
 

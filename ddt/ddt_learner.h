@@ -130,7 +130,8 @@ class DdtLearner : public Learner {
   json config() const override;
   void set_budget(const Budget& budget) override;
   /// "robotics" (the MuJoCo suites) sets the robotics reward preset before the options: alpha 200, the authors'
-  /// robot reward with R_task 200 (kAuthorsRobot), the baselines' task reward on that scale.
+  /// robot reward with R_task 200 (kAuthorsRobot), the baselines' task reward on that scale; "manipulation" adds the
+  /// desk tasks' failure reward, -200.
   void set_domain(const std::string& domain) override;
   void set_options(const std::vector<std::pair<std::string, std::string>>& options) override;
   std::vector<LearnerOption> options() const override;

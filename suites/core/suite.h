@@ -38,7 +38,7 @@ class Suite {
   /// the dataset generator draws from, before it drops failures), with and without the disturbance, per region of
   /// the variant space. Throws InputError for a suite without one.
   virtual json expert_report(const std::string& setting, int variants, uint64_t dataset_seed) const;
-  /// What kind of task this is, for learners' presets (Learner::set_domain): "maze" or "robotics".
+  /// What kind of task this is, for learners' presets (Learner::set_domain): "maze", "robotics" or "manipulation" (robotics whose episodes can fail).
   virtual std::string domain() const { return "maze"; }
   /// Throws InputError listing the known settings when `setting` is not one of them.
   void require_setting(const std::string& setting) const;

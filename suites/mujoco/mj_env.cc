@@ -51,6 +51,7 @@ MjEnv::MjEnv(std::shared_ptr<const MjTask> task, bool disturb)
       data_(make_data(*model_)),
       setting_disturb_(disturb),
       full_dim_(full_state_size(*model_)),
+      full_stride_(full_dim_),
       obs_(task_->def().obs_space.dim()),
       action_(task_->def().act_space.dim()) {
   result_.obs = obs_.data();
@@ -79,12 +80,12 @@ const float* MjEnv::reset(const EpisodeSpec& spec) {
   const Demo& demo = *spec.demo;
   const bool disturb = setting_disturb_ && spec.disturb;
   if (demo.full_states.empty()) return reset_variant(demo.variant.params, spec.seed, disturb);
-  if (demo.full_states.size() != static_cast<size_t>(demo.length) * full_dim_)
+  if (demo.full_states.size() != static_cast<size_t>(demo.length) * full_stride_)
     throw InputError("demo " + std::to_string(demo.id) + " has " + std::to_string(demo.full_states.size()) +
-                     " full-state values; this model needs " + std::to_string(full_dim_) + " per step");
+                     " full-state values; this model needs " + std::to_string(full_stride_) + " per step");
   const int k = std::clamp(spec.start_step, 0, demo.length - 1);
   mj_resetData(model_.get(), data_.get());
-  set_full_state(*model_, demo.full_states.data() + static_cast<size_t>(k) * full_dim_, *data_);
+  set_full_state(*model_, demo.full_states.data() + static_cast<size_t>(k) * full_stride_, *data_);
   const double noise = spec.start_noise < 0 ? task_->def().start_noise : spec.start_noise;
   if (noise > 0) {
     Rng rng(derive_seed(spec.seed, "mujoco/start-noise"));
@@ -102,20 +103,32 @@ const StepResult& MjEnv::step(const float* action) {
   }
   if (ep_.disturb) task_->disturb(action_.data(), *model_, *data_, ep_);
   task_->apply_action(action_.data(), *model_, *data_);
-  for (int i = 0; i < task_->def().frame_skip; ++i) mj_step(model_.get(), data_.get());
+  bool failed = false;
+  for (int i = 0; i < task_->def().frame_skip && !failed; ++i) {
+    mj_step(model_.get(), data_.get());
+    failed = task_->failure(*model_, *data_);
+  }
   mj_kinematics(model_.get(), data_.get());
   ++ep_.t;
   task_->observe(*model_, *data_, ep_, obs_.data());
   task_->end_step(*model_, *data_, ep_);
   result_.obs = obs_.data();
-  result_.info.success = task_->success(*model_, *data_);
-  result_.info.failure = false;
+  result_.info.success = !failed && task_->success(*model_, *data_);
+  result_.info.failure = failed;
   result_.info.disturbances = ep_.disturbances;
-  result_.terminated = task_->def().terminate_on_success && result_.info.success;
+  result_.terminated = failed || (task_->def().terminate_on_success && result_.info.success);
   result_.truncated = !result_.terminated && ep_.t >= task_->def().horizon;
-  // The task reward R_omega is sparse, as in VPAM: 1 when the episode ends in success. Learners shape their own.
-  result_.reward = (result_.terminated || result_.truncated) && result_.info.success ? 1.0 : 0.0;
+  // The task reward R_omega is sparse, as in VPAM: 1 when the episode ends in success, -1 when it fails. Learners
+  // shape their own.
+  result_.reward = failed ? -1.0 : (result_.terminated || result_.truncated) && result_.info.success ? 1.0 : 0.0;
   return result_;
+}
+
+void MjEnv::set_full_state_stride(size_t stride) {
+  if (stride < full_dim_)
+    throw InputError("full-state stride " + std::to_string(stride) + " is below this model's " +
+                     std::to_string(full_dim_) + " values per step");
+  full_stride_ = stride;
 }
 
 MjEnv::Snapshot MjEnv::save() const {

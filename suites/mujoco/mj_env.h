@@ -73,6 +73,9 @@ class MjTask {
   /// The OSIL reward's matching space (sim_dim values) computed from the observation.
   virtual void sim_state(const float* obs, double* out) const = 0;
   virtual bool success(const mjModel& m, const mjData& d) const = 0;
+  /// Whether the episode has failed (an object fell off the desk, a forbidden contact), checked after every
+  /// simulator step so a brief contact is not missed; a failure ends the episode with task reward -1.
+  virtual bool failure(const mjModel& m, const mjData& d) const { return false; }
   /// Success definition for run files.
   virtual json success_definition() const = 0;
   virtual TrackedPoints tracked(const mjModel& m, const mjData& d) const = 0;
@@ -138,6 +141,9 @@ class MjEnv : public Env {
   const std::vector<float>& applied_action() const { return action_; }  /// After clipping and disturbance.
   const MjTask& task() const { return *task_; }
   size_t full_state_dim() const { return full_dim_; }
+  /// The per-step stride of Demo::full_states this env reads: full_state_dim() unless a multi-task dataset pads
+  /// every task's state to its largest (the values past full_state_dim() are zeros).
+  void set_full_state_stride(size_t stride);
   void full_state(double* out) const { get_full_state(*model_, *data_, out); }
   TrackedPoints tracked() const { return task_->tracked(*model_, *data_); }
 
@@ -149,6 +155,7 @@ class MjEnv : public Env {
   std::unique_ptr<mjData, void (*)(mjData*)> data_;
   bool setting_disturb_;
   size_t full_dim_;
+  size_t full_stride_;
   EpisodeState ep_;
   std::vector<float> obs_, action_;
   std::vector<double> scratch_;

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The MuJoCo tasks: Gymnasium's Reacher and Pusher (v5 semantics) and the Meta-World-like gripper tasks.
+// The MuJoCo tasks: Gymnasium's Reacher and Pusher (v5 semantics), the Meta-World-like gripper tasks and the
+// manipulation suite's desk tasks.
 #pragma once
 
 #include <memory>
@@ -21,6 +22,7 @@ struct TaskOptions {
 
 std::vector<std::string> gym_task_names();        ///< reacher, pusher
 std::vector<std::string> metaworld_task_names();  ///< shelf-place, peg-insert-side, pick-place-hole, sweep
+std::vector<std::string> manipulation_task_names();  ///< grasp, stack, collect
 
 /// Throws InputError listing the known tasks.
 std::shared_ptr<const MjTask> make_task(const std::string& name, const TaskOptions& options = {});

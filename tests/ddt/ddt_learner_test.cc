@@ -801,6 +801,11 @@ TEST(DdtLearner, RoboticsDomainSetsTheRobotRewards) {
   EXPECT_EQ(dcrl["reward"]["goal"], 200.0);
   EXPECT_EQ(dcrl["reward"]["death"], 0.0);
   EXPECT_EQ(config("dcrl", "maze", {})["reward"]["goal"], 100.0);
+  // The desk tasks fail with the paper's -c (App. E.2).
+  const json desk = config("ddt", "manipulation", {});
+  EXPECT_EQ(desk["reward"]["variant"], "authors-robot");
+  EXPECT_EQ(desk["reward"]["death"], -200.0);
+  EXPECT_EQ(config("cbmrl", "manipulation", {})["reward"]["death"], -200.0);
 }
 
 // Options the development set rejected and no preset or recipe uses were removed; naming one is an error that

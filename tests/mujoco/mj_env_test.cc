@@ -18,6 +18,7 @@ namespace {
 std::vector<std::string> all_tasks() {
   std::vector<std::string> t = gym_task_names();
   for (const std::string& n : metaworld_task_names()) t.push_back(n);
+  for (const std::string& n : manipulation_task_names()) t.push_back(n);
   return t;
 }
 
@@ -61,7 +62,8 @@ TEST(MjEnv, TasksHaveTheDocumentedSizes) {
     size_t obs, act;
     int horizon, nu;
   } want[] = {{"reacher", 10, 2, 50, 2},          {"pusher", 23, 7, 100, 7},          {"shelf-place", 39, 4, 150, 2},
-              {"peg-insert-side", 39, 4, 150, 2}, {"pick-place-hole", 39, 4, 150, 2}, {"sweep", 39, 4, 150, 2}};
+              {"peg-insert-side", 39, 4, 150, 2}, {"pick-place-hole", 39, 4, 150, 2}, {"sweep", 39, 4, 150, 2},
+              {"grasp", 17, 4, 100, 2},           {"stack", 17, 4, 250, 2},           {"collect", 17, 4, 300, 2}};
   for (const auto& w : want) {
     const auto task = make_task(w.task);
     MjEnv env(task, false);
@@ -364,7 +366,10 @@ TEST(MjSuite, GoldenDatasetChecksums) {
                 {"metaworld", "shelf-place/no-disturbance", "6fb9bea1da234148"},
                 {"metaworld", "peg-insert-side/no-disturbance", "f40ff58e0e9872d1"},
                 {"metaworld", "pick-place-hole/no-disturbance", "2caa9cd02b7b3686"},
-                {"metaworld", "sweep/no-disturbance", "683e09051c30bf87"}};
+                {"metaworld", "sweep/no-disturbance", "683e09051c30bf87"},
+                {"manipulation", "grasp", "2e7a3bff2a7aa6c3"},
+                {"manipulation", "stack", "8ba5419a7570d433"},
+                {"manipulation", "collect", "47355fca174a8d66"}};
   for (const auto& g : golden) {
     const auto suite = SuiteRegistry::instance().create(g.suite);
     const Dataset a = suite->generate_dataset(g.setting, 0, "smoke");
