@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// MuJoCo suites: raw mj_step x frame skip on the bundled models against the env's step (action clipping, mapping,
-// observation, success, disturbance hook) in the same binary (goal: env <= 1.1x raw), reset, and expert demo
-// generation. Controls are random and the same in both; one mjData on a shared mjModel.
+// MuJoCo suites (gymnasium, metaworld, manipulation): raw mj_step x frame skip on the bundled models against the
+// env's step (action clipping, mapping, observation, success, failure check, disturbance hook) in the same binary
+// (goal: env <= 1.1x raw), reset, and expert demo generation. Controls are random and the same in both; one mjData on a shared mjModel.
 #include <benchmark/benchmark.h>
 
 #include "suites/core/rng.h"
@@ -111,5 +111,8 @@ OSIL_MJ_BENCH(ShelfPlace, "shelf-place");
 OSIL_MJ_BENCH(PegInsertSide, "peg-insert-side");
 OSIL_MJ_BENCH(PickPlaceHole, "pick-place-hole");
 OSIL_MJ_BENCH(Sweep, "sweep");
+OSIL_MJ_BENCH(Grasp, "grasp");
+OSIL_MJ_BENCH(Stack, "stack");
+OSIL_MJ_BENCH(Collect, "collect");
 
 }  // namespace

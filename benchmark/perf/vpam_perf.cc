@@ -131,6 +131,21 @@ void BM_VpamReset(benchmark::State& state) {
 }
 BENCHMARK(BM_VpamReset);
 
+// The same reset after N earlier resets of a fresh env (a soak): a long run must cost per reset what a short one does.
+void BM_VpamResetAfter(benchmark::State& state) {
+  Fixture& f = Fixture::get();
+  const auto seen = f.dataset.split("seen");
+  auto env = std::make_unique<VpamEnv>(f.config, maps_from_json(f.dataset.worlds, "perf"));
+  uint64_t k = 0;
+  for (int64_t i = 0; i < state.range(0); ++i, ++k) env->reset(EpisodeSpec{seen[k % seen.size()], 0, 0.1, k});
+  for (auto _ : state) {
+    EpisodeSpec spec{seen[k % seen.size()], 0, 0.1, k};
+    ++k;
+    benchmark::DoNotOptimize(env->reset(spec));
+  }
+}
+BENCHMARK(BM_VpamResetAfter)->Arg(0)->Arg(200000)->Iterations(20000);
+
 void BM_DatasetSingleMap(benchmark::State& state) {
   const VpamConfig c = parse_setting("single-map/no-obstacles/coords");
   size_t demos = 0;

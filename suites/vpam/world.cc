@@ -55,21 +55,32 @@ void World::set_walls(const std::vector<Segment>& walls) {
     if (x0 == x1) vertical_walls_[x0].push_back({std::min(y0, y1), std::max(y0, y1)});
     if (y0 == y1) horizontal_walls_[y0].push_back({std::min(x0, x1), std::max(x0, x1)});
   }
+  flush_broadphase();
 }
 
 void World::set_obstacles(const std::vector<Rect>& obstacles) {
   if (obstacles_body_) world_->DestroyBody(obstacles_body_);
   obstacles_body_ = nullptr;
   obstacles_ = obstacles;
-  if (obstacles_.empty()) return;
-  b2BodyDef def;
-  def.type = b2_staticBody;
-  obstacles_body_ = world_->CreateBody(&def);
-  for (const Rect& r : obstacles_) {
-    b2PolygonShape box;
-    box.SetAsBox(static_cast<float>(r.hx), static_cast<float>(r.hy), v(r.cx, r.cy), 0.0f);
-    obstacles_body_->CreateFixture(&box, 0.0f);
+  if (!obstacles_.empty()) {
+    b2BodyDef def;
+    def.type = b2_staticBody;
+    obstacles_body_ = world_->CreateBody(&def);
+    for (const Rect& r : obstacles_) {
+      b2PolygonShape box;
+      box.SetAsBox(static_cast<float>(r.hx), static_cast<float>(r.hy), v(r.cx, r.cy), 0.0f);
+      obstacles_body_->CreateFixture(&box, 0.0f);
+    }
   }
+  flush_broadphase();
+}
+
+void World::flush_broadphase() {
+  // Every new fixture's proxy enters the broad-phase's move buffer, which only b2World::Step empties, and each
+  // destroyed proxy is searched for in it linearly: without a step the buffer grows with every reset and a reset
+  // slows from about 4 to 26 us after 200k of them. A zero-length step pairs the moved proxies (static against
+  // static, so no contacts) and empties it; the tree, and so every ray cast, is unchanged.
+  world_->Step(0.0f, 0, 0);
 }
 
 double World::collinear_contact(double x0, double y0, double x1, double y1) const {

@@ -54,6 +54,8 @@ class World {
   // found here: walls indexed by the coordinate of their line, as closed intervals along it.
   double collinear_contact(double x0, double y0, double x1, double y1) const;
 
+  void flush_broadphase();
+
   std::unique_ptr<b2World> world_;
   b2Body* walls_body_ = nullptr;
   b2Body* obstacles_body_ = nullptr;
