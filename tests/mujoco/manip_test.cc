@@ -86,6 +86,7 @@ TEST(Manipulation, GraspBlockersStopTheStraightApproachButNotTheExpert) {
     blocked += failed;
     expert_ok += run_expert_episode(env, p, static_cast<uint64_t>(v), false);
   }
+  RecordProperty("blocked_of_40", blocked);
   EXPECT_GE(blocked, kVariants * 9 / 10) << "the straight approach should touch a blocker";
   EXPECT_GE(expert_ok, kVariants - 1);
 }
