@@ -55,7 +55,8 @@ target_link_libraries(osil_metrics PUBLIC osil_core)
 # benchmark: the learner API and registry, the protocol runner, rendering.
 add_library(osil_runner STATIC benchmark/learner.cc benchmark/runner.cc benchmark/campaign.cc benchmark/provenance.cc
                                benchmark/render.cc benchmark/render_mujoco.cc benchmark/render_scene.cc
-                               benchmark/render_curves.cc benchmark/report.cc benchmark/plugin.cc)
+                               benchmark/render_curves.cc benchmark/report.cc benchmark/plugin.cc
+                               benchmark/verify.cc)
 # MuJoCo's offscreen view: EGL (Debian libegl-dev; Mesa's software rasteriser renders without a GPU or display).
 find_library(EGL_LIBRARY EGL REQUIRED)
 target_link_libraries(osil_runner PUBLIC osil_core osil_metrics osil_vpam osil_mujoco PkgConfig::CAIRO

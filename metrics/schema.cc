@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "metrics/schema.h"
 
+#include <cmath>
+
 namespace osil::metrics {
 namespace {
 
@@ -8,7 +10,9 @@ bool has_type(const json& v, const std::string& t) {
   if (t == "object") return v.is_object();
   if (t == "array") return v.is_array();
   if (t == "string") return v.is_string();
-  if (t == "integer") return v.is_number_integer();
+  // JSON Schema: a number with a zero fractional part is an integer (1.0 is one).
+  if (t == "integer")
+    return v.is_number_integer() || (v.is_number_float() && std::floor(v.get<double>()) == v.get<double>());
   if (t == "number") return v.is_number();
   if (t == "boolean") return v.is_boolean();
   if (t == "null") return v.is_null();
@@ -43,7 +47,18 @@ void check(const json& v, const json& s, const std::string& path, std::vector<st
     if (s.contains("maximum") && v.get<double>() > s["maximum"].get<double>())
       errors.push_back(path + ": above maximum " + s["maximum"].dump());
   }
+  if (s.contains("anyOf")) {
+    bool any = false;
+    for (const json& branch : s["anyOf"]) {
+      std::vector<std::string> branch_errors;
+      check(v, branch, path, branch_errors);
+      any |= branch_errors.empty();
+    }
+    if (!any) errors.push_back(path + ": matches none of the anyOf schemas");
+  }
   if (v.is_object()) {
+    if (s.contains("minProperties") && v.size() < s["minProperties"].get<size_t>())
+      errors.push_back(path + ": fewer than " + s["minProperties"].dump() + " properties");
     if (s.contains("required"))
       for (const json& r : s["required"])
         if (!v.contains(r.get<std::string>()))

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // A small JSON Schema validator for the subset the osil-bench schemas use (docs/schema/*.json): type (one or a
 // list), required, properties, additionalProperties (bool or schema), items, enum, const, minimum, maximum,
-// minItems, pattern-free. Enough to check run files and leaderboards against their published schema.
+// minItems, minProperties, anyOf; pattern-free. tests/metrics/schema_test.cc holds it to the official
+// JSON-Schema-Test-Suite's draft 2020-12 cases for those keywords. Enough to check run files and leaderboards against their published schema.
 #pragma once
 
 #include <string>

@@ -17,6 +17,7 @@ packages=(
   chromium                            # the HTML leaderboard's check in a headless browser
   libegl-dev libegl-mesa0 libgl1-mesa-dri  # MuJoCo's offscreen view: EGL on Mesa's software rasteriser
   ffmpeg                              # rollout videos
+  json-schema-test-suite              # the official cases the schema validator is tested against
 )
 
 missing=()

@@ -14,6 +14,7 @@
 #include "benchmark/render.h"
 #include "benchmark/report.h"
 #include "benchmark/runner.h"
+#include "benchmark/verify.h"
 #include "metrics/compare.h"
 #include "metrics/curves.h"
 #include "metrics/leaderboard.h"
@@ -167,6 +168,17 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
   experts->add_option("--seed", seed, "Dataset seed whose variants are tried")->capture_default_str();
+
+  auto* verify = app.add_subcommand(
+      "verify",
+      "Check run files against themselves: schema, metrics from the episode table, episode seeds, cell id, dataset "
+      "checksum (exit 1 on any problem)");
+  std::vector<std::string> verify_paths;
+  verify->add_option("paths", verify_paths, "Run files or folders (searched for seed_<k>.json)")->required();
+  std::string verify_schema;
+  verify->add_option("--schema", verify_schema, "run.schema.json (default: the source tree's docs/schema/)");
+  bool verify_no_datasets = false;
+  verify->add_flag("--no-datasets", verify_no_datasets, "Skip regenerating the datasets (their checksums)");
 
   std::vector<std::string> settings;
   auto* run =
@@ -342,6 +354,19 @@ int main(int argc, char** argv) {
         std::cout << suite->expert_report(s, expert_variants, seed).dump() << std::endl;
       }
       return 0;
+    }
+    if (verify->parsed()) {
+      VerifyOptions o;
+      o.paths = verify_paths;
+      o.schema_path = verify_schema;
+      o.datasets = !verify_no_datasets;
+      const VerifyReport r = verify_runs(o);
+      for (const std::string& p : r.problems) std::cerr << p << "\n";
+      std::fprintf(stderr,
+                   "osil-bench: verified %d run files (%d of an older schema version, %d cell ids recomputed, %d "
+                   "datasets regenerated): %zu problem(s)\n",
+                   r.files, r.unversioned, r.cell_ids_checked, r.datasets_checked, r.problems.size());
+      return r.problems.empty() ? 0 : 1;
     }
     // The request `run` and `plan` share.
     const auto base_request = [&] {

@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: MIT
+#include "benchmark/verify.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+
+#include "benchmark/runner.h"
+#include "metrics/schema.h"
+#include "metrics/scores.h"
+#include "suites/core/error.h"
+#include "suites/core/io.h"
+#include "suites/core/rng.h"
+#include "suites/core/suite.h"
+
+namespace osil {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> run_files(const std::vector<std::string>& paths) {
+  std::vector<std::string> out;
+  for (const std::string& p : paths) {
+    if (!fs::exists(p)) throw InputError("verify: '" + p + "' does not exist");
+    if (fs::is_regular_file(p)) {
+      out.push_back(p);
+      continue;
+    }
+    for (const auto& e : fs::recursive_directory_iterator(p)) {
+      const std::string name = e.path().filename().string();
+      // Run files are seed_<k>.json; models, checkpoints and curves live beside them under other names.
+      if (e.is_regular_file() && name.rfind("seed_", 0) == 0 && e.path().extension() == ".json")
+        out.push_back(e.path().string());
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+/// The first place two JSON values differ ("" when equal), for a message a reader can act on.
+std::string first_difference(const json& stored, const json& recomputed, const std::string& path) {
+  if (stored == recomputed) return "";
+  if (stored.is_object() && recomputed.is_object()) {
+    for (const auto& [k, v] : recomputed.items()) {
+      if (!stored.contains(k)) return path + "." + k + " is missing";
+      const std::string d = first_difference(stored[k], v, path + "." + k);
+      if (!d.empty()) return d;
+    }
+    for (const auto& [k, v] : stored.items())
+      if (!recomputed.contains(k)) return path + "." + k + " has no episodes behind it";
+  }
+  return path + " is " + stored.dump() + " but the episodes give " + recomputed.dump();
+}
+
+}  // namespace
+
+VerifyReport verify_runs(const VerifyOptions& options) {
+  const std::string schema_path =
+      options.schema_path.empty() ? std::string(OSIL_SOURCE_DIR) + "/docs/schema/run.schema.json" : options.schema_path;
+  const json schema = read_json_file(schema_path);
+  VerifyReport report;
+  std::map<std::string, std::string> dataset_checksums;  // "suite|setting|seed|scale" -> regenerated checksum
+  for (const std::string& file : run_files(options.paths)) {
+    const auto problem = [&](const std::string& what) { report.problems.push_back(file + ": " + what); };
+    json r;
+    try {
+      r = read_json_file(file);
+    } catch (const std::exception& e) {
+      problem(e.what());
+      continue;
+    }
+    if (!r.is_object() || r.value("kind", "") != "osil-bench-run") continue;  // a summary or another file
+    ++report.files;
+    // Schema version 1 (protocol 1's development runs) predates the published schema; the rest is checked alike.
+    if (r.value("schema_version", 0) == metrics::kRunSchemaVersion)
+      for (const std::string& e : metrics::validate_schema(r, schema)) problem("schema: " + e);
+    else
+      ++report.unversioned;
+    if (r.value("status", "") != "ok") {
+      problem("status is '" + r.value("status", "") + "', not ok");
+      continue;
+    }
+    try {
+      const json& spec = r.at("spec");
+      // 1. The metrics are what the episode table gives.
+      const std::vector<metrics::EpisodeRecord> episodes = metrics::episodes_from_json(r.at("episodes"));
+      const std::string diff = first_difference(r.at("metrics"), metrics::summarize(episodes), "metrics");
+      if (!diff.empty()) problem(diff);
+      // 2. Every episode ran on the protocol's seed for its (run seed, setting, split, demo, episode).
+      const int run_seed = spec.at("seed").get<int>();
+      const std::string setting = spec.at("setting").get<std::string>();
+      int wrong_seeds = 0;
+      for (const metrics::EpisodeRecord& e : episodes)
+        wrong_seeds += e.seed != episode_seed(run_seed, setting, e.split, e.demo, e.episode);
+      if (wrong_seeds > 0)
+        problem(std::to_string(wrong_seeds) + " of " + std::to_string(episodes.size()) +
+                " episodes have a seed other than the protocol's");
+      // 3. The recorded configuration reproduces the cell id. The id hashes the configuration before the learner
+      // saw the env; a learner that resolves options at setup (DDT's position prior) or a --model run records the
+      // resolved or trained one, whose hash then differs from plan_config_hash: those ids cannot be recomputed.
+      const json& config = spec.at("learner_config");
+      if (hex64(fnv1a64(config.dump())) == spec.value("plan_config_hash", "")) {
+        const json& dataset = r.at("dataset");
+        const std::string source = dataset.value("source", "generated");
+        json id = {{"suite", spec.at("suite")},
+                   {"setting", setting},
+                   {"setting_config", spec.at("setting_config")},
+                   {"learner", spec.at("learner")},
+                   {"learner_config", config},
+                   {"seed", run_seed},
+                   {"budget", spec.at("budget")},
+                   {"protocol", r.at("protocol").at("version")},
+                   {"splits", spec.at("splits")},
+                   {"dataset", source == "generated" ? dataset.at("seed") : json(source)},
+                   {"code", r.at("provenance").at("producer").at("git_commit")}};
+        if (spec.contains("variant")) id["variant"] = spec["variant"];
+        std::string text = id.dump();
+        if (spec.contains("model")) text += "model:" + spec["model"].at("path").get<std::string>();
+        ++report.cell_ids_checked;
+        const std::string want = hex64(fnv1a64(text));
+        if (r.value("cell_id", "") != want)
+          problem("cell_id " + r.value("cell_id", "") + " is not what its recorded configuration gives (" + want + ")");
+      }
+      // 4. The dataset it ran on is the one its suite generates (the checksum covers every demo and split).
+      // Older schema versions ran under an older protocol, whose datasets differ by design (protocol 2 added the
+      // val splits), so only current files can be held to today's generator.
+      const bool current = r.value("schema_version", 0) == metrics::kRunSchemaVersion;
+      if (options.datasets && current && r.at("dataset").value("source", "generated") == "generated") {
+        const json& dataset = r.at("dataset");
+        const std::string key = spec.at("suite").get<std::string>() + "|" + setting + "|" +
+                                std::to_string(dataset.at("seed").get<uint64_t>()) + "|" +
+                                dataset.at("scale").get<std::string>();
+        auto it = dataset_checksums.find(key);
+        if (it == dataset_checksums.end()) {
+          const auto suite = SuiteRegistry::instance().create(spec.at("suite").get<std::string>());
+          const Dataset d = suite->generate_dataset(setting, dataset.at("seed").get<uint64_t>(),
+                                                    dataset.at("scale").get<std::string>());
+          it = dataset_checksums.emplace(key, dataset_to_json(d).at("checksum").get<std::string>()).first;
+          ++report.datasets_checked;
+        }
+        if (dataset.value("checksum", "") != it->second)
+          problem("dataset checksum " + dataset.value("checksum", "") + " differs from the regenerated dataset's " +
+                  it->second + " (the suite's generator changed since this run)");
+      }
+    } catch (const std::exception& e) {
+      problem(std::string("malformed: ") + e.what());
+    }
+  }
+  return report;
+}
+
+}  // namespace osil
