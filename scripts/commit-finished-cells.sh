@@ -22,7 +22,8 @@ EOF
     stem=${path%.json}
     files=("$path")
     [ -f "$stem.curve.jsonl" ] && files+=("$stem.curve.jsonl")
-    [ -d "$stem.model" ] && files+=("$stem.model")
+    # Models go in where .gitignore lets them (screening runs keep their run files and curves only).
+    [ -d "$stem.model" ] && ! git check-ignore -q "$stem.model" && files+=("$stem.model")
     for attempt in 1 2 3; do  # another git command may hold the index for a moment
       if git add -- "${files[@]}" && git commit -q -m "results: $label" -- "${files[@]}"; then
         echo "committed $label" >&2
