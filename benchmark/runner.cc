@@ -161,7 +161,9 @@ std::vector<metrics::EpisodeRecord> evaluate(const Suite& suite, const std::stri
         rec.demo = demo->id;
         rec.episode = e;
         rec.seed = spec.seed;
-        rec.disturbances = out.disturbances_at_reset;
+        // VPAM places its obstacles at reset; the MuJoCo disturbances happen during the episode (a drop, a push):
+        // an episode is disturbed when either happened.
+        rec.disturbances = std::max(out.disturbances_at_reset, out.disturbances);
         rec.steps = out.steps;
         rec.ret = out.ret;
         rec.success = out.success;

@@ -18,6 +18,7 @@ struct EpisodeOutcome {
   bool timeout = false;           ///< Truncated without termination.
   bool stopped = false;           ///< Ended by the caller (on_step returned false) before the env ended it.
   int disturbances_at_reset = 0;  ///< env.disturbances() right after reset (VPAM: the obstacles placed).
+  int disturbances = 0;           ///< The last step's info.disturbances (MuJoCo: drops, pushes, random actions).
 };
 
 /// Chooses the action (action_space().dim() floats) for an observation.
@@ -41,6 +42,7 @@ inline EpisodeOutcome run_episode(Env& env, const EpisodeSpec& spec, const ActFn
     out.success = r.info.success;
     out.death = r.info.failure;
     out.timeout = !r.terminated && r.truncated;
+    out.disturbances = r.info.disturbances;
     const bool go_on = on_step ? on_step(obs.data(), action.data(), r) : true;
     if (ended) return out;
     if (!go_on) {

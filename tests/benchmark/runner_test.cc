@@ -260,5 +260,24 @@ TEST(Runner, EpisodesPerDemoMeetsTheMinimum) {
   EXPECT_EQ(episodes_per_demo(0, 300), 0);
 }
 
+// A MuJoCo disturbance happens during the episode (the drop once the object is lifted): the episode counts as
+// disturbed, as a VPAM episode with an obstacle placed at reset does.
+TEST(Runner, RecordsDisturbancesThatHappenDuringTheEpisode) {
+  const std::string out = fresh_dir("mujoco-disturbed");
+  RunRequest r;
+  r.suite = "metaworld";
+  r.settings = {"shelf-place/disturbance"};
+  r.learner = "replay";
+  r.seeds = 1;
+  r.budget = "smoke";
+  r.out_dir = out;
+  ASSERT_EQ(run(r, nullptr), 0);
+  const json j = read_json_file(plan(r).at(0).path);
+  const json& seen = j["metrics"]["seen"];
+  ASSERT_TRUE(seen.contains("disturbed")) << seen.dump();
+  EXPECT_EQ(seen["disturbed"]["episodes"], seen["all"]["episodes"]);  // replay lifts the box every time
+  EXPECT_EQ(seen["disturbed"]["success_rate"], 0.0);                  // and cannot grasp it again
+}
+
 }  // namespace
 }  // namespace osil
