@@ -4,6 +4,8 @@ project(osil_bench VERSION 0.1.0 LANGUAGES CXX)
 
 option(OSIL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OSIL_BUILD_PERF "Build the Google Benchmark programs under benchmark/perf" ON)
+# AddressSanitizer and UndefinedBehaviorSanitizer over the project's code (docs/reliability.md has the command).
+option(OSIL_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -14,6 +16,10 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(OSIL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(box2d 2.4 REQUIRED)
 find_package(fcl 0.7 REQUIRED)

@@ -108,7 +108,8 @@ constexpr double kCollectSlots[3][2] = {{-0.035, -0.03}, {0.035, -0.03}, {0.0, 0
 
 class ManipulationTask : public MjTask {
  public:
-  ManipulationTask(Kind kind, const TaskOptions& o) : MjTask(def(kind, o)), kind_(kind), k_(info(kind)) {
+  ManipulationTask(Kind kind, const TaskOptions& o)
+      : MjTask(def(kind, o)), kind_(kind), k_(info(kind)), shift_(std::max(0.0, o.shift)) {
     const mjModel& m = *bundled_model(k_.model);
     hand_ = object_id(m, mjOBJ_BODY, "hand");
     finger_l_ = object_id(m, mjOBJ_BODY, "finger_l");
@@ -280,7 +281,26 @@ class ManipulationTask : public MjTask {
     d.ctrl[0] = d.ctrl[1] = a[3] > 0 ? kOpenTravel : kClosedTravel;  // the paper's rule: > 0 opens, else closes
   }
 
-  void disturb(float*, const mjModel&, mjData&, EpisodeState&) const override {}  // the clutter is the challenge
+  void disturb(float*, const mjModel&, mjData&, EpisodeState&) const override {}
+
+  // The `shift=` option's unforeseen change: every object moved by one xy offset, up to shift_ per coordinate, kept
+  // 6 cm inside the desk's edge, so the scene keeps its layout but is not where the demo had it. The goal point and
+  // the area stay (they are the task).
+  void disturb_at_reset(const mjModel&, mjData& d, EpisodeState& ep) const override {
+    if (shift_ <= 0) return;
+    double offset[2];
+    for (int axis = 0; axis < 2; ++axis) {
+      double lo = -shift_, hi = shift_;
+      for (int i = 0; i < k_.objects; ++i) {
+        const double c = d.qpos[object_qpos_[i] + axis], edge = kDeskHalf[axis] - 0.06;
+        lo = std::max(lo, -edge - c), hi = std::min(hi, edge - c);
+      }
+      offset[axis] = lo < hi ? ep.rng.uniform(lo, hi) : 0.0;
+    }
+    for (int i = 0; i < k_.objects; ++i)
+      for (int axis = 0; axis < 2; ++axis) d.qpos[object_qpos_[i] + axis] += offset[axis];
+    ++ep.disturbances;
+  }
 
   void observe(const mjModel&, const mjData& d, const EpisodeState&, float* o) const override {
     const double* hand = d.xpos + 3 * hand_;
@@ -394,6 +414,12 @@ class ManipulationTask : public MjTask {
   }
 
   json disturbance_definition() const override {
+    if (shift_ > 0)
+      return {{"name", "objects_shifted"},
+              {"description",
+               "at reset, every object moved by one xy offset drawn uniformly within +-max_m per "
+               "coordinate (kept 6 cm inside the desk edge); the goal and the area stay"},
+              {"max_m", shift_}};
     return {{"name", "none"},
             {"description",
              "no disturbance (the paper defines none for these tasks): the clutter and the unseen "
@@ -405,6 +431,7 @@ class ManipulationTask : public MjTask {
 
   Kind kind_;
   KindInfo k_;
+  double shift_;
   int hand_ = -1, finger_l_ = -1, finger_r_ = -1, finger_geoms_[2] = {-1, -1};
   int hand_mocap_ = -1, hand_qpos_ = -1, marker_mocap_ = -1;
   int objects_[kObjectSlots] = {-1, -1, -1, -1}, object_geoms_[kObjectSlots] = {-1, -1, -1, -1},

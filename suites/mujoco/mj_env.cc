@@ -61,6 +61,7 @@ void MjEnv::begin(uint64_t seed, bool disturb) {
   ep_ = EpisodeState();
   ep_.disturb = disturb;
   ep_.rng.reseed(derive_seed(seed, "mujoco/disturbance"));
+  if (disturb) task_->disturb_at_reset(*model_, *data_, ep_);
   // Positions for the first observation; mj_kinematics is all observe() and success() read.
   kinematics_keeping_qpos(*model_, *data_, scratch_);
   task_->begin_episode(*model_, *data_, ep_);

@@ -65,6 +65,9 @@ class MjTask {
   /// The disturbance hook, called before apply_action on disturbed episodes; may edit the action in place or
   /// change the simulator (a push on the arm).
   virtual void disturb(float* action, const mjModel& m, mjData& d, EpisodeState& ep) const = 0;
+  /// The disturbance at reset, on disturbed episodes, before the first observation (the manipulation suite's shifted
+  /// objects); may draw from ep.rng and count in ep.disturbances.
+  virtual void disturb_at_reset(const mjModel& m, mjData& d, EpisodeState& ep) const {}
   /// Called once after the episode's first observation state is set (reset) to initialise ep.memory.
   virtual void begin_episode(const mjModel& m, const mjData& d, EpisodeState& ep) const {}
   virtual void observe(const mjModel& m, const mjData& d, const EpisodeState& ep, float* obs) const = 0;

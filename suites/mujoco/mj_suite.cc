@@ -14,7 +14,9 @@ constexpr int kSmokeDemos = 12;  // smoke datasets: 6 seen + 6 new_demo, then 4 
 constexpr int kSmokeSeen = 6;
 constexpr int kSmokeVal = 4;
 constexpr int kMaxAttemptsPerDemo = 20;  // an expert that fails this often on one task has a bug
-const char* kOptionKeys = "horizon, start_noise, demos, seen, val, style, random_action_p, random_action_max";
+const char* kOptionKeys =
+    "horizon, start_noise, demos, seen, val, style and random_action_p and random_action_max (sweep), shift "
+    "(manipulation)";
 
 }  // namespace
 
@@ -158,6 +160,10 @@ MjSetting MjSuite::parse(const std::string& setting) const {
         s.options.sweep_style = value;
       else
         throw InputError(what + ": '" + value + "' is not a sweep style; expected carry (Meta-World's) or push");
+    } else if (key == "shift") {
+      if (family_ != "manipulation") throw InputError(what + " applies to the manipulation suite only");
+      s.options.shift = parse_number_in(what, value, 0, 0.2);
+      s.disturb = s.options.shift > 0;  // the shift is these settings' disturbance
     } else if (key == "demos")
       s.demos = static_cast<int>(parse_integer_in(what, value, 2, 100000));
     else if (key == "seen")

@@ -18,6 +18,7 @@ struct TaskOptions {
   int random_action_max = -1;   ///< Sweep: most random-action replacements per episode; < 0: no limit (the paper).
   double random_action_p = -1;  ///< Sweep: probability per step of a random action; < 0: the paper's 0.5.
   std::string sweep_style;      ///< Sweep: "carry" (Meta-World's task and script, the default) or "push".
+  double shift = -1;            ///< Manipulation: the objects' common xy offset at reset, up to this [m]; <= 0 none.
 };
 
 std::vector<std::string> gym_task_names();        ///< reacher, pusher

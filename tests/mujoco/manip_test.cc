@@ -212,5 +212,37 @@ TEST(Manipulation, BadSettingsGiveClearErrors) {
   EXPECT_EQ(suite->domain(), "manipulation");
 }
 
+// The `shift=` option: the scene moved as a whole after the demo, the unforeseen change these tasks can be run with.
+TEST(Manipulation, ShiftMovesEveryObjectByOneOffsetOnDisturbedEpisodesOnly) {
+  const auto suite = SuiteRegistry::instance().create("manipulation");
+  EXPECT_EQ(suite->setting_config("stack:shift=0.03")["disturbance_definition"]["name"], "objects_shifted");
+  EXPECT_EQ(suite->setting_config("stack")["disturbance_definition"]["name"], "none");
+  EXPECT_THROW(SuiteRegistry::instance().create("metaworld")->setting_config("sweep/disturbance:shift=0.1"),
+               InputError);
+  const Dataset d = suite->generate_dataset("stack", 0, "smoke");
+  auto env = suite->make_env("stack:shift=0.03", d);
+  const Demo& demo = d.demos[0];
+  EpisodeSpec spec;
+  spec.demo = &demo;
+  spec.start_noise = 0;
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    spec.seed = seed;
+    spec.disturb = true;
+    const float* obs = env->reset(spec);
+    const double dx = obs[3] - demo.states[3], dy = obs[4] - demo.states[4];
+    EXPECT_GT(std::hypot(dx, dy), 0.0) << seed;
+    EXPECT_LE(std::max(std::abs(dx), std::abs(dy)), 0.03 + 1e-6) << seed;
+    for (int i = 1; i < 3; ++i) {  // the same offset for every cube, heights unchanged
+      EXPECT_NEAR(obs[3 + 3 * i] - demo.states[3 + 3 * i], dx, 1e-5) << seed;
+      EXPECT_NEAR(obs[4 + 3 * i] - demo.states[4 + 3 * i], dy, 1e-5) << seed;
+      EXPECT_NEAR(obs[5 + 3 * i], demo.states[5 + 3 * i], 1e-6) << seed;
+    }
+    EXPECT_EQ(env->disturbances(), 1);
+    spec.disturb = false;
+    obs = env->reset(spec);
+    for (int i = 0; i < 17; ++i) EXPECT_EQ(obs[i], demo.states[i]) << "undisturbed: the demo's own start";
+  }
+}
+
 }  // namespace
 }  // namespace osil::mujoco
