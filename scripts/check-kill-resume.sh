@@ -1,0 +1,97 @@
+#!/usr/bin/env bash
+# Kill -9 during a campaign (docs/reliability.md): runs a small plan (several learners and settings at the smoke
+# budget, DDT's training with checkpoints among them) once uninterrupted, then again killing every process of it
+# with SIGKILL at KILLS random moments, restarting after each, until the plan has no missing cell. The two
+# campaigns' run files, learning curves and leaderboards must be equal, field for field, except what is wall-clock
+# (timing, the leaderboard's generation time). Usage: scripts/check-kill-resume.sh [KILLS] [WORK_DIR]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+kills=${1:-20}
+work=${2:-$(mktemp -d)}
+bin=build/osil-bench
+export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
+mkdir -p "$work"
+
+make_plan() {  # $1: output folder of the campaign
+  local plan="$1/plan.json"
+  rm -f "$plan"
+  "$bin" plan --suite vpam --setting single-map/obstacles/coords single-map/no-obstacles/coords --learner ddt \
+    --seeds 2 --budget smoke --out "$1" --write "$plan" --description "kill -9 check" >/dev/null 2>&1
+  for learner in match replay dcrl; do
+    "$bin" plan --suite vpam --setting single-map/obstacles/coords --learner "$learner" --seeds 2 --budget smoke \
+      --out "$1" --write "$plan" >/dev/null 2>&1
+  done
+  "$bin" plan --suite metaworld --setting shelf-place/disturbance --learner match --seeds 2 --budget smoke \
+    --out "$1" --write "$plan" >/dev/null 2>&1
+  echo "$plan"
+}
+
+missing() { "$bin" run --plan "$1" --dry-run 2>&1 | grep -cE ' seed [0-9]+: ' || true; }
+
+echo "check-kill-resume: uninterrupted campaign in $work/a" >&2
+plan_a=$(make_plan "$work/a")
+"$bin" run --plan "$plan_a" --jobs 2 >"$work/a.log" 2>&1
+
+echo "check-kill-resume: the same campaign in $work/b, killed $kills times" >&2
+plan_b=$(make_plan "$work/b")
+done_kills=0
+seed=1
+while [ "$(missing "$plan_b")" -gt 0 ]; do
+  setsid "$bin" run --plan "$plan_b" --jobs 2 >>"$work/b.log" 2>&1 &
+  leader=$!
+  if [ "$done_kills" -lt "$kills" ]; then
+    # A moment in 0.5-12 s: within one smoke cell's training, its evaluation or its file writes.
+    sleep "$(python3 -c "import random; random.seed($seed); print(round(random.uniform(0.5, 12), 2))")"
+    seed=$((seed + 1))
+    if kill -0 "$leader" 2>/dev/null; then
+      kill -9 -- "-$leader" 2>/dev/null || true
+      done_kills=$((done_kills + 1))
+      echo "check-kill-resume: kill $done_kills, $(missing "$plan_b") cells still missing" >&2
+    fi
+  fi
+  wait "$leader" 2>/dev/null || true
+done
+echo "check-kill-resume: $done_kills kills; comparing" >&2
+
+python3 - "$work/a" "$work/b" <<'EOF'
+import json, os, sys
+
+a_root, b_root = sys.argv[1:3]
+WALL_CLOCK = {"timing", "generated_at", "generated", "wall_s", "act_s", "env_s", "update_s", "train_s", "eval_s"}
+
+def strip(x):
+    if isinstance(x, dict):
+        return {k: strip(v) for k, v in x.items() if k not in WALL_CLOCK}
+    if isinstance(x, list):
+        return [strip(v) for v in x]
+    return x
+
+def load(path):
+    if path.endswith(".jsonl"):
+        return [strip(json.loads(l)) for l in open(path) if l.strip()]
+    return strip(json.load(open(path)))
+
+def files(root):
+    out = set()
+    for d, _, names in os.walk(root):
+        for n in names:
+            rel = os.path.relpath(os.path.join(d, n), root)
+            if (n.startswith("seed_") and (n.endswith(".json") or n.endswith(".curve.jsonl"))
+                    and ".ckpt" not in rel and ".model" not in rel) or n == "leaderboard.json":
+                out.add(rel)
+    return out
+
+fa, fb = files(a_root), files(b_root)
+problems = [f"only in the uninterrupted campaign: {f}" for f in sorted(fa - fb)]
+problems += [f"only in the killed campaign: {f}" for f in sorted(fb - fa)]
+for f in sorted(fa & fb):
+    x, y = load(os.path.join(a_root, f)), load(os.path.join(b_root, f))
+    # Paths name the campaign's own folder.
+    x, y = json.loads(json.dumps(x).replace(a_root, "ROOT")), json.loads(json.dumps(y).replace(b_root, "ROOT"))
+    if x != y:
+        problems.append(f"differs: {f}")
+for p in problems:
+    print("check-kill-resume:", p, file=sys.stderr)
+print(f"check-kill-resume: {len(fa & fb)} files compared, {len(problems)} problem(s)", file=sys.stderr)
+sys.exit(1 if problems else 0)
+EOF
