@@ -18,6 +18,7 @@ packages=(
   libegl-dev libegl-mesa0 libgl1-mesa-dri  # MuJoCo's offscreen view: EGL on Mesa's software rasteriser
   ffmpeg                              # rollout videos
   json-schema-test-suite              # the official cases the schema validator is tested against
+  clang libclang-rt-14-dev            # the libFuzzer targets (cmake -DOSIL_FUZZ=ON, docs/reliability.md)
 )
 
 missing=()
