@@ -20,8 +20,10 @@ for suite in gymnasium metaworld; do
     add --learner replay
   fi
   add --learner match
-  # DDT with the MuJoCo suites' robotics reward (its domain preset); the RL baselines' task reward on that scale.
-  add --learner ddt
+  # DDT with the MuJoCo suites' robotics reward (its domain preset) and the authors' 10% of disturbed training
+  # episodes, chosen on shelf-place/disturbance's val_demo (docs/results-mujoco.md); the RL baselines' task reward on
+  # the same scale.
+  add --learner ddt --variant disturbed-10 --learner-option disturbed_episodes=0.1
   add --learner dcrl --variant critic-ddt --learner-option critic=ddt
   add --learner cbmrl
   add --learner trans4osil
