@@ -87,6 +87,22 @@ int episodes_per_demo(int n_demos, int min_episodes) {
   return std::max(1, (min_episodes + n_demos - 1) / n_demos);
 }
 
+std::string cell_id(const CellIdentity& c) {
+  json id = {{"suite", c.suite},
+             {"setting", c.setting},
+             {"setting_config", c.setting_config},
+             {"learner", c.learner},
+             {"learner_config", c.learner_config},
+             {"seed", c.seed},
+             {"budget", c.budget},
+             {"protocol", c.protocol},
+             {"splits", c.splits},
+             {"dataset", c.dataset},
+             {"code", c.code}};
+  if (!c.variant.empty()) id["variant"] = c.variant;  // no field without one: older cell ids stay valid
+  return hex64(fnv1a64(c.model_dir.empty() ? id.dump() : id.dump() + "model:" + c.model_dir));
+}
+
 uint64_t episode_seed(int run_seed, const std::string& setting, const std::string& split, int demo, int episode) {
   return derive_seed(static_cast<uint64_t>(run_seed), "episode/" + setting + "/" + split, static_cast<uint64_t>(demo),
                      static_cast<uint64_t>(episode));
@@ -222,19 +238,10 @@ std::vector<Cell> plan(const RunRequest& req) {
           (std::filesystem::path(req.out_dir) / req.suite / setting_path(setting) /
            metrics::learner_label(req.learner, req.variant, req.budget) / ("seed_" + std::to_string(seed) + ".json"))
               .string();
-      json id = {{"suite", c.suite},
-                 {"setting", setting},
-                 {"setting_config", setting_config},
-                 {"learner", c.learner},
-                 {"learner_config", learner->config()},
-                 {"seed", seed},
-                 {"budget", budget.to_json()},
-                 {"protocol", kProtocolVersion},
-                 {"splits", splits},
-                 {"dataset", req.dataset_path.empty() ? json(req.dataset_seed) : json(req.dataset_path)},
-                 {"code", git_commit()}};
-      if (!req.variant.empty()) id["variant"] = req.variant;  // no field without one: older cell ids stay valid
-      c.cell_id = hex64(fnv1a64(req.model_dir.empty() ? id.dump() : (id.dump() + "model:" + req.model_dir)));
+      c.cell_id =
+          cell_id({c.suite, setting, setting_config, c.learner, learner->config(), seed, budget.to_json(),
+                   kProtocolVersion, splits, req.dataset_path.empty() ? json(req.dataset_seed) : json(req.dataset_path),
+                   git_commit(), req.variant, req.model_dir});
       c.learner_config_hash = hex64(fnv1a64(learner->config().dump()));
       c.splits = splits;
       cells.push_back(c);

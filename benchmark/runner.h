@@ -71,6 +71,14 @@ struct Cell {
   std::vector<std::string> splits;  ///< The splits the cell scores.
 };
 
+/// What a cell's id hashes: everything that determines its result. `variant` empty adds no field (older ids stay
+/// valid); `model_dir` (an evaluated saved model) is appended to the hashed text when given.
+struct CellIdentity {
+  json suite, setting, setting_config, learner, learner_config, seed, budget, protocol, splits, dataset, code;
+  std::string variant, model_dir;
+};
+std::string cell_id(const CellIdentity& identity);
+
 /// Episodes per demo for a split of n demos: enough for min_episodes in the split, at least one.
 int episodes_per_demo(int n_demos, int min_episodes);
 /// The episode seed, shared by every learner: derived from the run seed, setting, split, demo and index.

@@ -102,22 +102,12 @@ VerifyReport verify_runs(const VerifyOptions& options) {
       if (hex64(fnv1a64(config.dump())) == spec.value("plan_config_hash", "")) {
         const json& dataset = r.at("dataset");
         const std::string source = dataset.value("source", "generated");
-        json id = {{"suite", spec.at("suite")},
-                   {"setting", setting},
-                   {"setting_config", spec.at("setting_config")},
-                   {"learner", spec.at("learner")},
-                   {"learner_config", config},
-                   {"seed", run_seed},
-                   {"budget", spec.at("budget")},
-                   {"protocol", r.at("protocol").at("version")},
-                   {"splits", spec.at("splits")},
-                   {"dataset", source == "generated" ? dataset.at("seed") : json(source)},
-                   {"code", r.at("provenance").at("producer").at("git_commit")}};
-        if (spec.contains("variant")) id["variant"] = spec["variant"];
-        std::string text = id.dump();
-        if (spec.contains("model")) text += "model:" + spec["model"].at("path").get<std::string>();
         ++report.cell_ids_checked;
-        const std::string want = hex64(fnv1a64(text));
+        const std::string want = cell_id({spec.at("suite"), setting, spec.at("setting_config"), spec.at("learner"),
+                                          config, run_seed, spec.at("budget"), r.at("protocol").at("version"),
+                                          spec.at("splits"), source == "generated" ? dataset.at("seed") : json(source),
+                                          r.at("provenance").at("producer").at("git_commit"), spec.value("variant", ""),
+                                          spec.contains("model") ? spec["model"].at("path").get<std::string>() : ""});
         if (r.value("cell_id", "") != want)
           problem("cell_id " + r.value("cell_id", "") + " is not what its recorded configuration gives (" + want + ")");
       }
