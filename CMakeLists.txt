@@ -75,6 +75,14 @@ target_link_libraries(osil_runner PUBLIC osil_core osil_metrics osil_vpam osil_m
                       ${EGL_LIBRARY} ${CMAKE_DL_LIBS})
 target_compile_definitions(osil_runner PRIVATE OSIL_VERSION="${PROJECT_VERSION}"
                            OSIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}" OSIL_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+# The commit and dirty state the binary is built from, refreshed at every build (provenance records it).
+set(OSIL_BUILD_INFO_HEADER ${CMAKE_BINARY_DIR}/generated/osil_build_info.h)
+add_custom_target(osil_build_info
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${OSIL_BUILD_INFO_HEADER} -P
+                          ${CMAKE_SOURCE_DIR}/benchmark/cmake/build_info.cmake
+                  BYPRODUCTS ${OSIL_BUILD_INFO_HEADER} COMMENT "Recording the source commit" VERBATIM)
+add_dependencies(osil_runner osil_build_info)
+target_include_directories(osil_runner PRIVATE ${CMAKE_BINARY_DIR}/generated)
 
 # baselines: parameter-free imitators.
 add_library(osil_baselines OBJECT baselines/replay/replay.cc baselines/match/match.cc)

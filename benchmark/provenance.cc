@@ -12,19 +12,10 @@
 #include <string>
 #include <thread>
 
+#include "osil_build_info.h"
+
 namespace osil {
 namespace {
-
-std::string shell(const std::string& cmd) {
-  std::string out;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return out;
-  std::array<char, 256> buf;
-  while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
-  ::pclose(p);
-  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
-  return out;
-}
 
 std::string cpu_model() {
   std::ifstream in("/proc/cpuinfo");
@@ -41,24 +32,16 @@ std::string cpu_model() {
 
 namespace {
 
-// The source tree as it was when this process first asked (plan time, at launch): a long run must not record the
-// commit or dirty state of edits made while it trained.
+// The source tree this binary was built from (benchmark/cmake/build_info.cmake writes it at every build). Reading the
+// checkout at run time instead would credit a long run to whatever the tree became while it trained, and a binary
+// copied aside to keep a campaign stable to the checkout's newer commit.
 struct TreeState {
-  std::string commit;
-  bool dirty = false;
+  std::string commit = OSIL_BUILD_COMMIT;
+  bool dirty = OSIL_BUILD_DIRTY;
 };
 
 const TreeState& tree_state() {
-  static const TreeState state = [] {
-    TreeState t;
-    t.commit = shell("git -C '" OSIL_SOURCE_DIR "' rev-parse HEAD 2>/dev/null");
-    if (t.commit.empty()) t.commit = "unknown";
-    // Dirty means the code differs from the commit: changes under results/ (run outputs) do not count.
-    t.dirty = !shell("git -C '" OSIL_SOURCE_DIR
-                     "' status --porcelain --untracked-files=no -- . ':(exclude)results' 2>/dev/null")
-                   .empty();
-    return t;
-  }();
+  static const TreeState state;
   return state;
 }
 
