@@ -548,10 +548,11 @@ namespace {
 
 // Checkpoints: everything a run needs to resume exactly (weights, optimisers, temperature, both random streams,
 // replay buffers, the curriculum record, the learning curve and the training tallies). Returns false where `ckpt`
-// holds none.
+// holds none. A corrupt checkpoint (checksums) throws CorruptCheckpoint.
 bool load_checkpoint(DdtLearner::State& S, const DdtConfig& c, const std::string& ckpt, int n_demos) {
-  if (ckpt.empty() || !fs::exists(fs::path(ckpt) / "state.json")) return false;
-  const json st = read_json_file((fs::path(ckpt) / "state.json").string());
+  const std::optional<json> state = read_checkpoint_state(ckpt);
+  if (!state) return false;
+  const json& st = *state;
   // The run length may grow between a checkpoint and its resume; nothing else may change.
   check_network_format(st.value("config", json()), "checkpoint '" + ckpt + "'");
   if (comparable(st.value("config", json())) != comparable(c.to_json()))
@@ -645,6 +646,7 @@ void save_checkpoint(DdtLearner::State& S, const DdtConfig& c, const std::string
         write_binary(out, b.next, rows * od);
         write_binary(out, b.term, rows);
       }
+      out.close();  // a full disk shows at the last flush
       if (!out) throw InputError("cannot write checkpoint buffers in '" + tmp.string() + "'");
     }
     json st = {{"config", c.to_json()},
@@ -660,7 +662,7 @@ void save_checkpoint(DdtLearner::State& S, const DdtConfig& c, const std::string
                {"time_s", {{"update", S.stats.update_s}, {"act", S.stats.act_s}, {"env", S.stats.env_s}}},
                {"last_losses", {{"critic", S.stats.last_critic_loss}, {"actor", S.stats.last_actor_loss}}}};
     if (c.mean_rollouts > 0) st["mean_outcomes"] = S.mean_outcomes.to_json(c.stall_end > 0);
-    write_json_file((tmp / "state.json").string(), st);  // written last: its presence marks a complete checkpoint
+    return st;
   });
 }
 
@@ -713,9 +715,9 @@ void DdtLearner::train(const TrainContext& ctx) {
     run_episode(*probe, {&d, 0, 0.0, 0, false}, demo_action, store);
   }
 
-  // Resume from a checkpoint when one is there.
+  // Resume from a checkpoint when one is there; a corrupt one is moved aside and training starts over.
   const std::string ckpt = ctx.checkpoint_dir;
-  load_checkpoint(S, c, ckpt, n_demos);
+  if (checkpoint_to_resume(ckpt)) load_checkpoint(S, c, ckpt, n_demos);
 
   const auto update = [&]() { sac_update(S, c, od, ad, ckpt); };
 
@@ -1019,6 +1021,9 @@ void DdtLearner::save(const std::string& dir) const {
   torch::save(state_->actor, (fs::path(dir) / "actor.pt.tmp").string());  // the model is what is scored
   fs::rename(fs::path(dir) / "actor.pt.tmp", fs::path(dir) / "actor.pt");
   write_json_file((fs::path(dir) / "config.json").string(), config_.to_json());
+  // The weights' checksum, so that load() names a truncated or bit-flipped model instead of scoring it.
+  write_json_file((fs::path(dir) / "checksums.json").string(),
+                  {{"actor.pt", file_checksum(fs::path(dir) / "actor.pt")}});
 }
 
 namespace {
@@ -1071,8 +1076,20 @@ void DdtLearner::load(const std::string& dir) {
   if ((!fs::exists(cfg) && !fs::exists(st)) || !fs::exists(weights))
     throw InputError(std::string(method_name(method_)) + " model folder '" + dir +
                      "' needs actor.pt and config.json (or a checkpoint's state.json)");
-  const json saved =
-      fs::exists(cfg) ? read_json_file(cfg.string()) : read_json_file(st.string()).value("config", json());
+  json saved;
+  if (fs::exists(cfg)) {
+    saved = read_json_file(cfg.string());
+    const fs::path sums = fs::path(dir) / "checksums.json";
+    const json recorded = fs::exists(sums) ? read_json_file(sums.string()) : json::object();  // absent: older
+    if (!recorded.is_object()) throw InputError("model file '" + sums.string() + "' is not a JSON object");
+    for (const auto& [name, sum] : recorded.items())
+      if (!sum.is_string() || !fs::is_regular_file(fs::path(dir) / name) ||
+          file_checksum(fs::path(dir) / name) != sum.get<std::string>())
+        throw InputError(std::string(method_name(method_)) + " model file '" + (fs::path(dir) / name).string() +
+                         "' is missing or corrupt: its checksum does not match");
+  } else {
+    saved = read_checkpoint_state(dir).value_or(json::object()).value("config", json());  // checks its checksums
+  }
   check_network_format(saved, std::string(method_name(method_)) + " model '" + dir + "'");
   if (saved.value("method", std::string("ddt")) != method_name(method_))
     throw InputError("model '" + dir + "' was trained by " + saved.value("method", std::string("ddt")) + ", not " +

@@ -115,8 +115,9 @@ void Trans4osilLearner::train(const TrainContext& ctx) {
 
   // Checkpoints: the actor, its optimiser, both random streams, the update count and the curve.
   const std::string ckpt = ctx.checkpoint_dir;
-  if (!ckpt.empty() && fs::exists(fs::path(ckpt) / "state.json")) {
-    const json st = read_json_file((fs::path(ckpt) / "state.json").string());
+  // A corrupt checkpoint is moved aside and training starts over (ddt/checkpoint.h).
+  if (const std::optional<json> state = ddt::checkpoint_to_resume(ckpt)) {
+    const json& st = *state;
     if (comparable(st.value("config", json())) != comparable(config()))
       throw InputError("checkpoint '" + ckpt +
                        "' was written with another trans4osil configuration; remove it to "
@@ -143,12 +144,8 @@ void Trans4osilLearner::train(const TrainContext& ctx) {
       torch::save(S.actor, (tmp / "actor.pt").string());
       torch::save(*S.opt, (tmp / "actor_opt.pt").string());
       torch::save(S.gen.get_state(), (tmp / "generator.pt").string());
-      write_json_file((tmp / "state.json").string(), {{"config", config()},
-                                                      {"updates", S.updates},
-                                                      {"update_s", S.update_s},
-                                                      {"bc_loss", last_loss_},
-                                                      {"rng", ddt::rng_to_json(S.rng)},
-                                                      {"curve", S.curve}});
+      return json{{"config", config()},    {"updates", S.updates},           {"update_s", S.update_s},
+                  {"bc_loss", last_loss_}, {"rng", ddt::rng_to_json(S.rng)}, {"curve", S.curve}};
     });
   };
   // The learning curve: the kit's (seen and val demos, never a test demo), against updates, with the BC loss.

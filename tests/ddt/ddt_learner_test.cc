@@ -8,6 +8,7 @@
 #include <fstream>
 #include <functional>
 
+#include "ddt/checkpoint.h"
 #include "ddt/n_step.h"
 #include "ddt/q_probe.h"
 #include "suites/core/error.h"
@@ -97,6 +98,7 @@ void expect_load_refused_after_edit(Fixture& f, const std::string& dir, const st
                                     const std::function<void(json&)>& edit, const std::string& needle) {
   json j = read_json_file(dir + "/" + file);
   edit(j);
+  if (file == "state.json") seal_checkpoint_state(j);  // an edit, not a corruption: the checksum is renewed
   write_json_file(dir + "/" + file, j);
   try {
     f.learner(tiny(300))->load(dir);
@@ -184,6 +186,7 @@ TEST(DdtLearner, ResumedRunKeepsItsTimeSpent) {
   json st = read_json_file(ckpt + "/state.json");
   ASSERT_TRUE(st.contains("time_s"));
   st["time_s"]["update"] = 1e6;  // as if the first part had taken that long
+  seal_checkpoint_state(st);
   write_json_file(ckpt + "/state.json", st);
   auto resumed = f.learner(tiny(600));
   resumed->train(f.ctx(3, ckpt));
@@ -200,27 +203,139 @@ TEST(DdtLearner, CheckpointOfAnotherConfigurationIsRefused) {
   EXPECT_THROW(f.learner(other)->train(f.ctx(3, ckpt)), InputError);
 }
 
-TEST(DdtLearner, CheckpointHoldsFilledRowsOnlyAndACorruptOneIsRefused) {
+TEST(DdtLearner, CheckpointHoldsFilledRowsOnly) {
   Fixture f;
   const std::string ckpt = tmp("rows");
   f.learner(tiny(200))->train(f.ctx(3, ckpt));
-  const fs::path buffers = fs::path(ckpt) / "buffers.bin";
   // 4 demos x 2000 rows of 24 floats would be 768 kB; ~200 transitions are a few kB.
-  EXPECT_LT(fs::file_size(buffers), 64u * 1024u);
-  const auto set_first_size = [&](int64_t value) {  // the first buffer's size field, after its capacity
-    std::fstream io(buffers, std::ios::in | std::ios::out | std::ios::binary);
-    int64_t old = 0;
-    io.seekg(sizeof(int64_t));
-    io.read(reinterpret_cast<char*>(&old), sizeof old);
-    io.seekp(sizeof(int64_t));
-    io.write(reinterpret_cast<const char*>(&value), sizeof value);
-    return old;
+  EXPECT_LT(fs::file_size(fs::path(ckpt) / "buffers.bin"), 64u * 1024u);
+}
+
+// The first buffer's size field (after its capacity) in a checkpoint's buffers.bin; returns the old value.
+int64_t set_first_buffer_size(const std::string& ckpt, int64_t value) {
+  std::fstream io(fs::path(ckpt) / "buffers.bin", std::ios::in | std::ios::out | std::ios::binary);
+  int64_t old = 0;
+  io.seekg(sizeof(int64_t));
+  io.read(reinterpret_cast<char*>(&old), sizeof old);
+  io.seekp(sizeof(int64_t));
+  io.write(reinterpret_cast<const char*>(&value), sizeof value);
+  return old;
+}
+
+void flip_byte(const fs::path& p, size_t at) {
+  std::fstream io(p, std::ios::in | std::ios::out | std::ios::binary);
+  io.seekg(static_cast<std::streamoff>(at));
+  char c = 0;
+  io.read(&c, 1);
+  io.seekp(static_cast<std::streamoff>(at));
+  c = static_cast<char>(c ^ 0x10);
+  io.write(&c, 1);
+}
+
+// A truncated, bit-flipped or incomplete checkpoint is recognised by its checksums, moved aside to <dir>.corrupt,
+// and training starts over: the run ends where an uninterrupted one does.
+TEST(DdtLearner, ACorruptCheckpointIsMovedAsideAndTrainingStartsOver) {
+  Fixture f;
+  auto straight = f.learner(tiny(400));
+  straight->train(f.ctx(3, ""));
+  const std::vector<std::pair<std::string, std::function<void(const std::string&)>>> damages = {
+      {"a bit flipped in the actor's weights",
+       [](const std::string& d) {
+         const fs::path p = fs::path(d) / "actor.pt";
+         flip_byte(p, fs::file_size(p) - 200);
+       }},
+      {"buffers.bin truncated",
+       [](const std::string& d) {
+         const fs::path p = fs::path(d) / "buffers.bin";
+         fs::resize_file(p, fs::file_size(p) / 2);
+       }},
+      {"a buffer size out of range", [](const std::string& d) { set_first_buffer_size(d, int64_t{1} << 30); }},
+      {"state.json truncated",
+       [](const std::string& d) {
+         const fs::path p = fs::path(d) / "state.json";
+         fs::resize_file(p, fs::file_size(p) / 2);
+       }},
+      {"a number in state.json changed",
+       [](const std::string& d) {
+         json st = read_json_file(d + "/state.json");
+         st["updates"] = st["updates"].get<int64_t>() + 1;
+         write_json_file(d + "/state.json", st);
+       }},
+      {"critics.pt missing", [](const std::string& d) { fs::remove(fs::path(d) / "critics.pt"); }},
   };
-  const int64_t size = set_first_size(int64_t{1} << 30);  // beyond the capacity
+  for (const auto& [what, damage] : damages) {
+    SCOPED_TRACE(what);
+    const std::string ckpt = tmp("corrupt");
+    fs::remove_all(ckpt + ".corrupt");
+    f.learner(tiny(200))->train(f.ctx(3, ckpt));
+    damage(ckpt);
+    auto resumed = f.learner(tiny(400));
+    ASSERT_NO_THROW(resumed->train(f.ctx(3, ckpt)));
+    EXPECT_TRUE(fs::exists(ckpt + ".corrupt")) << "the damaged checkpoint is kept for inspection";
+    EXPECT_EQ(resumed->stats().env_steps, straight->stats().env_steps);
+    EXPECT_EQ(params_hash(resumed->actor()), params_hash(straight->actor()));
+    EXPECT_NO_THROW(read_checkpoint_state(ckpt));  // the new checkpoint is whole
+  }
+}
+
+// A kill between the two renames of a checkpoint write leaves only <dir>.old: the resume takes it.
+TEST(DdtLearner, ResumeTakesThePreviousCheckpointLeftByAKillDuringTheSwap) {
+  Fixture f;
+  const std::string ckpt = tmp("swap");
+  fs::remove_all(ckpt + ".old");
+  f.learner(tiny(300))->train(f.ctx(3, ckpt));
+  fs::rename(ckpt, ckpt + ".old");
+  auto resumed = f.learner(tiny(600));
+  resumed->train(f.ctx(3, ckpt));
+  auto straight = f.learner(tiny(600));
+  straight->train(f.ctx(3, ""));
+  EXPECT_FALSE(fs::exists(ckpt + ".old"));
+  EXPECT_EQ(params_hash(resumed->actor()), params_hash(straight->actor()));
+}
+
+// Checkpoints written before checksums were recorded still resume, and their bad buffers are still refused by name.
+TEST(DdtLearner, AnUncheckedCheckpointIsStillCheckedForRange) {
+  Fixture f;
+  const std::string ckpt = tmp("unchecked");
+  f.learner(tiny(200))->train(f.ctx(3, ckpt));
+  json st = read_json_file(ckpt + "/state.json");
+  st.erase("checksum");
+  st.erase("files");
+  write_json_file(ckpt + "/state.json", st);
+  const int64_t size = set_first_buffer_size(ckpt, int64_t{1} << 30);
   EXPECT_THROW(f.learner(tiny(400))->train(f.ctx(3, ckpt)), InputError);
-  set_first_size(size);
-  fs::resize_file(buffers, fs::file_size(buffers) / 2);  // truncated
-  EXPECT_THROW(f.learner(tiny(400))->train(f.ctx(3, ckpt)), InputError);
+  set_first_buffer_size(ckpt, size);
+  auto resumed = f.learner(tiny(400));
+  resumed->train(f.ctx(3, ckpt));
+  auto straight = f.learner(tiny(400));
+  straight->train(f.ctx(3, ""));
+  EXPECT_EQ(params_hash(resumed->actor()), params_hash(straight->actor()));
+}
+
+// A saved model's weights carry a checksum: a damaged model is refused by name, never scored.
+TEST(DdtLearner, ACorruptModelOrCheckpointIsRefusedByNameWhenLoaded) {
+  Fixture f;
+  auto a = f.learner(tiny(200));
+  const std::string ckpt = tmp("model-ckpt");
+  a->train(f.ctx(3, ckpt));
+  const std::string model = tmp("model");
+  a->save(model);
+  const fs::path weights = fs::path(model) / "actor.pt";
+  flip_byte(weights, fs::file_size(weights) - 200);
+  try {
+    f.learner(tiny(200))->load(model);
+    ADD_FAILURE() << "a bit-flipped model was loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(weights.string()), std::string::npos) << e.what();
+  }
+  const fs::path critics = fs::path(ckpt) / "critics.pt";
+  flip_byte(critics, fs::file_size(critics) / 2);
+  try {
+    f.learner(tiny(200))->load(ckpt);
+    ADD_FAILURE() << "a bit-flipped checkpoint was loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(critics.string()), std::string::npos) << e.what();
+  }
 }
 
 TEST(DdtLearner, SaveLoadRoundTripGivesTheSameActions) {
