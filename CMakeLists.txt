@@ -65,7 +65,7 @@ add_library(osil_metrics STATIC metrics/stats.cc metrics/scores.cc metrics/leade
 target_link_libraries(osil_metrics PUBLIC osil_core)
 
 # benchmark: the learner API and registry, the protocol runner, rendering.
-add_library(osil_runner STATIC benchmark/learner.cc benchmark/runner.cc benchmark/campaign.cc benchmark/provenance.cc
+add_library(osil_runner STATIC benchmark/learner.cc benchmark/runner.cc benchmark/claim.cc benchmark/campaign.cc benchmark/provenance.cc
                                benchmark/render.cc benchmark/render_mujoco.cc benchmark/render_scene.cc
                                benchmark/render_curves.cc benchmark/report.cc benchmark/plugin.cc
                                benchmark/verify.cc)

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <map>
 
+#include "benchmark/claim.h"
 #include "benchmark/provenance.h"
 #include "metrics/scores.h"
 #include "suites/core/error.h"
@@ -108,68 +109,9 @@ RunRequest request_for(const PlanCell& pc, const std::string& out_dir) {
   req.learner_options = parse_learner_options(pc.learner_options);
   req.force = true;  // the campaign decided that it runs
   req.write_summaries = false;
+  req.claim_cells = false;  // the campaign claims each cell itself
   return req;
 }
-
-std::string claim_path(const Cell& c) { return c.path.substr(0, c.path.size() - 5) + ".claim"; }
-
-// Who holds a claim, and whether that process is gone (on this host: no such pid; elsewhere we cannot tell).
-struct ClaimHolder {
-  std::string host;
-  long pid = 0;
-  bool gone = false;
-};
-
-ClaimHolder read_claim(const std::string& path) {
-  ClaimHolder h;
-  try {
-    const json j = json::parse(read_file(path));
-    h.host = j.value("host", "");
-    h.pid = j.value("pid", 0L);
-  } catch (const std::exception&) {
-    h.gone = true;  // written by link() from a complete temporary, so unreadable means not ours to respect
-    return h;
-  }
-  h.gone = h.host == host_name() && h.pid > 0 && ::kill(static_cast<pid_t>(h.pid), 0) != 0 && errno == ESRCH;
-  return h;
-}
-
-// Claims a cell: link() of a complete temporary file is atomic and fails when the claim exists. A claim whose
-// process is gone is moved aside first (rename succeeds for one worker only), then claimed anew.
-bool try_claim(const Cell& c, ClaimHolder* holder) {
-  const std::string claim = claim_path(c);
-  make_dirs(std::filesystem::path(claim).parent_path().string());
-  const std::string tmp = claim + ".tmp." + std::to_string(::getpid());
-  write_file_atomic(tmp, json{{"host", host_name()}, {"pid", static_cast<long>(::getpid())}}.dump() + "\n");
-  bool claimed = false;
-  for (int attempt = 0; attempt < 2 && !claimed; ++attempt) {
-    if (::link(tmp.c_str(), claim.c_str()) == 0) {
-      claimed = true;
-      break;
-    }
-    if (errno != EEXIST) {
-      const int err = errno;
-      std::remove(tmp.c_str());
-      throw InputError("cannot claim '" + claim + "': " + std::strerror(err));
-    }
-    *holder = read_claim(claim);
-    if (!holder->gone) break;
-    const std::string aside = claim + ".stale." + std::to_string(::getpid());
-    if (::rename(claim.c_str(), aside.c_str()) == 0) std::remove(aside.c_str());
-  }
-  std::remove(tmp.c_str());
-  return claimed;
-}
-
-// Releases our claim when the cell is finished or failed (also on an exception).
-struct ClaimGuard {
-  std::string path;
-  ~ClaimGuard() {
-    if (path.empty()) return;
-    const ClaimHolder h = read_claim(path);
-    if (h.pid == static_cast<long>(::getpid()) && h.host == host_name()) std::remove(path.c_str());
-  }
-};
 
 }  // namespace
 

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <map>
 
+#include "benchmark/claim.h"
 #include "benchmark/provenance.h"
 #include "metrics/leaderboard.h"
 #include "suites/core/error.h"
@@ -290,6 +291,7 @@ int run(const RunRequest& req, std::string* table_out) {
                                   {"setting", c.setting},
                                   {"learner", c.learner},
                                   {"variant", c.variant},
+                                  {"budget", req.budget},  // part of the run's label (learner@smoke)
                                   {"seed", c.seed},
                                   {"learner_config_hash", c.learner_config_hash},
                                   {"splits", c.splits},
@@ -313,19 +315,18 @@ int run(const RunRequest& req, std::string* table_out) {
   }
 
   // Skip cells whose run file exists with the same cell id.
-  std::vector<Cell> todo;
-  for (const Cell& c : cells) {
-    bool done = false;
-    if (!req.force && std::filesystem::exists(c.path)) {
-      try {
-        const json r = read_json_file(c.path);
-        done = r.value("cell_id", "") == c.cell_id && r.value("status", "") == "ok";
-      } catch (const InputError&) {
-        done = false;  // unreadable: run it again (the write is atomic, so this is a foreign file)
-      }
+  const auto finished = [&](const Cell& c) {
+    if (req.force || !std::filesystem::exists(c.path)) return false;
+    try {
+      const json r = read_json_file(c.path);
+      return r.value("cell_id", "") == c.cell_id && r.value("status", "") == "ok";
+    } catch (const InputError&) {
+      return false;  // unreadable: run it again (the write is atomic, so this is a foreign file)
     }
-    if (!done) todo.push_back(c);
-  }
+  };
+  std::vector<Cell> todo;
+  for (const Cell& c : cells)
+    if (!finished(c)) todo.push_back(c);
 
   ProgressBar bar(req.progress);
   double total_units = 0;
@@ -356,9 +357,27 @@ int run(const RunRequest& req, std::string* table_out) {
   bar.set_total(total_units);
 
   int failures = 0;
-  int index = 0;
+  int index = 0, held_elsewhere = 0, finished_elsewhere = 0;
   for (const Cell& c : todo) {
     ++index;
+    // Another process on this output folder may be running the cell: leave it to that one.
+    ClaimGuard claim;
+    if (req.claim_cells) {
+      ClaimHolder holder;
+      if (!try_claim(c, &holder)) {
+        bar.advance(cell_units[c.cell_id]);
+        std::fprintf(stderr, "\nosil-bench: cell %s seed %d is being run by %s:%ld; skipped\n", c.setting.c_str(),
+                     c.seed, holder.host.c_str(), holder.pid);
+        ++held_elsewhere;
+        continue;
+      }
+      claim.path = claim_path(c);
+      if (finished(c)) {  // that process finished it between our check and our claim
+        bar.advance(cell_units[c.cell_id]);
+        ++finished_elsewhere;
+        continue;
+      }
+    }
     PreparedSetting& p = prepare(c.setting);
     bar.set_label("cell " + std::to_string(index) + "/" + std::to_string(todo.size()) + " " + c.setting + " " +
                   metrics::learner_label(c.learner, c.variant, req.budget) + " seed " + std::to_string(c.seed));
@@ -489,6 +508,10 @@ int run(const RunRequest& req, std::string* table_out) {
     write_file_atomic(c.path, text + "\n");
   }
   bar.finish();
+  if (req.claim_cells)
+    std::fprintf(stderr, "osil-bench: %zu cells: %zu run here, %zu already done, %d run by another process\n",
+                 cells.size(), todo.size() - held_elsewhere - finished_elsewhere, cells.size() - todo.size(),
+                 held_elsewhere + finished_elsewhere);
 
   if (!req.write_summaries || !req.write_leaderboard) {
     if (table_out) table_out->clear();

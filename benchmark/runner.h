@@ -46,6 +46,9 @@ struct RunRequest {
   bool write_summaries = true;
   /// Write out_dir/leaderboard.json (off in `--jobs` workers: the parent writes it once they are all done).
   bool write_leaderboard = true;
+  /// Claim each cell before running it (benchmark/claim.h) and skip one another process holds. Off where the
+  /// caller holds the claims (a campaign worker).
+  bool claim_cells = true;
 };
 
 /// "key=value" flags as (key, value) pairs; throws InputError naming a flag without '='.

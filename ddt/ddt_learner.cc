@@ -19,6 +19,7 @@
 #include "ddt/options.h"
 #include "ddt/q_probe.h"
 #include "ddt/stall.h"
+#include "ddt/torch_file.h"
 #include "suites/core/error.h"
 #include "suites/core/rng.h"
 #include "suites/core/rollout.h"
@@ -626,14 +627,14 @@ void save_checkpoint(DdtLearner::State& S, const DdtConfig& c, const std::string
     throw std::runtime_error(std::string(method_name(c.method)) + ": a parameter became NaN or Inf at update " +
                              std::to_string(S.stats.updates) + "; the last good checkpoint is kept in " + ckpt);
   write_checkpoint_dir(ckpt, [&](const fs::path& tmp) {
-    torch::save(S.actor, (tmp / "actor.pt").string());
-    torch::save(S.critics, (tmp / "critics.pt").string());
-    torch::save(S.critics_target, (tmp / "critics_target.pt").string());
-    torch::save(*S.actor_opt, (tmp / "actor_opt.pt").string());
-    torch::save(*S.critic_opt, (tmp / "critic_opt.pt").string());
-    torch::save(*S.alpha_opt, (tmp / "alpha_opt.pt").string());
-    torch::save(S.log_alpha.detach().clone(), (tmp / "log_alpha.pt").string());
-    torch::save(S.gen.get_state(), (tmp / "generator.pt").string());
+    save_torch_file(S.actor, (tmp / "actor.pt").string());
+    save_torch_file(S.critics, (tmp / "critics.pt").string());
+    save_torch_file(S.critics_target, (tmp / "critics_target.pt").string());
+    save_torch_file(*S.actor_opt, (tmp / "actor_opt.pt").string());
+    save_torch_file(*S.critic_opt, (tmp / "critic_opt.pt").string());
+    save_torch_file(*S.alpha_opt, (tmp / "alpha_opt.pt").string());
+    save_torch_file(S.log_alpha.detach().clone(), (tmp / "log_alpha.pt").string());
+    save_torch_file(S.gen.get_state(), (tmp / "generator.pt").string());
     {
       std::ofstream out(tmp / "buffers.bin", std::ios::binary);
       for (const DemoBuffer& b : S.buffers) {
@@ -1018,8 +1019,7 @@ std::unique_ptr<Imitator> DdtLearner::imitator(const Demo& demo) const {
 void DdtLearner::save(const std::string& dir) const {
   if (!state_) throw InputError(std::string(method_name(method_)) + ": nothing to save before train() or load()");
   make_dirs(dir);
-  torch::save(state_->actor, (fs::path(dir) / "actor.pt.tmp").string());  // the model is what is scored
-  fs::rename(fs::path(dir) / "actor.pt.tmp", fs::path(dir) / "actor.pt");
+  save_torch_file(state_->actor, (fs::path(dir) / "actor.pt").string());  // the model is what is scored
   write_json_file((fs::path(dir) / "config.json").string(), config_.to_json());
   // The weights' checksum, so that load() names a truncated or bit-flipped model instead of scoring it.
   write_json_file((fs::path(dir) / "checksums.json").string(),

@@ -181,6 +181,10 @@ json build_leaderboard(const LoadedRuns& loaded, const BootstrapDef& bootstrap) 
   for (size_t i = 0; i < loaded.runs.size(); ++i) {
     const json& r = loaded.runs[i];
     const json& s = r["spec"];
+    if (r["status"] != "ok") {  // before the protocol check: a failed run file records no protocol
+      failed.push_back({{"path", loaded.paths[i]}, {"status", r["status"]}, {"error", r.value("error", "")}});
+      continue;
+    }
     if (protocol_version(r) < kProtocolVersion) {
       excluded.push_back({{"path", loaded.paths[i]},
                           {"reason", "protocol " + std::to_string(protocol_version(r)) +
@@ -190,10 +194,6 @@ json build_leaderboard(const LoadedRuns& loaded, const BootstrapDef& bootstrap) 
     }
     const auto key = std::make_tuple(s["suite"].get<std::string>(), s["setting"].get<std::string>(), label(s));
     const uint64_t seed = s["seed"].get<uint64_t>();
-    if (r["status"] != "ok") {
-      failed.push_back({{"path", loaded.paths[i]}, {"status", r["status"]}, {"error", r.value("error", "")}});
-      continue;
-    }
     // Plans name a cell by the config its options resolve to before setup (plan_config_hash); a run file that
     // does not record it (written before the field) fills any configuration of its learner.
     const std::string base = std::get<0>(key) + "|" + std::get<1>(key) + "|" + named(s) + "|";

@@ -3,8 +3,8 @@
 # budget, DDT's training with checkpoints among them) once uninterrupted, then again killing every process of it
 # with SIGKILL at KILLS random moments, restarting after each, until the plan has no missing cell. The two
 # campaigns' run files, learning curves and leaderboards must be equal, field for field, except what is wall-clock
-# (timing, the leaderboard's generation time). The cell ids and provenance name the checkout's commit: do not commit
-# in it while the check runs (or run the script in a worktree of its own, with OSIL_BIN naming the binary).
+# (timing, the leaderboard's generation time). The cell ids and provenance name the commit the binary was built
+# from, so the checkout may move while the check runs; do not rebuild the binary meanwhile.
 # Usage: [OSIL_BIN=path] scripts/check-kill-resume.sh [KILLS] [WORK_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -30,7 +30,6 @@ make_plan() {  # $1: output folder of the campaign
 
 missing() { "$bin" run --plan "$1" --dry-run 2>&1 | grep -cE ' seed [0-9]+: ' || true; }
 
-commit=$(git rev-parse HEAD)
 echo "check-kill-resume: uninterrupted campaign in $work/a" >&2
 plan_a=$(make_plan "$work/a")
 "$bin" run --plan "$plan_a" --jobs 2 >"$work/a.log" 2>&1
@@ -55,10 +54,6 @@ while [ "$(missing "$plan_b")" -gt 0 ]; do
   wait "$leader" 2>/dev/null || true
 done
 echo "check-kill-resume: $done_kills kills; comparing" >&2
-if [ "$(git rev-parse HEAD)" != "$commit" ]; then
-  echo "check-kill-resume: the checkout moved from $commit during the check; its cell ids differ by that alone" >&2
-  exit 2
-fi
 
 python3 - "$work/a" "$work/b" <<'EOF'
 import json, os, sys

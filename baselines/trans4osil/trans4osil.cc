@@ -14,6 +14,7 @@
 #include "ddt/batch.h"
 #include "ddt/checkpoint.h"
 #include "ddt/curve.h"
+#include "ddt/torch_file.h"
 #include "suites/core/error.h"
 #include "suites/core/rng.h"
 
@@ -141,9 +142,9 @@ void Trans4osilLearner::train(const TrainContext& ctx) {
   const auto save_checkpoint = [&] {
     if (ckpt.empty()) return;
     ddt::write_checkpoint_dir(ckpt, [&](const fs::path& tmp) {
-      torch::save(S.actor, (tmp / "actor.pt").string());
-      torch::save(*S.opt, (tmp / "actor_opt.pt").string());
-      torch::save(S.gen.get_state(), (tmp / "generator.pt").string());
+      ddt::save_torch_file(S.actor, (tmp / "actor.pt").string());
+      ddt::save_torch_file(*S.opt, (tmp / "actor_opt.pt").string());
+      ddt::save_torch_file(S.gen.get_state(), (tmp / "generator.pt").string());
       return json{{"config", config()},    {"updates", S.updates},           {"update_s", S.update_s},
                   {"bc_loss", last_loss_}, {"rng", ddt::rng_to_json(S.rng)}, {"curve", S.curve}};
     });

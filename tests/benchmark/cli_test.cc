@@ -2,11 +2,14 @@
 // The command line, run as a user would: exit codes, one-line messages, no partial files.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <vector>
 
 #include "metrics/schema.h"
 #include "suites/core/demo.h"
@@ -438,4 +441,96 @@ TEST(Cli, CampaignRunsAPlanWithTwoWorkersAndThePageShowsIt) {
                             " replay ddt single-map/obstacles/coords single-map/no-obstacles/coords";
   const int status = std::system((check + " > " + out + "/check.log 2>&1").c_str());
   EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 0) << osil::read_file(out + "/check.log");
+}
+
+namespace {
+
+// Every file under `dir` with its bytes, and the names of leftovers (temporaries, claims) that must not remain.
+std::map<std::string, std::string> files_under(const std::string& dir, std::vector<std::string>* leftovers) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    const std::string name = e.path().filename().string();
+    if (name.find(".tmp") != std::string::npos || name.find(".claim") != std::string::npos)
+      leftovers->push_back(e.path().string());
+    files[e.path().string()] = osil::read_file(e.path().string());
+  }
+  return files;
+}
+
+const char* kFourCells =
+    "run --suite vpam --learner match --setting single-map/no-obstacles/coords --seeds 4 --budget smoke";
+
+}  // namespace
+
+// Two `run` commands on one output folder at once: each cell is run by one of them, no file is torn, and the
+// result verifies.
+TEST(Cli, TwoRunsOnOneFolderShareTheCellsWithoutTearingAFile) {
+  const std::string d = tmp("two-writers");
+  fs::remove_all(d);
+  const std::string cmd = std::string(OSIL_CLI_PATH) + " " + kFourCells + " --out " + d;
+  const std::string both = "(" + cmd + " > " + d + ".a.log 2>&1 & " + cmd + " > " + d + ".b.log 2>&1; wait)";
+  fs::create_directories(d);
+  ASSERT_EQ(std::system(both.c_str()), 0);
+  const std::string logs = osil::read_file(d + ".a.log") + osil::read_file(d + ".b.log");
+  std::vector<std::string> leftovers;
+  files_under(d, &leftovers);
+  EXPECT_EQ(leftovers, std::vector<std::string>{});
+  for (int seed = 0; seed < 4; ++seed)
+    EXPECT_TRUE(
+        fs::exists(d + "/vpam/single-map/no-obstacles/coords/match@smoke/seed_" + std::to_string(seed) + ".json"))
+        << logs;
+  const Result v = cli("verify " + d + " --no-datasets");
+  EXPECT_EQ(v.code, 0) << v.output << logs;
+  // Each process reports how many cells it ran itself: together, each cell once.
+  int ran = 0;
+  for (size_t at = logs.find("4 cells: "); at != std::string::npos; at = logs.find("4 cells: ", at + 1))
+    ran += std::stoi(logs.substr(at + 9));
+  EXPECT_EQ(ran, 4) << logs;
+}
+
+// A full disk (a file-size limit stands in for it: no privileges needed) and a read-only folder: a clear error, the
+// good files left as they were, no temporary left behind; the next run with room completes.
+TEST(Cli, AFullDiskOrAReadOnlyFolderIsAClearErrorAndLosesNothing) {
+  const std::string d = tmp("full-disk");
+  fs::remove_all(d);
+  const std::string two =
+      "run --suite vpam --learner match --setting single-map/no-obstacles/coords --seeds 2 --budget smoke --out " + d;
+  ASSERT_EQ(cli(two).code, 0);
+  std::vector<std::string> leftovers;
+  const auto before = files_under(d, &leftovers);
+  // ulimit -f counts 1024-byte blocks; a run file is several kB. SIGXFSZ ignored: the write fails with EFBIG.
+  const std::string limited =
+      "sh -c \"trap '' XFSZ; ulimit -f 4; " + std::string(OSIL_CLI_PATH) + " " + kFourCells + " --out " + d + "\" 2>&1";
+  FILE* p = ::popen(limited.c_str(), "r");
+  std::string out;
+  std::array<char, 512> buf;
+  while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = ::pclose(p);
+  ASSERT_TRUE(WIFEXITED(status)) << out;
+  EXPECT_EQ(WEXITSTATUS(status), 2) << out;
+  EXPECT_NE(out.find("cannot write"), std::string::npos) << out;
+  leftovers.clear();
+  const auto after = files_under(d, &leftovers);
+  EXPECT_EQ(leftovers, std::vector<std::string>{});
+  for (const auto& [path, bytes] : before) {
+    if (path.find("seed_") == std::string::npos) continue;  // run files stand; summaries may be rewritten
+    ASSERT_TRUE(after.count(path)) << path;
+    EXPECT_EQ(after.at(path), bytes) << path;
+  }
+  const Result r = cli(std::string(kFourCells) + " --out " + d);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(d + "/vpam/single-map/no-obstacles/coords/match@smoke/seed_3.json"));
+
+  // Read-only: permissions do not bind root, so this part runs as another user only (scripts/check-disk-faults.sh
+  // mounts a real read-only and a real full file system).
+  if (::geteuid() == 0) return;
+  const std::string ro = tmp("read-only");
+  fs::remove_all(ro);
+  fs::create_directories(ro);
+  fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec);
+  const Result w = cli(std::string(kFourCells) + " --out " + ro);
+  fs::permissions(ro, fs::perms::owner_all);
+  EXPECT_EQ(w.code, 2) << w.output;
+  EXPECT_NE(w.output.find("cannot"), std::string::npos) << w.output;
 }

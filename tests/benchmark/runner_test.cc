@@ -51,6 +51,9 @@ TEST(Runner, WritesValidRunFilesAndALeaderboard) {
   }
   EXPECT_TRUE(fs::exists(out + "/leaderboard.json"));
   EXPECT_NE(table.find("single-map/obstacles/coords"), std::string::npos);
+  // The plan the run writes beside its results names the budget: every cell it ran is found, none listed missing.
+  EXPECT_EQ(read_json_file(out + "/leaderboard.json")["missing"], json::array());
+  EXPECT_EQ(table.find("Missing cells"), std::string::npos) << table;
 }
 
 // A shard with no cells of its own (more shards than cells) succeeds without waiting for, or tabulating, the others:

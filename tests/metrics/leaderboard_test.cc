@@ -180,6 +180,24 @@ TEST(Leaderboard, OlderProtocolRunsAreExcluded) {
 
 // A planned cell is missing unless a run of its configuration ran: another configuration's run of the same
 // learner and seed does not fill it.
+// A failed run file (the runner records no protocol in one: the cell never reached its evaluation) is listed as
+// failed, with its error, not as a run of an older protocol.
+TEST(Leaderboard, AFailedRunIsListedAsFailed) {
+  LoadedRuns runs;
+  json r = fake_run("a/b/c", "ddt", 0, 0, 0);
+  r.erase("protocol");
+  r.erase("metrics");
+  r["status"] = "failed";
+  r["error"] = "cannot write checkpoint 'x': No space left on device";
+  runs.runs.push_back(r);
+  runs.paths.push_back("f0");
+  const json lb = build_leaderboard(runs, BootstrapDef{});
+  ASSERT_EQ(lb["failed"].size(), 1u);
+  EXPECT_EQ(lb["failed"][0]["error"], r["error"]);
+  EXPECT_EQ(lb["excluded"], json::array());
+  EXPECT_NE(format_leaderboard(lb, "text").find("Failed runs: 1"), std::string::npos);
+}
+
 TEST(Leaderboard, APlannedCellOfAnotherConfigurationIsMissing) {
   LoadedRuns runs;
   json r = fake_run("a/b/c", "ddt", 0, 0.9, 0.5);

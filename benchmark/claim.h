@@ -1,0 +1,38 @@
+// SPDX-License-Identifier: MIT
+// Cell claims (internal to the runner and the campaign): a process about to run a cell creates
+// `<run>/seed_<k>.claim` atomically, so that two processes on one output folder (two campaign workers, or two
+// `run` commands) never train the same cell at once and never write its checkpoint or run file over each other.
+#pragma once
+
+#include <string>
+
+#include "benchmark/runner.h"
+
+namespace osil {
+
+/// Who holds a claim, and whether that process is gone (on this host: no such pid; elsewhere we cannot tell).
+struct ClaimHolder {
+  std::string host;
+  long pid = 0;
+  bool gone = false;
+};
+
+std::string claim_path(const Cell& c);
+ClaimHolder read_claim(const std::string& path);
+
+/// Claims a cell; false (and `holder` filled) where a live process holds it. A claim whose process is gone is
+/// taken over. Throws InputError where the claim cannot be written (a read-only folder).
+bool try_claim(const Cell& c, ClaimHolder* holder);
+
+/// Releases our claim on destruction (the cell finished, failed or threw); a claim taken over by another process is
+/// left alone.
+struct ClaimGuard {
+  std::string path;
+  ClaimGuard() = default;
+  explicit ClaimGuard(std::string p) : path(std::move(p)) {}
+  ClaimGuard(const ClaimGuard&) = delete;
+  ClaimGuard& operator=(const ClaimGuard&) = delete;
+  ~ClaimGuard();
+};
+
+}  // namespace osil

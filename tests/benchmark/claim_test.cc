@@ -1,0 +1,107 @@
+// SPDX-License-Identifier: MIT
+// Cell claims: a cell another live process holds is left to it; a claim whose process is gone is taken over.
+#include "benchmark/claim.h"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "benchmark/provenance.h"
+#include "benchmark/runner.h"
+#include "suites/core/io.h"
+
+namespace osil {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("osil-claim-" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  return d.string();
+}
+
+RunRequest two_seeds(const std::string& out) {
+  RunRequest r;
+  r.settings = {"single-map/no-obstacles/coords"};
+  r.learner = "match";
+  r.seeds = 2;
+  r.budget = "smoke";
+  r.out_dir = out;
+  return r;
+}
+
+// A process that stays alive until killed: the holder of a claim.
+pid_t start_sleeper() {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::pause();
+    ::_exit(0);
+  }
+  return pid;
+}
+
+void write_claim(const Cell& c, long pid) {
+  write_file_atomic(claim_path(c), json{{"host", host_name()}, {"pid", pid}}.dump() + "\n");
+}
+
+TEST(Claim, ACellHeldByALiveProcessIsSkippedAndTakenOverWhenItIsGone) {
+  const std::string out = fresh_dir("held");
+  const std::vector<Cell> cells = plan(two_seeds(out));
+  ASSERT_EQ(cells.size(), 2u);
+  const pid_t holder = start_sleeper();
+  ASSERT_GT(holder, 0);
+  write_claim(cells[1], holder);
+  EXPECT_EQ(run(two_seeds(out)), 0);
+  EXPECT_TRUE(fs::exists(cells[0].path));
+  EXPECT_FALSE(fs::exists(cells[1].path)) << "a cell another live process holds was run";
+  EXPECT_TRUE(fs::exists(claim_path(cells[1]))) << "another process's claim was removed";
+  EXPECT_FALSE(fs::exists(claim_path(cells[0]))) << "our claim outlived the cell";
+  EXPECT_EQ(read_json_file(out + "/leaderboard.json")["missing"].size(), 1u);
+
+  ::kill(holder, SIGKILL);
+  ::waitpid(holder, nullptr, 0);
+  EXPECT_EQ(run(two_seeds(out)), 0);
+  EXPECT_TRUE(fs::exists(cells[1].path));
+  EXPECT_FALSE(fs::exists(claim_path(cells[1])));
+  EXPECT_EQ(read_json_file(out + "/leaderboard.json")["missing"], json::array());
+}
+
+TEST(Claim, AnUnreadableClaimIsTakenOver) {
+  const std::string out = fresh_dir("unreadable");
+  const std::vector<Cell> cells = plan(two_seeds(out));
+  write_file_atomic(claim_path(cells[0]), "not json");
+  EXPECT_EQ(run(two_seeds(out)), 0);
+  EXPECT_TRUE(fs::exists(cells[0].path));
+  EXPECT_FALSE(fs::exists(claim_path(cells[0])));
+}
+
+TEST(Claim, OurOwnClaimIsReleasedAndAnotherProcesssIsNot) {
+  const std::string out = fresh_dir("guard");
+  const Cell c = plan(two_seeds(out))[0];
+  ClaimHolder holder;
+  {
+    ASSERT_TRUE(try_claim(c, &holder));
+    ClaimGuard guard(claim_path(c));
+    ClaimHolder other;
+    EXPECT_FALSE(try_claim(c, &other));  // a live claim, ours too, is not claimed twice
+    EXPECT_EQ(other.pid, static_cast<long>(::getpid()));
+    EXPECT_EQ(read_claim(claim_path(c)).pid, static_cast<long>(::getpid()));
+  }
+  EXPECT_FALSE(fs::exists(claim_path(c)));
+  const pid_t sleeper = start_sleeper();
+  write_claim(c, sleeper);
+  { ClaimGuard guard(claim_path(c)); }  // not ours: left alone
+  EXPECT_TRUE(fs::exists(claim_path(c)));
+  EXPECT_FALSE(try_claim(c, &holder));
+  EXPECT_EQ(holder.pid, static_cast<long>(sleeper));
+  EXPECT_FALSE(holder.gone);
+  ::kill(sleeper, SIGKILL);
+  ::waitpid(sleeper, nullptr, 0);
+}
+
+}  // namespace
+}  // namespace osil
