@@ -718,7 +718,14 @@ void DdtLearner::train(const TrainContext& ctx) {
 
   // Resume from a checkpoint when one is there; a corrupt one is moved aside and training starts over.
   const std::string ckpt = ctx.checkpoint_dir;
-  if (checkpoint_to_resume(ckpt)) load_checkpoint(S, c, ckpt, n_demos);
+  if (checkpoint_to_resume(ckpt)) {
+    try {
+      load_checkpoint(S, c, ckpt, n_demos);
+    } catch (const json::exception& e) {
+      throw InputError("checkpoint '" + ckpt + "' has a field of the wrong type (" + e.what() +
+                       "); remove it to start over");
+    }
+  }
 
   const auto update = [&]() { sac_update(S, c, od, ad, ckpt); };
 
@@ -1069,7 +1076,8 @@ void netdef_from_json(const json& a, NetDef& n) {
 
 }  // namespace
 
-void DdtLearner::load(const std::string& dir) {
+// A function try block: a recorded field of the wrong type (a hand-edited or damaged file) is named, not a crash.
+void DdtLearner::load(const std::string& dir) try {
   // A model folder (config.json + actor.pt, written after training) or a training checkpoint (state.json + actor.pt).
   const fs::path cfg = fs::path(dir) / "config.json", st = fs::path(dir) / "state.json",
                  weights = fs::path(dir) / "actor.pt";
@@ -1127,6 +1135,9 @@ void DdtLearner::load(const std::string& dir) {
     }
     critics_loaded_ = true;
   }
+} catch (const json::exception& e) {
+  throw InputError(std::string(method_name(method_)) + " model '" + dir +
+                   "' has a field of the wrong type: " + e.what());
 }
 
 bool DdtLearner::q_values(const Demo& demo, const float* obs, const std::vector<float>& actions,

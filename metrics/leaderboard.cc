@@ -50,14 +50,59 @@ void validate_run(const json& run, const std::string& source) {
       bad(source, std::string("field 'spec.") + k + "' must be a string");
   if (!run["spec"].contains("seed") || !run["spec"]["seed"].is_number_unsigned())
     bad(source, "field 'spec.seed' must be a non-negative integer");
-  if (run["status"] == "ok") {
-    if (!run.contains("metrics") || !run["metrics"].is_object()) bad(source, "field 'metrics' is missing");
-    for (const auto& [split, conds] : run["metrics"].items()) {
-      if (!conds.contains("all") || !conds["all"].contains("success_rate") || !conds["all"]["success_rate"].is_number())
-        bad(source, "field 'metrics." + split + ".all.success_rate' must be a number");
-      const double s = conds["all"]["success_rate"].get<double>();
-      if (!(s >= 0.0 && s <= 1.0)) bad(source, "field 'metrics." + split + ".all.success_rate' must be in [0, 1]");
+  // The other fields the leaderboard reads, each of its type (a file edited by hand or damaged is named here, not
+  // met as a type error while tabulating).
+  const json& spec = run["spec"];
+  for (const char* k : {"variant", "learner_config_hash", "plan_config_hash"})
+    if (spec.contains(k) && !spec[k].is_string()) bad(source, std::string("field 'spec.") + k + "' must be a string");
+  if (spec.contains("budget") &&
+      (!spec["budget"].is_object() || (spec["budget"].contains("name") && !spec["budget"]["name"].is_string())))
+    bad(source, "field 'spec.budget' must be an object with a string 'name'");
+  if (spec.contains("evaluation") && !spec["evaluation"].is_object())
+    bad(source, "field 'spec.evaluation' must be an object");
+  if (run.contains("protocol") && (!run["protocol"].is_object() || (run["protocol"].contains("version") &&
+                                                                    !run["protocol"]["version"].is_number_integer())))
+    bad(source, "field 'protocol' must be an object with an integer 'version'");
+  if (run["status"] != "ok") return;
+  if (!run.contains("metrics") || !run["metrics"].is_object()) bad(source, "field 'metrics' is missing");
+  for (const auto& [split, conds] : run["metrics"].items()) {
+    if (!conds.is_object() || !conds.contains("all")) bad(source, "field 'metrics." + split + ".all' is missing");
+    for (const auto& [cond, m] : conds.items()) {
+      const std::string where = "metrics." + split + "." + cond;
+      if (!m.is_object()) bad(source, "field '" + where + "' must be an object");
+      for (const char* k : {"success_rate", "death_rate", "timeout_rate"}) {
+        if (!m.contains(k)) {
+          if (std::string(k) == "success_rate") bad(source, "field '" + where + ".success_rate' is missing");
+          continue;
+        }
+        const double x = m[k].is_number() ? m[k].get<double>() : -1.0;
+        if (!(x >= 0.0 && x <= 1.0)) bad(source, "field '" + where + "." + k + "' must be a number in [0, 1]");
+      }
+      if (m.contains("episodes") && !m["episodes"].is_number_unsigned())
+        bad(source, "field '" + where + ".episodes' must be a non-negative integer");
     }
+  }
+  if (!run.contains("episodes")) return;
+  const json& e = run["episodes"];
+  if (!e.is_object()) bad(source, "field 'episodes' must be an object of columns");
+  size_t rows = 0;
+  bool first = true;
+  for (const auto& [name, column] : e.items()) {
+    if (!column.is_array()) bad(source, "field 'episodes." + name + "' must be an array");
+    if (!first && column.size() != rows) bad(source, "the episode table's columns differ in length");
+    rows = column.size(), first = false;
+  }
+  for (const char* k : {"split", "demo", "success"})
+    if (!e.contains(k) && rows > 0) bad(source, std::string("the episode table has no '") + k + "' column");
+  if (!e.contains("split")) return;
+  for (size_t i = 0; i < rows; ++i) {
+    if (!e["split"][i].is_string()) bad(source, "field 'episodes.split[" + std::to_string(i) + "]' must be a string");
+    const json& d = e["demo"][i];
+    if (!d.is_number_unsigned() || d.get<uint64_t>() > 1000000000u)
+      bad(source, "field 'episodes.demo[" + std::to_string(i) + "]' must be a demo index");
+    const json& ok = e["success"][i];
+    if (!ok.is_number_unsigned() || ok.get<uint64_t>() > 1)
+      bad(source, "field 'episodes.success[" + std::to_string(i) + "]' must be 0 or 1");
   }
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 
 #include "suites/core/error.h"
 #include "suites/core/rng.h"
@@ -63,7 +64,8 @@ void read_rows(const json& arr, size_t rows_expected, size_t width, std::vector<
   if (!arr.is_array() || arr.size() != rows_expected)
     bad(source, where, "must be an array of " + std::to_string(rows_expected) + " rows");
   out.clear();
-  out.reserve(rows_expected * width);
+  // Reserve only what the file holds: a claimed width (obs_dim 10^15) is believed once a row has it.
+  if (rows_expected > 0 && arr[0].is_array() && arr[0].size() == width) out.reserve(rows_expected * width);
   for (size_t r = 0; r < arr.size(); ++r) {
     const json& row = arr[r];
     if (!row.is_array() || row.size() != width)
@@ -134,7 +136,7 @@ Dataset dataset_from_json(const json& j, const std::string& source) {
   if (!j.is_object()) throw InputError("dataset '" + source + "': expected a JSON object at the top level");
   if (field(j, "format", vt::string, source, "").get<std::string>() != kFormatName)
     bad(source, "format", std::string("must be \"") + kFormatName + "\"");
-  const int version = field(j, "format_version", vt::number_integer, source, "").get<int>();
+  const int64_t version = field(j, "format_version", vt::number_integer, source, "").get<int64_t>();
   if (version != Dataset::kFormatVersion)
     bad(source, "format_version",
         "is " + std::to_string(version) + ", this build reads version " + std::to_string(Dataset::kFormatVersion));
@@ -168,17 +170,21 @@ Dataset dataset_from_json(const json& j, const std::string& source) {
     const std::string where = "demos[" + std::to_string(i) + "].";
     const json& dj = demos[i];
     Demo demo;
-    demo.id = field(dj, "id", vt::number_integer, source, where).get<int>();
-    if (demo.id != static_cast<int>(i)) bad(source, where + "id", "must equal its position " + std::to_string(i));
-    demo.variant.world = field(dj, "world", vt::number_integer, source, where).get<int>();
-    if (demo.variant.world < 0 || demo.variant.world >= static_cast<int>(d.worlds.size()))
+    if (field(dj, "id", vt::number_integer, source, where).get<int64_t>() != static_cast<int64_t>(i))
+      bad(source, where + "id", "must equal its position " + std::to_string(i));
+    demo.id = static_cast<int>(i);
+    const int64_t world = field(dj, "world", vt::number_integer, source, where).get<int64_t>();
+    demo.variant.world = world < 0 || world >= static_cast<int64_t>(d.worlds.size()) ? -1 : static_cast<int>(world);
+    if (demo.variant.world < 0)
       bad(source, where + "world", "must index worlds (0.." + std::to_string(d.worlds.size()) + ")");
     for (const json& p : field(dj, "params", vt::array, source, where)) {
       if (!p.is_number()) bad(source, where + "params", "must contain only numbers");
       demo.variant.params.push_back(p.get<double>());
     }
-    demo.length = field(dj, "length", vt::number_integer, source, where).get<int>();
-    if (demo.length <= 0) bad(source, where + "length", "must be positive");
+    const int64_t length = field(dj, "length", vt::number_integer, source, where).get<int64_t>();
+    if (length <= 0 || length > std::numeric_limits<int>::max())
+      bad(source, where + "length", "must be a positive int");
+    demo.length = static_cast<int>(length);
     const size_t T = static_cast<size_t>(demo.length);
     read_rows(field(dj, "states", vt::array, source, where), T, d.obs_dim, demo.states, source, where + "states");
     read_rows(field(dj, "actions", vt::array, source, where), T, d.act_dim, demo.actions, source, where + "actions");

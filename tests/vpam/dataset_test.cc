@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
 
 #include "suites/core/error.h"
@@ -152,6 +153,39 @@ TEST(Dataset, TruncatedOrEditedFilesAreRefusedWithTheirName) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("demos[0].states[0]"), std::string::npos) << e.what();
   }
+}
+
+// Sizes a file claims are believed only as far as its content bears them out: nothing is allocated for them first
+// (an allocation failure would escape as std::bad_alloc or std::length_error, not as InputError).
+TEST(Dataset, HugeClaimedSizesAreRefusedBeforeAnythingIsAllocated) {
+  // A CBOR header announcing 10^12 demos, with none after it.
+  std::vector<uint8_t> cbor = {0xA1, 0x65, 'd', 'e', 'm', 'o', 's', 0x9B};
+  for (int shift = 56; shift >= 0; shift -= 8) cbor.push_back(static_cast<uint8_t>(1000000000000ull >> shift));
+  const std::string p = temp_path("huge.cbor");
+  {
+    std::ofstream out(p, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(cbor.data()), static_cast<std::streamsize>(cbor.size()));
+  }
+  EXPECT_THROW(load_dataset(p), InputError);
+  // A demo of 10^9 steps, a state of 10^15 numbers, and a length beyond an int, each with a valid checksum.
+  const Dataset d = generate_dataset(parse_setting("single-map/obstacles/coords"), 0, "smoke");
+  const auto refused = [&](const std::function<void(json&)>& edit, const std::string& needle) {
+    json j = dataset_to_json(d);
+    edit(j);
+    j.erase("checksum");
+    j["checksum"] = dataset_checksum(j);
+    try {
+      dataset_from_json(j, "huge");
+      ADD_FAILURE() << "accepted: " << needle;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  refused([](json& j) { j["demos"][0]["length"] = 1000000000; }, "demos[0].states");
+  refused([](json& j) { j["obs_dim"] = 1000000000000000ull; }, "demos[0].states[0]");
+  refused([](json& j) { j["demos"][0]["length"] = 1ll << 40; }, "demos[0].length");
+  refused([](json& j) { j["demos"][0]["world"] = 1ll << 40; }, "demos[0].world");
+  refused([](json& j) { j["format_version"] = (1ll << 32) + Dataset::kFormatVersion; }, "format_version");
 }
 
 TEST(Dataset, SuiteRefusesADatasetOfAnotherSetting) {
