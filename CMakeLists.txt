@@ -131,6 +131,9 @@ if(OSIL_BUILD_TESTS)
   target_compile_definitions(osil_test_kit_plugin PRIVATE OSIL_AS_PLUGIN)
   target_include_directories(osil_test_kit_plugin PRIVATE ${CMAKE_SOURCE_DIR})
   target_link_libraries(osil_test_kit_plugin PRIVATE ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
+  # The installed package from outside the tree (cmake --install, find_package, an outside plugin).
+  add_test(NAME Install.AnOutsidePluginBuildsAgainstTheInstalledPackage
+           COMMAND ${CMAKE_SOURCE_DIR}/tests/install/check-install.sh ${CMAKE_BINARY_DIR})
   include(GoogleTest)
   gtest_discover_tests(osil_tests DISCOVERY_TIMEOUT 60)
 endif()
@@ -157,3 +160,25 @@ if(OSIL_FUZZ)
   add_executable(fuzz_seeds tests/fuzz/fuzz_seeds.cc $<TARGET_OBJECTS:osil_fuzz_targets> ${OSIL_REGISTERED})
   target_link_libraries(fuzz_seeds PRIVATE osil_runner ${TORCH_LIBRARIES} Threads::Threads)
 endif()
+
+# The installed package (cmake --install build --prefix P): the executable, the data it reads (MuJoCo models, the
+# run schema: found beside bin/ by data_path), the headers a plugin includes and osil_benchConfig.cmake, so that a
+# plugin outside the tree builds with find_package(osil_bench) (docs/adding-a-learner.md).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(OSIL_INSTALL_INCLUDE_DIR ${CMAKE_INSTALL_INCLUDEDIR}/osil_bench)
+set(OSIL_INSTALL_BIN_DIR ${CMAKE_INSTALL_BINDIR})
+set(OSIL_INSTALL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/osil_bench)
+install(TARGETS osil-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY suites/mujoco/assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/osil_bench/mujoco-assets)
+install(DIRECTORY docs/schema/ DESTINATION ${CMAKE_INSTALL_DATADIR}/osil_bench/schema)
+foreach(dir benchmark suites ddt metrics baselines)
+  install(DIRECTORY ${dir}/ DESTINATION ${OSIL_INSTALL_INCLUDE_DIR}/${dir} FILES_MATCHING PATTERN "*.h"
+          PATTERN "perf" EXCLUDE PATTERN "cli" EXCLUDE)
+endforeach()
+configure_package_config_file(benchmark/cmake/osil_benchConfig.cmake.in
+                              ${CMAKE_BINARY_DIR}/osil_benchConfig.cmake INSTALL_DESTINATION ${OSIL_INSTALL_CMAKE_DIR}
+                              PATH_VARS OSIL_INSTALL_INCLUDE_DIR OSIL_INSTALL_BIN_DIR)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/osil_benchConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/osil_benchConfig.cmake ${CMAKE_BINARY_DIR}/osil_benchConfigVersion.cmake
+        DESTINATION ${OSIL_INSTALL_CMAKE_DIR})

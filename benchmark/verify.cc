@@ -56,7 +56,9 @@ std::string first_difference(const json& stored, const json& recomputed, const s
 
 VerifyReport verify_runs(const VerifyOptions& options) {
   const std::string schema_path =
-      options.schema_path.empty() ? std::string(OSIL_SOURCE_DIR) + "/docs/schema/run.schema.json" : options.schema_path;
+      options.schema_path.empty()
+          ? data_path("schema/run.schema.json", std::string(OSIL_SOURCE_DIR) + "/docs/schema/run.schema.json")
+          : options.schema_path;
   const json schema = read_json_file(schema_path);
   VerifyReport report;
   std::map<std::string, std::string> dataset_checksums;  // "suite|setting|seed|scale" -> regenerated checksum

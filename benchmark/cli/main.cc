@@ -19,6 +19,7 @@
 #include "metrics/curves.h"
 #include "metrics/leaderboard.h"
 #include "suites/core/error.h"
+#include "suites/mujoco/mj_model.h"
 
 namespace {
 
@@ -129,6 +130,8 @@ int cmd_list() {
   for (const auto& e : LearnerRegistry::instance().entries())
     std::cout << "  " << e.name << "  " << e.description << "\n";
   std::cout << "Budgets: " << join(budget_names()) << "\n";
+  // Where the data files come from: an installed prefix's share/osil_bench, or the source tree.
+  std::cout << "MuJoCo models: " << mujoco::assets_dir() << "\n";
   return 0;
 }
 

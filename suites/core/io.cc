@@ -66,6 +66,17 @@ void make_dirs(const std::string& path) {
   if (ec) throw InputError("cannot create folder '" + path + "': " + ec.message());
 }
 
+std::string data_path(const std::string& name, const std::string& in_source) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path().parent_path() / "share" / "osil_bench" / name;
+    if (exe.parent_path().filename() == "bin" && fs::exists(installed, ec)) return installed.string();
+  }
+  return in_source;
+}
+
 void write_file_atomic(const std::string& path, const std::string& bytes) {
   namespace fs = std::filesystem;
   const fs::path target(path);

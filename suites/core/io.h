@@ -10,6 +10,10 @@ namespace osil {
 
 using json = nlohmann::json;
 
+/// `<prefix>/share/osil_bench/<name>` when this program runs from an installed prefix (`<prefix>/bin`) and that
+/// path exists; otherwise `in_source` (the source tree the binary was built from).
+std::string data_path(const std::string& name, const std::string& in_source);
+
 /// Writes bytes atomically; creates missing parent folders. Throws InputError when the path is not writable.
 void write_file_atomic(const std::string& path, const std::string& bytes);
 /// Reads a whole file; throws InputError naming the path when it cannot be read.

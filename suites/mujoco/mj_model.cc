@@ -7,12 +7,13 @@
 #include <mutex>
 
 #include "suites/core/error.h"
+#include "suites/core/io.h"
 
 namespace osil::mujoco {
 
 std::string assets_dir() {
   if (const char* env = std::getenv("OSIL_MUJOCO_ASSETS"); env && *env) return env;
-  return OSIL_MUJOCO_ASSETS_DIR;
+  return data_path("mujoco-assets", OSIL_MUJOCO_ASSETS_DIR);  // an installed copy, else the source tree's
 }
 
 ModelPtr load_model_file(const std::string& path) {
