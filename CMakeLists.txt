@@ -8,6 +8,8 @@ option(OSIL_BUILD_PERF "Build the Google Benchmark programs under benchmark/perf
 option(OSIL_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 # libFuzzer targets (tests/fuzz/; clang only): the code instrumented for coverage, ASan and UBSan.
 option(OSIL_FUZZ "Build the libFuzzer targets (CXX=clang++)" OFF)
+# The Python module osil_bench (pybind11 and numpy from Debian; docs/python.md): built when pybind11 is found.
+option(OSIL_BUILD_PYTHON "Build the Python module osil_bench" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -108,6 +110,25 @@ target_link_libraries(osil-bench PRIVATE osil_runner ${TORCH_LIBRARIES} Threads:
 # Plugins resolve the registry symbols from the executable.
 set_target_properties(osil-bench PROPERTIES ENABLE_EXPORTS ON)
 
+if(OSIL_BUILD_PYTHON)
+  # Debian's interpreter (the one scripts/install-deps.sh gives numpy), not whatever python3 is first on PATH.
+  if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND)
+    # The suites and the parameter-free learners; Python learners join through osil_bench.evaluate.
+    pybind11_add_module(osil_bench_python MODULE benchmark/python/osil_bench.cc $<TARGET_OBJECTS:osil_vpam>
+                        $<TARGET_OBJECTS:osil_mujoco> $<TARGET_OBJECTS:osil_baselines>)
+    set_target_properties(osil_bench_python PROPERTIES OUTPUT_NAME osil_bench
+                                                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+    target_link_libraries(osil_bench_python PRIVATE osil_runner)
+  else()
+    message(STATUS "pybind11 not found: the Python module is not built (scripts/install-deps.sh installs it)")
+  endif()
+endif()
+
 if(OSIL_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
@@ -131,6 +152,13 @@ if(OSIL_BUILD_TESTS)
   target_compile_definitions(osil_test_kit_plugin PRIVATE OSIL_AS_PLUGIN)
   target_include_directories(osil_test_kit_plugin PRIVATE ${CMAKE_SOURCE_DIR})
   target_link_libraries(osil_test_kit_plugin PRIVATE ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
+  if(TARGET osil_bench_python)
+    add_test(NAME Python.Module COMMAND ${Python_EXECUTABLE} -m unittest -v tests/python/test_osil_bench.py
+             WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+    set_tests_properties(Python.Module PROPERTIES ENVIRONMENT
+                         "PYTHONPATH=${CMAKE_BINARY_DIR}/python;OSIL_CLI=$<TARGET_FILE:osil-bench>;OMP_NUM_THREADS=1")
+    add_dependencies(osil_tests osil_bench_python)
+  endif()
   # The installed package from outside the tree (cmake --install, find_package, an outside plugin).
   add_test(NAME Install.AnOutsidePluginBuildsAgainstTheInstalledPackage
            COMMAND ${CMAKE_SOURCE_DIR}/tests/install/check-install.sh ${CMAKE_BINARY_DIR})

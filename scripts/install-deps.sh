@@ -19,6 +19,8 @@ packages=(
   ffmpeg                              # rollout videos
   json-schema-test-suite              # the official cases the schema validator is tested against
   clang libclang-rt-14-dev            # the libFuzzer targets (cmake -DOSIL_FUZZ=ON, docs/reliability.md)
+  pybind11-dev python3-dev python3-numpy  # import osil_bench (docs/python.md)
+  openmpi-bin libopenmpi-dev          # scripts/mpi-run.sh and its check (docs/scale-out.md)
 )
 
 missing=()
