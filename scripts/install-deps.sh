@@ -21,6 +21,7 @@ packages=(
   clang libclang-rt-14-dev            # the libFuzzer targets (cmake -DOSIL_FUZZ=ON, docs/reliability.md)
   pybind11-dev python3-dev python3-numpy  # import osil_bench (docs/python.md)
   openmpi-bin libopenmpi-dev          # scripts/mpi-run.sh and its check (docs/scale-out.md)
+  slurm-wlm munge                     # scripts/check-slurm.sh: a single-node Slurm (docs/scale-out.md)
 )
 
 missing=()
