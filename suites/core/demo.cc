@@ -143,7 +143,12 @@ Dataset dataset_from_json(const json& j, const std::string& source) {
   json body = j;
   const std::string stored = field(j, "checksum", vt::string, source, "").get<std::string>();
   body.erase("checksum");
-  const std::string actual = dataset_checksum(body);
+  std::string actual;
+  try {
+    actual = dataset_checksum(body);
+  } catch (const json::type_error& e) {  // a CBOR string that is not UTF-8 (CBOR's reader does not check)
+    throw InputError("dataset '" + source + "' contains a string that is not valid UTF-8: " + e.what());
+  }
   if (stored != actual)
     bad(source, "checksum",
         "does not match the content (stored " + stored + ", computed " + actual +

@@ -132,7 +132,11 @@ json read_json_file(const std::string& path) {
   const std::string bytes = read_file(path);
   if (bytes.empty()) throw InputError("'" + path + "' is empty");
   try {
-    if (is_cbor_path(path)) return json::from_cbor(bytes);
+    if (is_cbor_path(path)) {
+      json j = json::from_cbor(bytes);
+      j.dump();  // CBOR does not check that strings are UTF-8; JSON output (and every checksum) needs them to be
+      return j;
+    }
     return json::parse(bytes);
   } catch (const json::exception& e) {
     throw InputError("'" + path + "' is not valid " + std::string(is_cbor_path(path) ? "CBOR" : "JSON") +

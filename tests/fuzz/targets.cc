@@ -138,7 +138,11 @@ int dataset(const uint8_t* data, size_t size) {
   if ((data[0] & 2) && j.is_object()) {
     json body = j;
     body.erase("checksum");
-    j["checksum"] = dataset_checksum(body);
+    try {
+      j["checksum"] = dataset_checksum(body);
+    } catch (const json::type_error&) {
+      // a string that is not UTF-8: no checksum to renew; the reader must refuse it
+    }
   }
   try {
     dataset_from_json(j, "fuzz");

@@ -181,6 +181,17 @@ TEST(Dataset, HugeClaimedSizesAreRefusedBeforeAnythingIsAllocated) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     }
   };
+  // A CBOR text string that is not UTF-8 (found by fuzz_dataset): CBOR's reader takes it, JSON output cannot.
+  json j = dataset_to_json(d);
+  j["expert"] = std::string("\x8d\xff");
+  const std::vector<uint8_t> bytes = json::to_cbor(j);
+  const std::string bad_utf8 = temp_path("bad-utf8.cbor");
+  {
+    std::ofstream out(bad_utf8, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  }
+  EXPECT_THROW(load_dataset(bad_utf8), InputError);
+  EXPECT_THROW(dataset_from_json(json::from_cbor(bytes), "bad-utf8"), InputError);
   refused([](json& j) { j["demos"][0]["length"] = 1000000000; }, "demos[0].states");
   refused([](json& j) { j["obs_dim"] = 1000000000000000ull; }, "demos[0].states[0]");
   refused([](json& j) { j["demos"][0]["length"] = 1ll << 40; }, "demos[0].length");
