@@ -6,6 +6,7 @@
 #include <map>
 
 #include "benchmark/runner.h"
+#include "metrics/leaderboard.h"
 #include "metrics/schema.h"
 #include "metrics/scores.h"
 #include "suites/core/error.h"
@@ -83,6 +84,9 @@ VerifyReport verify_runs(const VerifyOptions& options) {
       continue;
     }
     try {
+      metrics::validate_run(r, file);  // the fields read below, each of its type (a damaged file is a problem)
+      if (r.contains("dataset") && r["dataset"].contains("seed") && !r["dataset"]["seed"].is_number_unsigned())
+        throw InputError("dataset.seed is not a non-negative integer");
       const json& spec = r.at("spec");
       // 1. The metrics are what the episode table gives.
       const std::vector<metrics::EpisodeRecord> episodes = metrics::episodes_from_json(r.at("episodes"));

@@ -97,7 +97,9 @@ json compare_runs(const LoadedRuns& baseline, const LoadedRuns& candidate, const
       groups;
   std::set<std::pair<std::string, std::string>> learners_a, learners_b;  // (name, config hash)
   int pairs = 0;
-  for (const auto& [key, ia] : a.ok) {
+  for (const auto& entry : a.ok) {
+    const auto& key = entry.first;  // not a structured binding: C++17 lambdas (where, below) cannot capture one
+    const size_t ia = entry.second;
     const auto found = b.ok.find(key);
     if (found == b.ok.end()) continue;
     const size_t ib = found->second;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "metrics/scores.h"
 
+#include <limits>
 #include <map>
 
 #include "suites/core/error.h"
@@ -68,6 +69,20 @@ json episodes_to_json(const std::vector<EpisodeRecord>& episodes) {
   return j;
 }
 
+namespace {
+
+// An episode table's integer cell: a whole number in [lo, hi] (a float there, or an out-of-range integer, would be
+// converted with undefined behaviour).
+int64_t integer_cell(const json& v, const char* column, size_t row, int64_t lo, int64_t hi) {
+  if (!v.is_number_integer() || (v.is_number_unsigned() && v.get<uint64_t>() > static_cast<uint64_t>(hi)) ||
+      (!v.is_number_unsigned() && (v.get<int64_t>() < lo || v.get<int64_t>() > hi)))
+    throw InputError(std::string("episode column '") + column + "' row " + std::to_string(row) +
+                     " is not an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return v.is_number_unsigned() ? static_cast<int64_t>(v.get<uint64_t>()) : v.get<int64_t>();
+}
+
+}  // namespace
+
 std::vector<EpisodeRecord> episodes_from_json(const json& j) {
   std::vector<EpisodeRecord> out;
   try {
@@ -76,16 +91,21 @@ std::vector<EpisodeRecord> episodes_from_json(const json& j) {
       if (j.at(k).size() != n) throw InputError(std::string("episode column '") + k + "' has the wrong length");
     for (size_t i = 0; i < n; ++i) {
       EpisodeRecord e;
+      constexpr int64_t kIntMax = std::numeric_limits<int>::max();
       e.split = j["split"][i].get<std::string>();
-      e.demo = j["demo"][i].get<int>();
-      e.episode = j["episode"][i].get<int>();
+      e.demo = static_cast<int>(integer_cell(j["demo"][i], "demo", i, 0, kIntMax));
+      e.episode = static_cast<int>(integer_cell(j["episode"][i], "episode", i, 0, kIntMax));
+      if (!j["seed"][i].is_number_unsigned())
+        throw InputError("episode column 'seed' row " + std::to_string(i) + " is not a non-negative integer");
       e.seed = j["seed"][i].get<uint64_t>();
-      e.success = j["success"][i].get<int>() != 0;
-      e.death = j["death"][i].get<int>() != 0;
-      e.timeout = j["timeout"][i].get<int>() != 0;
+      e.success = integer_cell(j["success"][i], "success", i, 0, 1) != 0;
+      e.death = integer_cell(j["death"][i], "death", i, 0, 1) != 0;
+      e.timeout = integer_cell(j["timeout"][i], "timeout", i, 0, 1) != 0;
+      if (!j["return"][i].is_number())
+        throw InputError("episode column 'return' row " + std::to_string(i) + " is not a number");
       e.ret = j["return"][i].get<double>();
-      e.steps = j["steps"][i].get<int>();
-      e.disturbances = j["disturbances"][i].get<int>();
+      e.steps = static_cast<int>(integer_cell(j["steps"][i], "steps", i, 0, kIntMax));
+      e.disturbances = static_cast<int>(integer_cell(j["disturbances"][i], "disturbances", i, 0, kIntMax));
       out.push_back(e);
     }
   } catch (const json::exception& ex) {

@@ -93,6 +93,12 @@ TEST(Verify, CatchesSeedsCellIdsAndDatasets) {
                        "dataset checksum"));
   EXPECT_TRUE(mentions(verify_edited("schema", [](json& j) { j.erase("timing"); }), "schema"));
   EXPECT_TRUE(mentions(verify_edited("status", [](json& j) { j["status"] = "failed"; }), "status"));
+  // Numbers of the wrong kind are named, not converted (found by fuzz_run_file: a float episode seed of 1e29 was
+  // converted to an integer, undefined behaviour).
+  EXPECT_TRUE(mentions(verify_edited("float-seed", [](json& j) { j["episodes"]["seed"][0] = 1.0e29; }), "seed"));
+  EXPECT_TRUE(mentions(verify_edited("float-demo", [](json& j) { j["episodes"]["demo"][0] = -3.5; }), "demo"));
+  EXPECT_TRUE(mentions(verify_edited("float-dataset-seed", [](json& j) { j["dataset"]["seed"] = 1.0e30; }),
+                       "dataset.seed"));
 }
 
 TEST(Verify, IgnoresOtherFilesAndRejectsMissingPaths) {
