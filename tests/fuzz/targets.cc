@@ -229,9 +229,17 @@ int checkpoint(const uint8_t* data, size_t size) {
   const std::string file = kFiles[(data[0] & 7) % 6];
   const bool reseal = data[0] & 8;
   const fs::path base = base_checkpoint(), work = scratch() / "checkpoint";
-  fs::remove_all(work);
-  fs::create_directories(work);
-  fs::copy(base, work, fs::copy_options::recursive);
+  // libFuzzer's timer signal can interrupt the copy (EINTR): the harness's own file work is retried.
+  for (int attempt = 0;; ++attempt) {
+    try {
+      fs::remove_all(work);
+      fs::create_directories(work);
+      fs::copy(base, work, fs::copy_options::recursive);
+      break;
+    } catch (const fs::filesystem_error& e) {
+      if (e.code() != std::errc::interrupted || attempt == 10) throw;
+    }
+  }
   const fs::path target = work / file;
   write_bytes(target, data + 1, size - 1);
   const bool in_checkpoint = file.rfind("ckpt/", 0) == 0;
