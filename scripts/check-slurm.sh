@@ -55,23 +55,12 @@ for _ in $(seq 60); do
 done
 sinfo -h -o %t | grep -qE '^(idle|mix|alloc)' || { echo "check-slurm: the node did not come up" >&2; exit 1; }
 
-make_plan() { # $1: output folder of the campaign
-  local plan="$1/plan.json"
-  rm -f "$plan"
-  for learner in match replay dcrl; do
-    "$OSIL_BIN" plan --suite vpam --setting single-map/obstacles/coords single-map/no-obstacles/coords \
-      --learner "$learner" --seeds 2 --budget smoke --out "$1" --write "$plan" --description "Slurm check" >/dev/null 2>&1
-  done
-  "$OSIL_BIN" plan --suite vpam --setting single-map/obstacles/coords --learner ddt --seeds 2 --budget smoke \
-    --out "$1" --write "$plan" >/dev/null 2>&1
-  echo "$plan"
-}
 
 echo "check-slurm: the plan by one process in $work/a" >&2
-plan_a=$(make_plan "$work/a")
+plan_a=$(scripts/small-plan.sh "$work/a" "Slurm check")
 "$OSIL_BIN" run --plan "$plan_a" --no-progress --quiet >"$work/a.log" 2>&1
 echo "check-slurm: the plan as a Slurm array of 2 in $work/b" >&2
-plan_b=$(make_plan "$work/b")
+plan_b=$(scripts/small-plan.sh "$work/b" "Slurm check")
 t0=$(date +%s)
 job=$(SBATCH_ARGS="--output=$work/b-%A_%a.log" scripts/slurm-array.sh 2 --plan "$plan_b")
 # Requeue array task 1 once it has run a while: Slurm kills it and starts it again.

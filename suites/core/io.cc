@@ -66,6 +66,54 @@ void make_dirs(const std::string& path) {
   if (ec) throw InputError("cannot create folder '" + path + "': " + ec.message());
 }
 
+namespace {
+
+// nlohmann's DOM builder behind a depth limit: the reader stops at the first container past it, before recursing.
+class DepthLimitedSax : public nlohmann::detail::json_sax_dom_parser<json> {
+ public:
+  using Base = nlohmann::detail::json_sax_dom_parser<json>;
+  static constexpr int kMaxDepth = 256;
+  explicit DepthLimitedSax(json& root) : Base(root, true) {}
+  bool start_object(std::size_t n) { return ++depth_ <= kMaxDepth && Base::start_object(n); }
+  bool end_object() { return --depth_, Base::end_object(); }
+  bool start_array(std::size_t n) { return ++depth_ <= kMaxDepth && Base::start_array(n); }
+  bool end_array() { return --depth_, Base::end_array(); }
+  bool too_deep() const { return depth_ > kMaxDepth; }
+
+ private:
+  int depth_ = 0;
+};
+
+}  // namespace
+
+namespace {
+
+json parse_limited(const std::string& bytes, const std::string& what, json::input_format_t format) {
+  json j;
+  DepthLimitedSax sax(j);
+  const bool ok = json::sax_parse(bytes, &sax, format);
+  if (sax.too_deep())
+    throw InputError(what + " nests deeper than " + std::to_string(DepthLimitedSax::kMaxDepth) + " levels");
+  if (!ok) throw InputError(what + " is not valid " + (format == json::input_format_t::cbor ? "CBOR" : "JSON"));
+  return j;
+}
+
+}  // namespace
+
+json parse_json_text(const std::string& bytes, const std::string& what) {
+  return parse_limited(bytes, what, json::input_format_t::json);
+}
+
+json parse_cbor(const std::string& bytes, const std::string& what) {
+  json j = parse_limited(bytes, what, json::input_format_t::cbor);
+  try {
+    j.dump();  // CBOR does not check that strings are UTF-8; JSON output (and every checksum) needs them to be
+  } catch (const json::type_error& e) {
+    throw InputError(what + " contains a string that is not valid UTF-8: " + e.what());
+  }
+  return j;
+}
+
 std::string data_path(const std::string& name, const std::string& in_source) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -132,12 +180,8 @@ json read_json_file(const std::string& path) {
   const std::string bytes = read_file(path);
   if (bytes.empty()) throw InputError("'" + path + "' is empty");
   try {
-    if (is_cbor_path(path)) {
-      json j = json::from_cbor(bytes);
-      j.dump();  // CBOR does not check that strings are UTF-8; JSON output (and every checksum) needs them to be
-      return j;
-    }
-    return json::parse(bytes);
+    if (is_cbor_path(path)) return parse_cbor(bytes, "'" + path + "'");
+    return parse_json_text(bytes, "'" + path + "'");
   } catch (const json::exception& e) {
     throw InputError("'" + path + "' is not valid " + std::string(is_cbor_path(path) ? "CBOR" : "JSON") +
                      " (truncated or corrupt?): " + e.what());

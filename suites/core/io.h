@@ -14,6 +14,13 @@ using json = nlohmann::json;
 /// path exists; otherwise `in_source` (the source tree the binary was built from).
 std::string data_path(const std::string& name, const std::string& in_source);
 
+/// CBOR bytes as JSON, refusing (InputError) what nlohmann's reader would crash on: nesting deeper than 256 (its CBOR
+/// reader recurses once per level: a small file of nested arrays overflows the stack) and text strings that are not
+/// UTF-8 (which it accepts and its JSON writer then throws on). `what` names the input in messages.
+json parse_cbor(const std::string& bytes, const std::string& what);
+/// JSON text with the same depth limit (nlohmann's writer recurses once per level).
+json parse_json_text(const std::string& bytes, const std::string& what);
+
 /// Writes bytes atomically; creates missing parent folders. Throws InputError when the path is not writable.
 void write_file_atomic(const std::string& path, const std::string& bytes);
 /// Reads a whole file; throws InputError naming the path when it cannot be read.

@@ -16,6 +16,7 @@
 #include "suites/core/rng.h"
 #include "suites/vpam/vpam_suite.h"
 #include "tests/ddt/learner_checks.h"
+#include "tests/ddt/tiny_ddt.h"
 
 namespace osil::ddt {
 namespace {
@@ -23,21 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // A tiny DDT: seconds per run.
-DdtConfig tiny(int64_t env_steps) {
-  DdtConfig c = ddt_preset("smoke", 10, 2);
-  c.actor.d_model = c.critic.d_model = 16;
-  c.actor.ff = c.critic.ff = 32;
-  c.actor.encoder_layers = c.critic.encoder_layers = 1;
-  c.env_steps = env_steps;
-  c.warmup_steps = 50;
-  c.updates_per_step = 0.25;
-  c.batch = 32;
-  c.demos_per_batch = 2;
-  c.num_envs = 2;
-  c.eval_every_rounds = 0;
-  c.checkpoint_every_s = 1e9;
-  return c;
-}
+DdtConfig tiny(int64_t env_steps) { return tiny_ddt(env_steps); }
 
 struct Fixture {
   explicit Fixture(std::string s = "single-map/no-obstacles/coords") : setting(std::move(s)) {}

@@ -20,6 +20,7 @@
 #include "suites/core/error.h"
 #include "suites/core/io.h"
 #include "suites/core/suite.h"
+#include "tests/ddt/tiny_ddt.h"
 
 namespace osil::fuzz {
 namespace {
@@ -46,23 +47,6 @@ std::string as_string(const uint8_t* data, size_t size) {
   return std::string(reinterpret_cast<const char*>(data), size);
 }
 
-// A tiny DDT (seconds to train), as the learner tests use.
-ddt::DdtConfig tiny_ddt() {
-  ddt::DdtConfig c = ddt::ddt_preset("smoke", 10, 2);
-  c.actor.d_model = c.critic.d_model = 16;
-  c.actor.ff = c.critic.ff = 32;
-  c.actor.encoder_layers = c.critic.encoder_layers = 1;
-  c.env_steps = 200;
-  c.warmup_steps = 50;
-  c.updates_per_step = 0.25;
-  c.batch = 32;
-  c.demos_per_batch = 2;
-  c.num_envs = 2;
-  c.eval_every_rounds = 0;
-  c.checkpoint_every_s = 1e9;
-  return c;
-}
-
 // The VPAM smoke setting a checkpoint is trained on, and a context to train or resume in `ckpt`.
 struct TinyTask {
   std::unique_ptr<Suite> suite = SuiteRegistry::instance().create("vpam");
@@ -81,7 +65,7 @@ struct TinyTask {
   }
   std::unique_ptr<ddt::DdtLearner> learner() {
     auto l = std::make_unique<ddt::DdtLearner>();
-    l->set_config(tiny_ddt());
+    l->set_config(ddt::tiny_ddt(200));
     auto env = suite->make_env(setting, data);
     l->setup({env->observation_space(), env->action_space(), env->horizon()});
     return l;
@@ -131,9 +115,11 @@ int dataset(const uint8_t* data, size_t size) {
   if (size == 0) return 0;
   json j;
   try {
-    j = data[0] & 1 ? json::from_cbor(data + 1, data + size) : json::parse(data + 1, data + size);
+    j = data[0] & 1 ? parse_cbor(as_string(data + 1, size - 1), "fuzz") : json::parse(data + 1, data + size);
   } catch (const json::exception&) {
     return 0;  // not JSON / CBOR: the reader's own clean error
+  } catch (const InputError&) {
+    return 0;
   }
   if ((data[0] & 2) && j.is_object()) {
     json body = j;

@@ -192,6 +192,20 @@ TEST(Dataset, HugeClaimedSizesAreRefusedBeforeAnythingIsAllocated) {
   }
   EXPECT_THROW(load_dataset(bad_utf8), InputError);
   EXPECT_THROW(dataset_from_json(json::from_cbor(bytes), "bad-utf8"), InputError);
+  // Arrays nested 100,000 deep (found by fuzz_dataset: nlohmann's CBOR reader recursed until the stack overflowed).
+  for (const char* name : {"deep.cbor", "deep.json"}) {
+    const std::string deep = temp_path(name);
+    std::ofstream out(deep, std::ios::binary);
+    out << (std::string(name) == "deep.cbor" ? std::string(100000, '\x81') + '\x01'
+                                             : std::string(100000, '[') + std::string(100000, ']'));
+    out.close();
+    try {
+      load_dataset(deep);
+      ADD_FAILURE() << name << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("deeper than"), std::string::npos) << e.what();
+    }
+  }
   refused([](json& j) { j["demos"][0]["length"] = 1000000000; }, "demos[0].states");
   refused([](json& j) { j["obs_dim"] = 1000000000000000ull; }, "demos[0].states[0]");
   refused([](json& j) { j["demos"][0]["length"] = 1ll << 40; }, "demos[0].length");
