@@ -110,7 +110,8 @@ target_link_libraries(osil-bench PRIVATE osil_runner ${TORCH_LIBRARIES} Threads:
 # Plugins resolve the registry symbols from the executable.
 set_target_properties(osil-bench PROPERTIES ENABLE_EXPORTS ON)
 
-if(OSIL_BUILD_PYTHON)
+# Not in the sanitizer or fuzz builds: the interpreter would load the module without the sanitizers' runtime first.
+if(OSIL_BUILD_PYTHON AND NOT OSIL_SANITIZE AND NOT OSIL_FUZZ)
   # Debian's interpreter (the one scripts/install-deps.sh gives numpy), not whatever python3 is first on PATH.
   if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
     set(Python_EXECUTABLE /usr/bin/python3)
