@@ -548,12 +548,9 @@ void sac_update(DdtLearner::State& S, const DdtConfig& c, size_t od, size_t ad, 
 namespace {
 
 // Checkpoints: everything a run needs to resume exactly (weights, optimisers, temperature, both random streams,
-// replay buffers, the curriculum record, the learning curve and the training tallies). Returns false where `ckpt`
-// holds none. A corrupt checkpoint (checksums) throws CorruptCheckpoint.
-bool load_checkpoint(DdtLearner::State& S, const DdtConfig& c, const std::string& ckpt, int n_demos) {
-  const std::optional<json> state = read_checkpoint_state(ckpt);
-  if (!state) return false;
-  const json& st = *state;
+// replay buffers, the curriculum record, the learning curve and the training tallies), from the checkpoint in
+// `ckpt` whose state.json (its checksums already checked) is `st`.
+void load_checkpoint(DdtLearner::State& S, const DdtConfig& c, const std::string& ckpt, const json& st, int n_demos) {
   // The run length may grow between a checkpoint and its resume; nothing else may change.
   check_network_format(st.value("config", json()), "checkpoint '" + ckpt + "'");
   if (comparable(st.value("config", json())) != comparable(c.to_json()))
@@ -618,7 +615,6 @@ bool load_checkpoint(DdtLearner::State& S, const DdtConfig& c, const std::string
     read_binary(in, b.next, bpath);
     read_binary(in, b.term, bpath);
   }
-  return true;
 }
 
 void save_checkpoint(DdtLearner::State& S, const DdtConfig& c, const std::string& ckpt, size_t od, size_t ad) {
@@ -718,9 +714,9 @@ void DdtLearner::train(const TrainContext& ctx) {
 
   // Resume from a checkpoint when one is there; a corrupt one is moved aside and training starts over.
   const std::string ckpt = ctx.checkpoint_dir;
-  if (checkpoint_to_resume(ckpt)) {
+  if (const std::optional<json> state = checkpoint_to_resume(ckpt)) {
     try {
-      load_checkpoint(S, c, ckpt, n_demos);
+      load_checkpoint(S, c, ckpt, *state, n_demos);
     } catch (const json::exception& e) {
       throw InputError("checkpoint '" + ckpt + "' has a field of the wrong type (" + e.what() +
                        "); remove it to start over");

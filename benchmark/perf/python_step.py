@@ -2,7 +2,7 @@
 """Env steps per second from Python (docs/python.md): one env stepped call by call, and a vectorised env of N envs
 stepped in one call without the GIL, on the setting and actions of BM_VpamEnvStep (benchmark/perf/vpam_perf.cc:
 the demo's actions with +-0.05 noise, episodes restarted when they end). Compare with that benchmark's steps_per_s
-measured in the same session:
+measured right after it on the same machine:
     PYTHONPATH=build/python python3 benchmark/perf/python_step.py
     build/osil_perf --benchmark_filter=BM_VpamEnvStep
 """

@@ -104,13 +104,40 @@ json parse_json_text(const std::string& bytes, const std::string& what) {
   return parse_limited(bytes, what, json::input_format_t::json);
 }
 
+namespace {
+
+bool valid_utf8(const std::string& s) {
+  size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    const size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    if (n == 0 || i + n > s.size()) return false;
+    for (size_t k = 1; k < n; ++k)
+      if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return false;
+    i += n;
+  }
+  return true;
+}
+
+// Every string and key of `j` is UTF-8 (depth is bounded by the reader's limit).
+bool strings_are_utf8(const json& j) {
+  if (j.is_string()) return valid_utf8(j.get_ref<const std::string&>());
+  if (j.is_object()) {
+    for (const auto& [key, value] : j.items())
+      if (!valid_utf8(key) || !strings_are_utf8(value)) return false;
+  } else if (j.is_array()) {
+    for (const json& v : j)
+      if (!strings_are_utf8(v)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 json parse_cbor(const std::string& bytes, const std::string& what) {
   json j = parse_limited(bytes, what, json::input_format_t::cbor);
-  try {
-    j.dump();  // CBOR does not check that strings are UTF-8; JSON output (and every checksum) needs them to be
-  } catch (const json::type_error& e) {
-    throw InputError(what + " contains a string that is not valid UTF-8: " + e.what());
-  }
+  // CBOR's reader does not check that text is UTF-8; JSON output (and every checksum) needs it to be.
+  if (!strings_are_utf8(j)) throw InputError(what + " contains a string that is not valid UTF-8");
   return j;
 }
 
