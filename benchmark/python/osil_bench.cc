@@ -19,6 +19,7 @@
 #include "suites/core/env.h"
 #include "suites/core/error.h"
 #include "suites/core/suite.h"
+#include "suites/mujoco/mj_model.h"
 
 namespace py = pybind11;
 
@@ -348,6 +349,10 @@ PYBIND11_MODULE(osil_bench, m) {
         return names;
       },
       "The registered learners' names (C++ and Python).");
+
+  m.def(
+      "mujoco_assets", [] { return mujoco::assets_dir(); },
+      "The folder the MuJoCo suites load their models from: an installed copy, else the source tree's.");
 
   py::class_<PyBox>(m, "Box", "Bounds of an observation or action (Gymnasium's Box attributes).")
       .def_property_readonly("low", &PyBox::low)

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "suites/core/io.h"
 
+#include <dlfcn.h>
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -10,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "suites/core/error.h"
 
@@ -144,10 +146,24 @@ json parse_cbor(const std::string& bytes, const std::string& what) {
 std::string data_path(const std::string& name, const std::string& in_source) {
   namespace fs = std::filesystem;
   std::error_code ec;
+  // PREFIX/share/osil_bench/NAME of an installed copy, found from the installed file that holds this code: the
+  // executable (PREFIX/bin/osil-bench) or the Python module (PREFIX/lib/python3.X/dist-packages/osil_bench*.so,
+  // loaded by an interpreter that lives elsewhere).
+  std::vector<fs::path> holders;
+  Dl_info info{};
+  if (::dladdr(reinterpret_cast<void*>(&data_path), &info) != 0 && info.dli_fname && *info.dli_fname)
+    holders.emplace_back(fs::weakly_canonical(info.dli_fname, ec));
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path installed = exe.parent_path().parent_path() / "share" / "osil_bench" / name;
-    if (exe.parent_path().filename() == "bin" && fs::exists(installed, ec)) return installed.string();
+  if (!ec) holders.push_back(exe);
+  for (const fs::path& holder : holders) {
+    const fs::path dir = holder.parent_path();
+    const std::string leaf = dir.filename().string();
+    fs::path prefix;
+    if (leaf == "bin") prefix = dir.parent_path();
+    else if (leaf == "dist-packages" || leaf == "site-packages") prefix = dir.parent_path().parent_path().parent_path();
+    else continue;
+    const fs::path installed = prefix / "share" / "osil_bench" / name;
+    if (fs::exists(installed, ec)) return installed.string();
   }
   return in_source;
 }

@@ -10,8 +10,9 @@ namespace osil {
 
 using json = nlohmann::json;
 
-/// `<prefix>/share/osil_bench/<name>` when this program runs from an installed prefix (`<prefix>/bin`) and that
-/// path exists; otherwise `in_source` (the source tree the binary was built from).
+/// `<prefix>/share/osil_bench/<name>` when this code runs from an installed prefix (the program in `<prefix>/bin`,
+/// or the Python module in `<prefix>/lib/python3.X/dist-packages`) and that path exists; otherwise `in_source` (the
+/// source tree the binary was built from).
 std::string data_path(const std::string& name, const std::string& in_source);
 
 /// CBOR bytes as JSON, refusing (InputError) what nlohmann's reader would crash on: nesting deeper than 256 (its CBOR

@@ -22,4 +22,14 @@ test -f "$work/out/vpam/single-map/no-obstacles/coords/tiny-straight@smoke/seed_
 OSIL_MUJOCO_ASSETS= "$bin" run --suite gymnasium --setting reacher/no-disturbance --learner match --seeds 1 \
   --budget smoke --out "$work/out" >>"$work/run.log" 2>&1
 "$bin" verify "$work/out" --no-datasets >>"$work/run.log" 2>&1
+# The installed Python module, imported from the prefix by the interpreter it was built for, reads the installed
+# models too (skipped in builds without the module).
+module=$(find "$work/prefix/lib" -path '*-packages/osil_bench*.so' 2>/dev/null | head -n 1)
+if [ -n "$module" ]; then
+  python=$(cat "$build/python/interpreter")
+  got=$(PYTHONPATH=$(dirname "$module") "$python" -c \
+    'import osil_bench; d = osil_bench.Dataset.generate("gymnasium", "reacher/no-disturbance", seed=0, scale="smoke"); print(osil_bench.mujoco_assets())')
+  [ "$got" = "$work/prefix/share/osil_bench/mujoco-assets" ] ||
+    { echo "check-install: the installed Python module reads its models from '$got'" >&2; exit 1; }
+fi
 echo "check-install: the installed package built an outside plugin that ran and verified ($work/prefix)"
