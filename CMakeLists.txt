@@ -125,6 +125,8 @@ if(OSIL_BUILD_PYTHON AND NOT OSIL_SANITIZE AND NOT OSIL_FUZZ)
     set_target_properties(osil_bench_python PROPERTIES OUTPUT_NAME osil_bench
                                                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
     target_link_libraries(osil_bench_python PRIVATE osil_runner)
+    # The interpreter the module is for, read by `./osil-bench python` and tests/install/check-install.sh.
+    file(WRITE ${CMAKE_BINARY_DIR}/python/interpreter "${Python_EXECUTABLE}\n")
   else()
     message(STATUS "pybind11 not found: the Python module is not built (scripts/install-deps.sh installs it)")
   endif()
@@ -170,7 +172,7 @@ endif()
 if(OSIL_BUILD_PERF)
   find_package(benchmark REQUIRED)
   add_executable(osil_perf benchmark/perf/vpam_perf.cc benchmark/perf/ddt_perf.cc benchmark/perf/baselines_perf.cc
-                        benchmark/perf/mujoco_perf.cc
+                        benchmark/perf/mujoco_perf.cc benchmark/perf/soak_perf.cc
                         ${OSIL_REGISTERED})
   target_link_libraries(osil_perf PRIVATE osil_runner ${TORCH_LIBRARIES} benchmark::benchmark Threads::Threads)
 endif()
@@ -211,3 +213,15 @@ configure_package_config_file(benchmark/cmake/osil_benchConfig.cmake.in
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/osil_benchConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/osil_benchConfig.cmake ${CMAKE_BINARY_DIR}/osil_benchConfigVersion.cmake
         DESTINATION ${OSIL_INSTALL_CMAKE_DIR})
+# The Python module where the interpreter it was built for looks: Debian's python3 reads
+# PREFIX/lib/python3.X/dist-packages for PREFIX=/usr/local (docs/python.md).
+if(TARGET osil_bench_python)
+  if(EXISTS /usr/lib/python3/dist-packages)
+    set(osil_python_leaf dist-packages)
+  else()
+    set(osil_python_leaf site-packages)
+  endif()
+  set(OSIL_PYTHON_INSTALL_DIR lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/${osil_python_leaf}
+      CACHE STRING "Where cmake --install puts the Python module osil_bench, relative to the prefix")
+  install(TARGETS osil_bench_python LIBRARY DESTINATION ${OSIL_PYTHON_INSTALL_DIR} COMPONENT python)
+endif()

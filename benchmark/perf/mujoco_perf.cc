@@ -21,7 +21,8 @@ struct RandomEpisode {
 
 RandomEpisode random_episode(const char* task_name) {
   const auto task = make_task(task_name);
-  RandomEpisode e{std::make_unique<MjEnv>(task, false), {}, {}};
+  RandomEpisode e;
+  e.env = std::make_unique<MjEnv>(task, false);
   Rng rng(1);
   e.env->reset_variant(task->sample_variant(rng), 1, false);
   e.start = e.env->save();
