@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -15,6 +16,30 @@
 
 namespace osil {
 
+namespace {
+std::string env_or_empty(const char* name) {
+  const char* v = std::getenv(name);
+  return v ? v : "";
+}
+}  // namespace
+
+std::string claim_task() {
+  std::string task = env_or_empty("OSIL_TASK_ID");
+  if (task.empty()) {
+    if (!env_or_empty("SLURM_ARRAY_JOB_ID").empty() && !env_or_empty("SLURM_ARRAY_TASK_ID").empty())
+      task = "slurm:" + env_or_empty("SLURM_ARRAY_JOB_ID") + "_" + env_or_empty("SLURM_ARRAY_TASK_ID");
+    else if (!env_or_empty("SLURM_JOB_ID").empty())
+      task = "slurm:" + env_or_empty("SLURM_JOB_ID");
+    else
+      return "";
+    // Several processes of one job (srun steps and ranks) are several tasks.
+    if (!env_or_empty("SLURM_STEP_ID").empty()) task += ".step" + env_or_empty("SLURM_STEP_ID");
+    if (!env_or_empty("SLURM_PROCID").empty()) task += ".proc" + env_or_empty("SLURM_PROCID");
+  }
+  const std::string worker = env_or_empty("OSIL_WORKER_INDEX");
+  return worker.empty() ? task : task + "/worker " + worker;
+}
+
 std::string claim_path(const Cell& c) { return c.path.substr(0, c.path.size() - 5) + ".claim"; }
 
 ClaimHolder read_claim(const std::string& path) {
@@ -23,11 +48,17 @@ ClaimHolder read_claim(const std::string& path) {
     const json j = json::parse(read_file(path));
     h.host = j.value("host", "");
     h.pid = j.value("pid", 0L);
+    h.task = j.value("task", "");
   } catch (const std::exception&) {
     h.gone = true;  // written by link() from a complete temporary, so unreadable means not ours to respect
     return h;
   }
-  h.gone = h.host == host_name() && h.pid > 0 && ::kill(static_cast<pid_t>(h.pid), 0) != 0 && errno == ESRCH;
+  if (h.host == host_name()) {
+    h.gone = h.pid > 0 && ::kill(static_cast<pid_t>(h.pid), 0) != 0 && errno == ESRCH;
+  } else {
+    // Another node: its pids mean nothing here. Our own task's claim there is its killed, requeued incarnation's.
+    h.gone = !h.task.empty() && h.task == claim_task();
+  }
   return h;
 }
 
@@ -36,8 +67,11 @@ ClaimHolder read_claim(const std::string& path) {
 bool try_claim(const Cell& c, ClaimHolder* holder) {
   const std::string claim = claim_path(c);
   make_dirs(std::filesystem::path(claim).parent_path().string());
-  const std::string tmp = claim + ".tmp." + std::to_string(::getpid());
-  write_file_atomic(tmp, json{{"host", host_name()}, {"pid", static_cast<long>(::getpid())}}.dump() + "\n");
+  // Host and pid: on a folder shared by several nodes, two of them may run a worker with the same pid.
+  const std::string tmp = claim + ".tmp." + host_name() + "." + std::to_string(::getpid());
+  json mine{{"host", host_name()}, {"pid", static_cast<long>(::getpid())}};
+  if (const std::string task = claim_task(); !task.empty()) mine["task"] = task;
+  write_file_atomic(tmp, mine.dump() + "\n");
   bool claimed = false;
   for (int attempt = 0; attempt < 2 && !claimed; ++attempt) {
     if (::link(tmp.c_str(), claim.c_str()) == 0) {

@@ -10,12 +10,21 @@
 
 namespace osil {
 
-/// Who holds a claim, and whether that process is gone (on this host: no such pid; elsewhere we cannot tell).
+/// Who holds a claim, and whether that process is gone: on this host, no such pid; on another host we cannot tell,
+/// unless the claim names the same scheduler task as ours (`claim_task`), whose earlier incarnation is then dead
+/// (its node was lost, or the task was requeued onto another).
 struct ClaimHolder {
   std::string host;
   long pid = 0;
+  std::string task;
   bool gone = false;
 };
+
+/// The scheduler task this process runs as, stable across its restarts: `OSIL_TASK_ID` if set, else Slurm's
+/// `<array job>_<array task>` or job id with its step and rank, followed by `/worker <i>` in a `--jobs` child
+/// (`OSIL_WORKER_INDEX`); empty outside a scheduler. A scheduler runs one incarnation of a task at a time, so a requeued task (on any node) takes
+/// over the claims its killed incarnation left.
+std::string claim_task();
 
 std::string claim_path(const Cell& c);
 ClaimHolder read_claim(const std::string& path);

@@ -15,11 +15,11 @@ as_root=()
 [ "$(id -u)" -ne 0 ] || as_root=(--allow-run-as-root) # containers run as root; Open MPI refuses it unasked
 # shellcheck disable=SC2086 # MPIRUN_ARGS is a list of options
 mpirun "${as_root[@]}" -np "$ranks" ${MPIRUN_ARGS:-} -x OMP_NUM_THREADS=1 -x OPENBLAS_NUM_THREADS=1 \
-  "$bin" run --shard auto --no-progress --quiet "$@"
+  "$root/scripts/pinned-kernels.sh" "$bin" run --shard auto --no-progress --quiet "$@"
 plan=$(printf '%s\n' "$@" | awk 'prev=="--plan"{print; exit} {prev=$0}')
 if [ -n "$plan" ]; then
   # Every cell is done: this pass only writes the plan's leaderboard.json (and runs what a failed rank left).
-  "$bin" run --plan "$plan" --no-progress --quiet
+  "$root/scripts/pinned-kernels.sh" "$bin" run --plan "$plan" --no-progress --quiet
 else
   "$bin" leaderboard "$(printf '%s\n' "$@" | awk 'prev=="--out"{print; exit} {prev=$0}')"
 fi

@@ -18,12 +18,12 @@ args=$(printf ' %q' "$@")
 # shellcheck disable=SC2086 # SBATCH_ARGS is a list of options
 array=$(sbatch --parsable --array="0-$((shards - 1))" --cpus-per-task=1 --requeue --job-name=osil-bench \
   ${SBATCH_ARGS:-} --export=ALL,OMP_NUM_THREADS=1,OPENBLAS_NUM_THREADS=1 \
-  --wrap="$bin run --shard auto --no-progress --quiet$args")
+  --wrap="$root/scripts/pinned-kernels.sh $bin run --shard auto --no-progress --quiet$args")
 plan=$(printf '%s\n' "$@" | awk 'prev=="--plan"{print; exit} {prev=$0}')
 if [ -n "$plan" ]; then
   # shellcheck disable=SC2086
   sbatch --parsable --dependency="afterany:$array" --cpus-per-task=1 --job-name=osil-bench-leaderboard \
     ${SBATCH_ARGS:-} --export=ALL,OMP_NUM_THREADS=1,OPENBLAS_NUM_THREADS=1 \
-    --wrap="$bin run --plan $(printf '%q' "$plan") --no-progress --quiet" >/dev/null
+    --wrap="$root/scripts/pinned-kernels.sh $bin run --plan $(printf '%q' "$plan") --no-progress --quiet" >/dev/null
 fi
 echo "$array"

@@ -83,8 +83,16 @@ int run_jobs(int jobs, int argc, char** argv, const std::string& out_dir, bool q
     std::vector<char*> cargs;
     for (std::string& s : args) cargs.push_back(s.data());
     cargs.push_back(nullptr);
+    // The worker's index, so that a scheduler task's workers are told apart in their claims (benchmark/claim.h).
+    std::vector<std::string> env_strings;
+    for (char** e = environ; *e; ++e)
+      if (std::string(*e).rfind("OSIL_WORKER_INDEX=", 0) != 0) env_strings.emplace_back(*e);
+    env_strings.push_back("OSIL_WORKER_INDEX=" + std::to_string(i));
+    std::vector<char*> cenv;
+    for (std::string& s : env_strings) cenv.push_back(s.data());
+    cenv.push_back(nullptr);
     pid_t pid = 0;
-    if (::posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, cargs.data(), environ) != 0)
+    if (::posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, cargs.data(), cenv.data()) != 0)
       throw std::runtime_error("cannot start a worker process");
     children.push_back(pid);
   }

@@ -103,5 +103,37 @@ TEST(Claim, OurOwnClaimIsReleasedAndAnotherProcesssIsNot) {
   ::waitpid(sleeper, nullptr, 0);
 }
 
+// A requeued scheduler task may start on another node: the claims its killed incarnation left there name the same
+// task and are taken over; another task's claim on another node, or one that names no task, is left alone.
+TEST(Claim, OurTasksClaimFromAnotherNodeIsTakenOverAndNoOtherIs) {
+  const std::string out = fresh_dir("task");
+  RunRequest req = two_seeds(out);
+  req.seeds = 3;
+  const std::vector<Cell> cells = plan(req);
+  ASSERT_EQ(cells.size(), 3u);
+  ::setenv("OSIL_TASK_ID", "array-7", 1);
+  ::setenv("OSIL_WORKER_INDEX", "1", 1);
+  EXPECT_EQ(claim_task(), "array-7/worker 1");
+  const auto claim_on_another_node = [](const Cell& c, const json& task) {
+    json j{{"host", "another-node.invalid"}, {"pid", 4242}};
+    if (!task.is_null()) j["task"] = task;
+    write_file_atomic(claim_path(c), j.dump() + "\n");
+  };
+  claim_on_another_node(cells[0], "array-7/worker 1");
+  claim_on_another_node(cells[1], "array-7/worker 0");
+  claim_on_another_node(cells[2], nullptr);
+  const int rc = run(req);
+  ::unsetenv("OSIL_TASK_ID");
+  ::unsetenv("OSIL_WORKER_INDEX");
+  EXPECT_EQ(rc, 0);
+  EXPECT_TRUE(fs::exists(cells[0].path)) << "our own task's claim from another node was not taken over";
+  EXPECT_FALSE(fs::exists(claim_path(cells[0])));
+  EXPECT_FALSE(fs::exists(cells[1].path)) << "another worker's claim was taken over";
+  EXPECT_FALSE(fs::exists(cells[2].path)) << "a claim from another node that names no task was taken over";
+  EXPECT_TRUE(fs::exists(claim_path(cells[1])));
+  EXPECT_TRUE(fs::exists(claim_path(cells[2])));
+  EXPECT_EQ(claim_task(), "");
+}
+
 }  // namespace
 }  // namespace osil
