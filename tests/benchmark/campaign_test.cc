@@ -122,7 +122,9 @@ TEST(Campaign, RunsMissingCellsOnceAndRerunsOnlyWhatIsMissingOrOfAnotherConfigur
   // Seed-major: both settings' seed 0 were written before any seed 1 (plan order: setting, then seed).
   for (const PlanCell& a : pf.cells)
     for (const PlanCell& b : pf.cells)
-      if (a.cell.seed < b.cell.seed) EXPECT_LT(mtime(a.cell.path), mtime(b.cell.path)) << a.cell.path << b.cell.path;
+      if (a.cell.seed < b.cell.seed) {
+        EXPECT_LT(mtime(a.cell.path), mtime(b.cell.path)) << a.cell.path << b.cell.path;
+      }
 
   // A run file of another seed at a cell's path, and a failed one: both are missing, and rerun.
   const auto first = mtime(pf.cells[1].cell.path);

@@ -102,7 +102,9 @@ TEST(Manipulation, AnObjectOffTheDeskFailsTheEpisode) {
     for (int t = 0; t < 20 && !failed; ++t) {
       const StepResult& r = env.step(hold);
       failed = r.info.failure;
-      if (failed) EXPECT_TRUE(r.terminated && r.reward == -1.0) << name;
+      if (failed) {
+        EXPECT_TRUE(r.terminated && r.reward == -1.0) << name;
+      }
     }
     EXPECT_TRUE(failed) << name;
   }
@@ -132,7 +134,9 @@ TEST(Manipulation, StackSucceedsOnlyForThreeLevelsStandingFree) {
   for (int t = 0; t < task.def().horizon && !success; ++t) {
     expert->act(env.model(), env.mutable_data(), a);
     success = env.step(a).info.success;
-    if (success) EXPECT_GT(a[3], 0) << "succeeded while still holding the top cube";
+    if (success) {
+      EXPECT_GT(a[3], 0) << "succeeded while still holding the top cube";
+    }
     last_grip = a[3];
   }
   EXPECT_TRUE(success);

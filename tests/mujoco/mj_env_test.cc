@@ -76,7 +76,9 @@ TEST(MjEnv, TasksHaveTheDocumentedSizes) {
               static_cast<size_t>(1 + env.model().nq + 2 * env.model().nv + env.model().na + 7 * env.model().nmocap));
   }
   // Meta-World's horizon is an option; the goal block of the observation is zeroed.
-  EXPECT_EQ(make_task("sweep", {500, -1})->def().horizon, 500);
+  TaskOptions long_horizon;
+  long_horizon.horizon = 500;
+  EXPECT_EQ(make_task("sweep", long_horizon)->def().horizon, 500);
   MjEnv env(make_task("shelf-place"), false);
   Rng rng(3);
   const float* obs = env.reset_variant(env.task().sample_variant(rng), 3, false);
@@ -175,7 +177,9 @@ TEST(MjEnv, SweepIsMetaWorldsCarryToAGoalOnTheObjectsLine) {
     EXPECT_GT(*std::max_element(e.object_z.begin(), e.object_z.end()), 0.02 + 0.01) << "seed " << seed;
   }
   // The push style keeps a puck on slides and an expert that never lifts it.
-  MjEnv push(make_task("sweep", {-1, -1, -1, -1, "push"}), false);
+  TaskOptions push_style;
+  push_style.sweep_style = "push";
+  MjEnv push(make_task("sweep", push_style), false);
   const EpisodeOutcome e = run_expert(push, 1, false);
   EXPECT_TRUE(e.success);
   EXPECT_LT(*std::max_element(e.object_z.begin(), e.object_z.end()), 0.011);
@@ -241,10 +245,14 @@ TEST(MjEnv, RandomActionAndArmPushDisturbances) {
   EXPECT_GT(e.disturbances, e.steps / 4);
   EXPECT_LT(e.disturbances, 3 * e.steps / 4);
   EXPECT_EQ(run_expert(sweep, 7, false).disturbances, 0);
-  MjEnv capped(make_task("sweep", {-1, -1, 5}), true);  // an optional cap (neither the paper's nor the authors')
+  TaskOptions cap;
+  cap.random_action_max = 5;
+  MjEnv capped(make_task("sweep", cap), true);  // an optional cap (neither the paper's nor the authors')
   EXPECT_EQ(run_expert(capped, 7, true).disturbances, 5);
   // The authors' code replaces the action with probability 0.6; the option's count follows it.
-  MjEnv authors(make_task("sweep", {-1, -1, -1, 0.6}), true);
+  TaskOptions authors_p;
+  authors_p.random_action_p = 0.6;
+  MjEnv authors(make_task("sweep", authors_p), true);
   int replaced = 0, steps = 0;
   for (uint64_t seed = 0; seed < 4; ++seed) {
     const EpisodeOutcome o = run_expert(authors, seed, true);
