@@ -157,29 +157,44 @@ class PyEnv {
   bool started_ = false;
 };
 
-// N envs stepped in one call with the GIL released. No automatic reset: an env whose episode ended keeps its last
-// observation until reset_one(i, ...) (or reset()) starts it again.
+// N envs stepped in one call with the GIL released. reset(seeds, demos) starts env i on seeds[i] and demo
+// demos[i % len(demos)]. Without autoreset, an env whose episode ended keeps its last observation until
+// reset_one(i, ...) (or reset()) starts it again. With autoreset, step() restarts it at once, in C++ ("same-step",
+// as Stable-Baselines3's VecEnv): its row of the returned observations is the next episode's first, the ended
+// episode's last is in final_obs. Env i's k-th episode (k = 0 at reset) has seed seeds[i] + k * n and demo
+// demos[(i + k * n) % len(demos)]: a fixed schedule, so a run is reproducible; demo_indices names each env's demo.
 class PyVectorEnv {
  public:
-  PyVectorEnv(const PyDataset& d, int n) : data_(d) {
+  PyVectorEnv(const PyDataset& d, int n, bool autoreset) : data_(d), autoreset_(autoreset) {
     if (n < 1) throw InputError("num_envs must be at least 1");
     for (int i = 0; i < n; ++i) envs_.push_back(d.suite->make_env(d.setting, *d.data));
     od_ = envs_[0]->observation_space().dim();
     ad_ = envs_[0]->action_space().dim();
     obs_.assign(static_cast<size_t>(n) * od_, 0.0f);
+    final_obs_.assign(obs_.size(), 0.0f);
+    first_seed_.assign(static_cast<size_t>(n), 0);
+    episode_.assign(static_cast<size_t>(n), 0);
+    demo_index_.assign(static_cast<size_t>(n), -1);
   }
   int num_envs() const { return static_cast<int>(envs_.size()); }
+  bool autoreset() const { return autoreset_; }
   FloatArray reset(const std::vector<uint64_t>& seeds, const py::object& demos, bool disturb) {
     if (seeds.size() != envs_.size()) throw InputError("reset needs one seed per env");
-    std::vector<EpisodeSpec> specs;
-    for (size_t i = 0; i < envs_.size(); ++i)
-      specs.push_back(
-          spec_from(data_, demos.is_none() ? py::none() : py::object(demos.cast<py::list>()[i]), seeds[i], disturb, 0));
+    std::vector<EpisodeSpec> pool;
+    if (demos.is_none()) {
+      pool.push_back(spec_from(data_, py::none(), 0, disturb, 0));
+    } else {
+      for (const py::handle demo : demos.cast<py::list>())
+        pool.push_back(spec_from(data_, py::reinterpret_borrow<py::object>(demo), 0, disturb, 0));
+      if (pool.empty()) throw InputError("reset needs at least one demo (or None: the first seen demo)");
+    }
+    pool_ = std::move(pool);
+    first_seed_ = seeds;
     {
       py::gil_scoped_release release;
       for (size_t i = 0; i < envs_.size(); ++i) {
-        const float* o = envs_[i]->reset(specs[i]);
-        std::copy(o, o + od_, obs_.data() + i * od_);
+        episode_[i] = 0;
+        start(i);
       }
     }
     return rows(obs_, od_);
@@ -187,8 +202,12 @@ class PyVectorEnv {
   FloatArray reset_one(int i, uint64_t seed, const py::object& demo, bool disturb) {
     if (i < 0 || i >= num_envs()) throw InputError("env index " + std::to_string(i) + " out of range");
     const EpisodeSpec s = spec_from(data_, demo, seed, disturb, 0);
-    const float* o = envs_[static_cast<size_t>(i)]->reset(s);
-    std::copy(o, o + od_, obs_.data() + static_cast<size_t>(i) * od_);
+    const auto k = static_cast<size_t>(i);
+    demo_index_[k] = -1;
+    for (size_t p = 0; p < pool_.size(); ++p)
+      if (pool_[p].demo == s.demo) demo_index_[k] = static_cast<int>(p);
+    const float* o = envs_[k]->reset(s);
+    std::copy(o, o + od_, obs_.data() + k * od_);
     return FloatArray(static_cast<py::ssize_t>(od_), o);
   }
   // (obs [n, obs_dim], reward [n], terminated [n], truncated [n], success [n], failure [n])
@@ -196,6 +215,7 @@ class PyVectorEnv {
     const size_t n = envs_.size();
     if (static_cast<size_t>(actions.size()) != n * ad_)
       throw InputError("step needs actions of shape (" + std::to_string(n) + ", " + std::to_string(ad_) + ")");
+    if (pool_.empty()) throw InputError("step() before reset()");
     py::array_t<double> reward(static_cast<py::ssize_t>(n));
     py::array_t<bool> terminated(static_cast<py::ssize_t>(n)), truncated(static_cast<py::ssize_t>(n)),
         success(static_cast<py::ssize_t>(n)), failure(static_cast<py::ssize_t>(n));
@@ -209,16 +229,42 @@ class PyVectorEnv {
         const StepResult& r = envs_[i]->step(a + i * ad_);
         std::copy(r.obs, r.obs + od_, obs_.data() + i * od_);
         rw[i] = r.reward, te[i] = r.terminated, tr[i] = r.truncated, su[i] = r.info.success, fa[i] = r.info.failure;
+        if (autoreset_ && (r.terminated || r.truncated)) {
+          std::copy(obs_.data() + i * od_, obs_.data() + (i + 1) * od_, final_obs_.data() + i * od_);
+          ++episode_[i];
+          start(i);
+        }
       }
     }
     return py::make_tuple(rows(obs_, od_), reward, terminated, truncated, success, failure);
   }
+  FloatArray final_obs() const { return rows(final_obs_, od_); }
+  py::array_t<int> demo_indices() const {
+    py::array_t<int> out(static_cast<py::ssize_t>(demo_index_.size()));
+    std::copy(demo_index_.begin(), demo_index_.end(), out.mutable_data());
+    return out;
+  }
 
  private:
+  // Starts env i's episode episode_[i] on the schedule above (GIL not needed: no Python object is touched).
+  void start(size_t i) {
+    const uint64_t n = envs_.size(), k = episode_[i];
+    const size_t p = static_cast<size_t>((i + k * n) % pool_.size());
+    EpisodeSpec s = pool_[p];
+    s.seed = first_seed_[i] + k * n;
+    demo_index_[i] = static_cast<int>(p);
+    const float* o = envs_[i]->reset(s);
+    std::copy(o, o + od_, obs_.data() + i * od_);
+  }
+
   PyDataset data_;
+  bool autoreset_ = false;
   std::vector<std::unique_ptr<Env>> envs_;
   size_t od_ = 0, ad_ = 0;
-  std::vector<float> obs_;
+  std::vector<float> obs_, final_obs_;
+  std::vector<EpisodeSpec> pool_;
+  std::vector<uint64_t> first_seed_, episode_;
+  std::vector<int> demo_index_;
 };
 
 // A Python learner behind the C++ Learner interface: `imitator(demo)` returns a callable obs -> action; `train(ctx)`
@@ -410,8 +456,9 @@ PYBIND11_MODULE(osil_bench, m) {
       .def("demo", &demo_of, py::arg("id"))
       .def("make_env", [](const PyDataset& d) { return std::make_unique<PyEnv>(d); })
       .def(
-          "make_vector_env", [](const PyDataset& d, int n) { return std::make_unique<PyVectorEnv>(d, n); },
-          py::arg("num_envs"));
+          "make_vector_env",
+          [](const PyDataset& d, int n, bool autoreset) { return std::make_unique<PyVectorEnv>(d, n, autoreset); },
+          py::arg("num_envs"), py::kw_only(), py::arg("autoreset") = false);
 
   py::class_<PyEnv>(m, "Env", "An env with Gymnasium's API and semantics.")
       .def("reset", &PyEnv::reset, py::kw_only(), py::arg("seed") = py::none(), py::arg("options") = py::none())
@@ -420,8 +467,14 @@ PYBIND11_MODULE(osil_bench, m) {
       .def_property_readonly("action_space", &PyEnv::action_space)
       .def_property_readonly("horizon", &PyEnv::horizon);
 
-  py::class_<PyVectorEnv>(m, "VectorEnv", "N envs stepped in one call, without the GIL; no automatic reset.")
+  py::class_<PyVectorEnv>(m, "VectorEnv",
+                          "N envs stepped in one call, without the GIL; with autoreset, ended envs restart in C++.")
       .def_property_readonly("num_envs", &PyVectorEnv::num_envs)
+      .def_property_readonly("autoreset", &PyVectorEnv::autoreset)
+      .def_property_readonly("final_obs", &PyVectorEnv::final_obs,
+                             "With autoreset: the last observation of each env's episode that ended at the last step.")
+      .def_property_readonly("demo_indices", &PyVectorEnv::demo_indices,
+                             "Which of reset()'s demos each env's current episode follows (-1: another).")
       .def("reset", &PyVectorEnv::reset, py::arg("seeds"), py::arg("demos") = py::none(), py::arg("disturb") = true)
       .def("reset_one", &PyVectorEnv::reset_one, py::arg("index"), py::arg("seed"), py::arg("demo") = py::none(),
            py::arg("disturb") = true)

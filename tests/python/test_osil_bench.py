@@ -77,6 +77,34 @@ class Module(unittest.TestCase):
                 np.testing.assert_array_equal(vobs[i], o)
                 self.assertEqual(vrew[i], r)
 
+    def test_vector_env_autoreset_follows_its_schedule(self):
+        # Env i's k-th episode: seed seeds[i] + k * n, demo pool[(i + k * n) % len(pool)], restarted inside step().
+        pool, seeds, n = self.ds.split("seen")[:3], [10, 11, 12, 13], 4
+        venv = self.ds.make_vector_env(n, autoreset=True)
+        self.assertTrue(venv.autoreset)
+        obs = venv.reset(seeds, pool)
+        singles = [self.ds.make_env() for _ in range(n)]
+        episode = [0] * n
+        for i, e in enumerate(singles):
+            np.testing.assert_array_equal(obs[i], e.reset(seed=seeds[i], options={"demo": pool[i % 3]})[0])
+        np.testing.assert_array_equal(venv.demo_indices, [0, 1, 2, 0])
+        rng, restarts = np.random.default_rng(0), 0
+        for _ in range(80):
+            actions = rng.uniform(-1, 1, size=(n, 2)).astype(np.float32)
+            vobs, vrew, vterm, vtrunc, _, _ = venv.step(actions)
+            for i, e in enumerate(singles):
+                o, r, te, tr, _ = e.step(actions[i])
+                self.assertEqual((vrew[i], vterm[i], vtrunc[i]), (r, te, tr))
+                if te or tr:
+                    restarts += 1
+                    np.testing.assert_array_equal(venv.final_obs[i], o)
+                    episode[i] += 1
+                    k = episode[i]
+                    o = e.reset(seed=seeds[i] + k * n, options={"demo": pool[(i + k * n) % 3]})[0]
+                    self.assertEqual(venv.demo_indices[i], (i + k * n) % 3)
+                np.testing.assert_array_equal(vobs[i], o)
+        self.assertGreater(restarts, 4)
+
     def test_a_python_learner_scores_as_the_cpp_learner(self):
         with tempfile.TemporaryDirectory() as out:
             board = osil_bench.evaluate(Match(), "vpam", [SETTING], name="py-match", seeds=1, budget="smoke",
