@@ -8,7 +8,7 @@ one dimension after another, ties to the earliest step), so it gives the C++ lea
 ScaledMatch: match on standardised coordinates; train() fits each observation dimension's spread on the seen demos
 (never a validation or test demo).
 
-    PYTHONPATH=build/python python3 baselines/python/match.py --budget smoke --out out/python
+    ./osil-bench python baselines/python/match.py --budget smoke --out out/python
 """
 import argparse
 
