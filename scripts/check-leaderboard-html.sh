@@ -15,12 +15,22 @@ url="file://$(realpath "$page")"
 # The flags keep Chromium off the network (this machine has none) and out of the user's profile.
 flags=(--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking
   --disable-component-update --disable-sync --user-data-dir="$work/profile" --enable-logging=stderr --v=0)
-# The page's load script marks <body data-figures-decoded="k/n">: k of its n data-URI figures decoded.
-"$chromium" "${flags[@]}" --virtual-time-budget=5000 --dump-dom "$url" >"$work/dom.html" 2>"$work/log.txt" || {
-  echo "check-leaderboard-html: chromium failed on $url" >&2
-  tail -20 "$work/log.txt" >&2
-  exit 1
+# The page's load script marks <body data-figures-decoded="k/n">: k of its n data-URI figures decoded. On a loaded
+# machine (the tests beside trainings, or under a sanitizer) an image may not have decoded when the first budget is
+# spent; a page whose figures do not decode fails every try.
+decoded_all() {
+  local d
+  d=$(grep -o 'data-figures-decoded="[0-9]*/[0-9]*"' "$work/dom.html" | grep -o '[0-9]*/[0-9]*' || true)
+  [ -n "$d" ] && [ "${d%/*}" = "${d#*/}" ]
 }
+for budget in 5000 30000 120000; do
+  "$chromium" "${flags[@]}" --virtual-time-budget=$budget --dump-dom "$url" >"$work/dom.html" 2>"$work/log.txt" || {
+    echo "check-leaderboard-html: chromium failed on $url" >&2
+    tail -20 "$work/log.txt" >&2
+    exit 1
+  }
+  if decoded_all; then break; fi
+done
 fail=0
 grep -q "osil-bench leaderboard" "$work/dom.html" || { echo "page did not render (no title in the DOM)" >&2; fail=1; }
 for name in "$@"; do
