@@ -22,8 +22,8 @@ struct ClaimHolder {
 
 /// The scheduler task this process runs as, stable across its restarts: `OSIL_TASK_ID` if set, else Slurm's
 /// `<array job>_<array task>` or job id with its step and rank, followed by `/worker <i>` in a `--jobs` child
-/// (`OSIL_WORKER_INDEX`); empty outside a scheduler. A scheduler runs one incarnation of a task at a time, so a requeued task (on any node) takes
-/// over the claims its killed incarnation left.
+/// (`OSIL_WORKER_INDEX`); empty outside a scheduler. A scheduler runs one incarnation of a task at a time, so a
+/// requeued task (on any node) takes over the claims its killed incarnation left.
 std::string claim_task();
 
 std::string claim_path(const Cell& c);

@@ -230,7 +230,7 @@ class PyVectorEnv {
         std::copy(r.obs, r.obs + od_, obs_.data() + i * od_);
         rw[i] = r.reward, te[i] = r.terminated, tr[i] = r.truncated, su[i] = r.info.success, fa[i] = r.info.failure;
         if (autoreset_ && (r.terminated || r.truncated)) {
-          std::copy(obs_.data() + i * od_, obs_.data() + (i + 1) * od_, final_obs_.data() + i * od_);
+          std::copy(r.obs, r.obs + od_, final_obs_.data() + i * od_);
           ++episode_[i];
           start(i);
         }
