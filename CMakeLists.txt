@@ -92,7 +92,7 @@ target_link_libraries(osil_baselines PUBLIC osil_runner)
 
 # ddt: the DDT learner (LibTorch).
 # The trainer kit (networks, batches, imitators, curve, checkpoints, options) lives in ddt/ with DDT's trainer.
-add_library(osil_ddt OBJECT ddt/osil_reward.cc ddt/networks.cc ddt/fast_actor.cc ddt/imitator.cc ddt/curve.cc
+add_library(osil_ddt OBJECT ddt/osil_reward.cc ddt/networks.cc ddt/flat_parameters.cc ddt/fast_actor.cc ddt/imitator.cc ddt/curve.cc
                             ddt/options.cc ddt/q_probe.cc ddt/ddt_learner.cc)
 target_link_libraries(osil_ddt PUBLIC osil_runner ${TORCH_LIBRARIES})
 target_include_directories(osil_ddt PUBLIC /usr/include/eigen3)

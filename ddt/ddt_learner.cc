@@ -14,6 +14,7 @@
 #include "ddt/checkpoint.h"
 #include "ddt/curriculum.h"
 #include "ddt/curve.h"
+#include "ddt/flat_parameters.h"
 #include "ddt/imitator.h"
 #include "ddt/n_step.h"
 #include "ddt/options.h"
@@ -280,6 +281,13 @@ void check_network_format(const json& saved, const std::string& what) {
                      "named in its run file's provenance");
 }
 
+// What a failed torch::load says: LibTorch's c10::Error without its backtrace, or the TorchScript reader's own
+// errors (a damaged module file can fail in its type parser, which throws no c10::Error).
+std::string torch_error_text(const std::exception& e) {
+  if (const auto* c = dynamic_cast<const c10::Error*>(&e)) return c->what_without_backtrace();
+  return e.what();
+}
+
 bool all_finite(const torch::nn::Module& m) {
   for (const auto& p : m.parameters())
     if (!torch::isfinite(p).all().item<bool>()) return false;
@@ -295,6 +303,7 @@ struct DdtLearner::State {
   Actor actor{nullptr};
   Critic critics{nullptr}, critics_target{nullptr};  ///< The twin critics as one two-member ensemble, and targets.
   torch::Tensor log_alpha;
+  FlatParameters actor_flat, critics_flat, target_flat;  ///< Their parameters in one buffer each (flat_parameters.h).
   std::unique_ptr<torch::optim::Optimizer> actor_opt, critic_opt, alpha_opt;
   at::Generator gen;
   Rng rng;
@@ -344,19 +353,18 @@ struct DdtLearner::State {
     // Dropout (when configured) draws its masks from the learner's generator: reproducible, checkpointed.
     for (DemoTransformer t : {actor->trunk, critics->trunk, critics_target->trunk}) t->dropout->generator = &gen;
     log_alpha = torch::full({1}, std::log(c.init_alpha), torch::requires_grad());
-    const std::vector<torch::Tensor> critic_params = critics->parameters();
-    actor_opt = make_optimizer(actor->parameters(), c);
-    critic_opt = make_optimizer(critic_params, c);
+    actor_flat = FlatParameters(actor->parameters(), true);
+    critics_flat = FlatParameters(critics->parameters(), true);
+    target_flat = FlatParameters(critics_target->parameters(), false);
+    actor_opt = make_optimizer(actor_flat, c);
+    critic_opt = make_optimizer(critics_flat, c);
     alpha_opt =
         std::make_unique<torch::optim::Adam>(std::vector<torch::Tensor>{log_alpha}, torch::optim::AdamOptions(c.lr));
   }
 };
 
-std::unique_ptr<torch::optim::Optimizer> make_optimizer(const std::vector<torch::Tensor>& params, const DdtConfig& c) {
-  if (c.optimizer == "adam")
-    return std::make_unique<torch::optim::Adam>(params, torch::optim::AdamOptions(c.lr).weight_decay(c.weight_decay));
-  return std::make_unique<torch::optim::RMSprop>(params,
-                                                 torch::optim::RMSpropOptions(c.lr).weight_decay(c.weight_decay));
+std::unique_ptr<torch::optim::Optimizer> make_optimizer(FlatParameters& flat, const DdtConfig& c) {
+  return make_flat_optimizer(flat, c.optimizer, c.lr, c.weight_decay);
 }
 
 DdtLearner::DdtLearner() = default;
@@ -528,7 +536,7 @@ void sac_update(DdtLearner::State& S, const DdtConfig& c, size_t od, size_t ad, 
     alpha_loss.backward();
     S.alpha_opt->step();
 
-    soft_update(*S.critics_target, *S.critics, c.tau);
+    soft_update(S.target_flat, S.critics_flat, c.tau);
     ++S.stats.updates;
     S.stats.last_critic_loss = critic_loss.item<double>();
     S.stats.last_actor_loss = actor_loss.item<double>();
@@ -561,14 +569,16 @@ void load_checkpoint(DdtLearner::State& S, const DdtConfig& c, const std::string
     torch::load(S.actor, (fs::path(ckpt) / "actor.pt").string());
     torch::load(S.critics, (fs::path(ckpt) / "critics.pt").string());
     torch::load(S.critics_target, (fs::path(ckpt) / "critics_target.pt").string());
+    S.actor_flat.rebind();
+    S.critics_flat.rebind();
+    S.target_flat.rebind();
     torch::load(*S.actor_opt, (fs::path(ckpt) / "actor_opt.pt").string());
     torch::load(*S.critic_opt, (fs::path(ckpt) / "critic_opt.pt").string());
     torch::load(*S.alpha_opt, (fs::path(ckpt) / "alpha_opt.pt").string());
     torch::load(la, (fs::path(ckpt) / "log_alpha.pt").string());
     torch::load(gen_state, (fs::path(ckpt) / "generator.pt").string());
-  } catch (const c10::Error& e) {
-    throw InputError("checkpoint '" + ckpt + "' cannot be read (" + std::string(e.what_without_backtrace()) +
-                     "); remove it to start over");
+  } catch (const std::exception& e) {
+    throw InputError("checkpoint '" + ckpt + "' cannot be read (" + torch_error_text(e) + "); remove it to start over");
   }
   {
     torch::NoGradGuard g;
@@ -1117,17 +1127,17 @@ void DdtLearner::load(const std::string& dir) try {
   state_->critics->eval();
   try {
     torch::load(state_->actor, weights.string());  // a size mismatch (other obs/action dims) throws here
-  } catch (const c10::Error& e) {
+  } catch (const std::exception& e) {
     throw InputError(std::string(method_name(method_)) + " model '" + weights.string() +
-                     "' cannot be read: " + std::string(e.what_without_backtrace()));
+                     "' cannot be read: " + torch_error_text(e));
   }
   critics_loaded_ = false;
   if (with_critics) {
     try {
       torch::load(state_->critics, critic_weights.string());
-    } catch (const c10::Error& e) {
+    } catch (const std::exception& e) {
       throw InputError(std::string(method_name(method_)) + " checkpoint critics '" + critic_weights.string() +
-                       "' cannot be read: " + std::string(e.what_without_backtrace()));
+                       "' cannot be read: " + torch_error_text(e));
     }
     critics_loaded_ = true;
   }

@@ -14,6 +14,8 @@
 
 namespace osil::ddt {
 
+class FlatParameters;
+
 /// Version of the saved network layout (2: ensemble layers, weights [E, out, in]; the critics are one two-member
 /// module). Models and checkpoints of another format are refused with a message.
 constexpr int kNetworkFormat = 2;
@@ -115,8 +117,9 @@ DdtConfig ddt_preset(const std::string& budget, int64_t obs_dim, int64_t act_dim
 /// and "obstacles-bc" (it plus end_flag=1 bc_weight=1 bc_rows=nearest, the configuration that reaches
 /// single-map/obstacles/coords' target; docs/ddt.md). Throws InputError for an unknown name.
 std::vector<std::pair<std::string, std::string>> ddt_recipe(const std::string& name);
-/// The actor's (and the critics') optimiser of the configuration: c.optimizer at c.lr, with c.weight_decay.
-std::unique_ptr<torch::optim::Optimizer> make_optimizer(const std::vector<torch::Tensor>& params, const DdtConfig& c);
+/// The actor's (and the critics') optimiser of the configuration: c.optimizer at c.lr, with c.weight_decay, stepping
+/// the parameters' flat buffer (ddt/flat_parameters.h).
+std::unique_ptr<torch::optim::Optimizer> make_optimizer(FlatParameters& flat, const DdtConfig& c);
 /// What makes a kit learner what it is, applied over a budget preset: dcrl and trans4osil get the transformer trunk,
 /// cbmrl the GRU trunk, all of them dot-product scores, and the RL ones the task reward on the authors' scale.
 void apply_method_preset(DdtConfig& c, Method method);

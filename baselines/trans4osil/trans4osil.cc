@@ -14,6 +14,7 @@
 #include "ddt/batch.h"
 #include "ddt/checkpoint.h"
 #include "ddt/curve.h"
+#include "ddt/flat_parameters.h"
 #include "ddt/torch_file.h"
 #include "suites/core/error.h"
 #include "suites/core/rng.h"
@@ -29,6 +30,7 @@ using ddt::DemoTensors;
 
 struct Trans4osilLearner::BcState {
   Actor actor{nullptr};
+  ddt::FlatParameters flat;  ///< The actor's parameters in one buffer (ddt/flat_parameters.h).
   std::unique_ptr<torch::optim::Optimizer> opt;
   at::Generator gen;  ///< Dropout masks and (bc_target=sample) the policy noise.
   Rng rng;            ///< Which demos and rows form each batch.
@@ -41,7 +43,8 @@ struct Trans4osilLearner::BcState {
     torch::manual_seed(seed);  // parameter initialisation
     actor = Actor(c.actor);
     actor->trunk->dropout->generator = &gen;
-    opt = ddt::make_optimizer(actor->parameters(), c);
+    flat = ddt::FlatParameters(actor->parameters(), true);
+    opt = ddt::make_optimizer(flat, c);
   }
 };
 
@@ -126,6 +129,7 @@ void Trans4osilLearner::train(const TrainContext& ctx) {
     torch::Tensor gen_state;
     try {
       torch::load(S.actor, (fs::path(ckpt) / "actor.pt").string());
+      S.flat.rebind();
       torch::load(*S.opt, (fs::path(ckpt) / "actor_opt.pt").string());
       torch::load(gen_state, (fs::path(ckpt) / "generator.pt").string());
       S.gen.set_state(gen_state);
