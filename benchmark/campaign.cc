@@ -117,7 +117,8 @@ RunRequest request_for(const PlanCell& pc, const std::string& out_dir) {
 
 PlanFile read_plan_file(const std::string& path) {
   const json j = read_json_file(path);
-  if (!j.is_object() || j.value("kind", "") != "osil-bench-plan") bad_plan(path, "kind is not 'osil-bench-plan'");
+  if (string_field(j, "kind") != "osil-bench-plan") bad_plan(path, "kind is not 'osil-bench-plan'");
+  if (j.contains("description") && !j["description"].is_string()) bad_plan(path, "field 'description' must be text");
   if (!j.contains("protocol_version") || !j["protocol_version"].is_number_integer())
     bad_plan(path, "field 'protocol_version' is missing");
   if (j["protocol_version"].get<int>() != kProtocolVersion)
@@ -127,7 +128,7 @@ PlanFile read_plan_file(const std::string& path) {
     bad_plan(path, "field 'out' (the output folder its paths live under) is missing");
   if (!j.contains("cells") || !j["cells"].is_array()) bad_plan(path, "field 'cells' must be an array");
   PlanFile pf;
-  pf.description = j.value("description", "");
+  pf.description = string_field(j, "description");
   pf.out_dir = j["out"].get<std::string>();
   for (size_t i = 0; i < j["cells"].size(); ++i) pf.cells.push_back(cell_from_json(path, i, j["cells"][i]));
   const std::string prefix = (std::filesystem::path(pf.out_dir) / "").string();
@@ -184,7 +185,7 @@ std::string cell_missing_reason(const PlanCell& pc) {
   } catch (const InputError& e) {
     return std::string("unreadable run file (") + e.what() + ")";
   }
-  if (!r.is_object() || r.value("status", "") != "ok") return "the run file's status is not ok";
+  if (string_field(r, "status") != "ok") return "the run file's status is not ok";
   if (!r.contains("spec") || !r["spec"].is_object()) return "the run file has no spec";
   const json& s = r["spec"];
   if (s.contains("model")) return "the run file scores a saved model, not a training of this cell";
@@ -193,7 +194,7 @@ std::string cell_missing_reason(const PlanCell& pc) {
                         : std::string("the run file's ") + field + " is " + have.dump() + ", the plan's " + want.dump();
   };
   const std::string hash =
-      s.contains("plan_config_hash") ? s.value("plan_config_hash", "") : s.value("learner_config_hash", "");
+      s.contains("plan_config_hash") ? string_field(s, "plan_config_hash") : string_field(s, "learner_config_hash");
   for (const std::string& why :
        {differs("learner", s.value("learner", json()), c.learner),
         differs("variant", s.value("variant", json("")), c.variant),

@@ -16,6 +16,7 @@
 #include "benchmark/provenance.h"
 #include "metrics/leaderboard.h"
 #include "suites/core/error.h"
+#include "suites/core/io.h"
 #include "suites/core/rng.h"
 #include "suites/core/rollout.h"
 
@@ -319,7 +320,7 @@ int run(const RunRequest& req, std::string* table_out) {
     if (req.force || !std::filesystem::exists(c.path)) return false;
     try {
       const json r = read_json_file(c.path);
-      return r.value("cell_id", "") == c.cell_id && r.value("status", "") == "ok";
+      return string_field(r, "cell_id") == c.cell_id && string_field(r, "status") == "ok";
     } catch (const InputError&) {
       return false;  // unreadable: run it again (the write is atomic, so this is a foreign file)
     }

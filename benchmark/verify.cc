@@ -72,15 +72,15 @@ VerifyReport verify_runs(const VerifyOptions& options) {
       problem(e.what());
       continue;
     }
-    if (!r.is_object() || r.value("kind", "") != "osil-bench-run") continue;  // a summary or another file
+    if (string_field(r, "kind") != "osil-bench-run") continue;  // a summary or another file
     ++report.files;
     // Schema version 1 (protocol 1's development runs) predates the published schema; the rest is checked alike.
     if (r.value("schema_version", 0) == metrics::kRunSchemaVersion)
       for (const std::string& e : metrics::validate_schema(r, schema)) problem("schema: " + e);
     else
       ++report.unversioned;
-    if (r.value("status", "") != "ok") {
-      problem("status is '" + r.value("status", "") + "', not ok");
+    if (string_field(r, "status") != "ok") {
+      problem("status is " + (r.contains("status") ? r["status"].dump() : std::string("missing")) + ", not ok");
       continue;
     }
     try {
@@ -105,23 +105,25 @@ VerifyReport verify_runs(const VerifyOptions& options) {
       // saw the env; a learner that resolves options at setup (DDT's position prior) or a --model run records the
       // resolved or trained one, whose hash then differs from plan_config_hash: those ids cannot be recomputed.
       const json& config = spec.at("learner_config");
-      if (hex64(fnv1a64(config.dump())) == spec.value("plan_config_hash", "")) {
+      if (hex64(fnv1a64(config.dump())) == string_field(spec, "plan_config_hash")) {
         const json& dataset = r.at("dataset");
-        const std::string source = dataset.value("source", "generated");
+        const std::string source = string_field(dataset, "source", "generated");
         ++report.cell_ids_checked;
-        const std::string want = cell_id({spec.at("suite"), setting, spec.at("setting_config"), spec.at("learner"),
-                                          config, run_seed, spec.at("budget"), r.at("protocol").at("version"),
-                                          spec.at("splits"), source == "generated" ? dataset.at("seed") : json(source),
-                                          r.at("provenance").at("producer").at("git_commit"), spec.value("variant", ""),
-                                          spec.contains("model") ? spec["model"].at("path").get<std::string>() : ""});
-        if (r.value("cell_id", "") != want)
-          problem("cell_id " + r.value("cell_id", "") + " is not what its recorded configuration gives (" + want + ")");
+        const std::string want =
+            cell_id({spec.at("suite"), setting, spec.at("setting_config"), spec.at("learner"), config, run_seed,
+                     spec.at("budget"), r.at("protocol").at("version"), spec.at("splits"),
+                     source == "generated" ? dataset.at("seed") : json(source),
+                     r.at("provenance").at("producer").at("git_commit"), string_field(spec, "variant"),
+                     spec.contains("model") ? spec["model"].at("path").get<std::string>() : ""});
+        if (string_field(r, "cell_id") != want)
+          problem("cell_id " + string_field(r, "cell_id") + " is not what its recorded configuration gives (" + want +
+                  ")");
       }
       // 4. The dataset it ran on is the one its suite generates (the checksum covers every demo and split).
       // Older schema versions ran under an older protocol, whose datasets differ by design (protocol 2 added the
       // val splits), so only current files can be held to today's generator.
       const bool current = r.value("schema_version", 0) == metrics::kRunSchemaVersion;
-      if (options.datasets && current && r.at("dataset").value("source", "generated") == "generated") {
+      if (options.datasets && current && string_field(r.at("dataset"), "source", "generated") == "generated") {
         const json& dataset = r.at("dataset");
         const std::string key = spec.at("suite").get<std::string>() + "|" + setting + "|" +
                                 std::to_string(dataset.at("seed").get<uint64_t>()) + "|" +
@@ -134,8 +136,8 @@ VerifyReport verify_runs(const VerifyOptions& options) {
           it = dataset_checksums.emplace(key, dataset_to_json(d).at("checksum").get<std::string>()).first;
           ++report.datasets_checked;
         }
-        if (dataset.value("checksum", "") != it->second)
-          problem("dataset checksum " + dataset.value("checksum", "") + " differs from the regenerated dataset's " +
+        if (string_field(dataset, "checksum") != it->second)
+          problem("dataset checksum " + string_field(dataset, "checksum") + " differs from the regenerated dataset's " +
                   it->second + " (the suite's generator changed since this run)");
       }
     } catch (const std::exception& e) {

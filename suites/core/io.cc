@@ -136,7 +136,79 @@ bool strings_are_utf8(const json& j) {
 
 }  // namespace
 
+namespace {
+
+// One walk over a CBOR item's headers (RFC 8949), iterative, before nlohmann's reader sees it. That reader recurses
+// once per chunk of an indefinite-length string without calling the SAX handler, so a run of 0x5f bytes overflowed
+// the stack whatever DepthLimitedSax allows. Here a chunk must be a definite-length string of the string's own
+// major type (as RFC 8949 3.2.3 requires), containers nest at most kMaxDepth deep, and every length fits the file.
+// Returns what is wrong, or "" when the structure is sound (values are left to the reader).
+std::string cbor_structure_problem(const std::string& bytes) {
+  struct Open {
+    int major;  // 2, 3 (indefinite string), 4 (array), 5 (map)
+    bool indefinite;
+    uint64_t remaining;  // items still to come, for definite containers
+  };
+  std::vector<Open> open;
+  size_t at = 0;
+  const size_t n = bytes.size();
+  const auto byte = [&](size_t i) { return static_cast<uint8_t>(bytes[i]); };
+  while (true) {
+    if (at >= n) return "it ends inside an item";
+    const uint8_t initial = byte(at++);
+    const int major = initial >> 5, info = initial & 31;
+    uint64_t arg = static_cast<uint64_t>(info);
+    if (info == 31) {
+      if (major == 7) {  // "break": closes the innermost indefinite item
+        if (open.empty() || !open.back().indefinite) return "a break code outside an indefinite-length item";
+        open.pop_back();
+      } else if (major < 2 || major == 6) {
+        return "an indefinite length on an integer or tag";
+      } else if (!open.empty() && open.back().indefinite && open.back().major <= 3) {
+        return "an indefinite-length chunk inside an indefinite-length string";
+      } else {
+        if (open.size() >= static_cast<size_t>(DepthLimitedSax::kMaxDepth))
+          return "it nests deeper than " + std::to_string(DepthLimitedSax::kMaxDepth) + " levels";
+        open.push_back({major, true, 0});
+        continue;  // the item is complete at its break
+      }
+    } else {
+      if (info >= 28) return "a reserved length code";
+      if (info >= 24) {
+        const size_t width = size_t{1} << (info - 24);
+        if (n - at < width) return "it ends inside a length";
+        arg = 0;
+        for (size_t k = 0; k < width; ++k) arg = arg << 8 | byte(at + k);
+        at += width;
+      }
+      if (!open.empty() && open.back().indefinite && open.back().major <= 3 && major != open.back().major)
+        return "a chunk of another type inside an indefinite-length string";
+      if (major == 2 || major == 3) {
+        if (arg > n - at) return "a string longer than the file";
+        at += static_cast<size_t>(arg);
+      } else if (major == 4 || major == 5) {
+        if (arg > n - at) return "a container with more items than the file has bytes";
+        if (arg > 0) {
+          if (open.size() >= static_cast<size_t>(DepthLimitedSax::kMaxDepth))
+            return "it nests deeper than " + std::to_string(DepthLimitedSax::kMaxDepth) + " levels";
+          open.push_back({major, false, major == 5 ? 2 * arg : arg});
+          continue;
+        }
+      } else if (major == 6) {
+        continue;  // a tag prefixes the next item, which completes it
+      }
+    }
+    // An item is complete: count it against the definite containers it closes.
+    while (!open.empty() && !open.back().indefinite && --open.back().remaining == 0) open.pop_back();
+    if (open.empty()) return "";
+  }
+}
+
+}  // namespace
+
 json parse_cbor(const std::string& bytes, const std::string& what) {
+  const std::string problem = cbor_structure_problem(bytes);
+  if (!problem.empty()) throw InputError(what + " is not valid CBOR (" + problem + ")");
   json j = parse_limited(bytes, what, json::input_format_t::cbor);
   // CBOR's reader does not check that text is UTF-8; JSON output (and every checksum) needs it to be.
   if (!strings_are_utf8(j)) throw InputError(what + " contains a string that is not valid UTF-8");
@@ -159,9 +231,12 @@ std::string data_path(const std::string& name, const std::string& in_source) {
     const fs::path dir = holder.parent_path();
     const std::string leaf = dir.filename().string();
     fs::path prefix;
-    if (leaf == "bin") prefix = dir.parent_path();
-    else if (leaf == "dist-packages" || leaf == "site-packages") prefix = dir.parent_path().parent_path().parent_path();
-    else continue;
+    if (leaf == "bin")
+      prefix = dir.parent_path();
+    else if (leaf == "dist-packages" || leaf == "site-packages")
+      prefix = dir.parent_path().parent_path().parent_path();
+    else
+      continue;
     const fs::path installed = prefix / "share" / "osil_bench" / name;
     if (fs::exists(installed, ec)) return installed.string();
   }
@@ -217,6 +292,12 @@ void write_json_file(const std::string& path, const json& j, int indent) {
   } else {
     write_file_atomic(path, j.dump(indent) + "\n");
   }
+}
+
+std::string string_field(const json& j, const std::string& key, const std::string& fallback) {
+  if (!j.is_object()) return fallback;
+  const auto it = j.find(key);
+  return it != j.end() && it->is_string() ? it->get<std::string>() : fallback;
 }
 
 json read_json_file(const std::string& path) {

@@ -32,6 +32,9 @@ bool is_cbor_path(const std::string& path);
 void write_json_file(const std::string& path, const json& j, int indent = 1);
 /// Parses JSON or CBOR (by extension); a parse error becomes an InputError naming the file and the position.
 json read_json_file(const std::string& path);
+/// j[key] when j is an object whose `key` holds a string, else `fallback`. For fields of outside files, where
+/// json::value throws a type_error on a field of another type (or on a j that is not an object).
+std::string string_field(const json& j, const std::string& key, const std::string& fallback = "");
 /// Creates a folder and its parents; throws InputError on failure.
 void make_dirs(const std::string& path);
 

@@ -103,6 +103,13 @@ TEST(Campaign, BadPlanFilesAreRefusedNamingTheField) {
   j = good;
   j["cells"][0]["learner_options"] = json::array({"novalue"});
   refused(j, "key=value");
+  // Text fields of another type are named too, not left to json's type_error.
+  j = good;
+  j["kind"] = json::object();
+  refused(j, "kind");
+  j = good;
+  j["description"] = 3;
+  refused(j, "'description'");
 }
 
 TEST(Campaign, RunsMissingCellsOnceAndRerunsOnlyWhatIsMissingOrOfAnotherConfiguration) {

@@ -88,6 +88,12 @@ TEST(Runner, FinishedCellsAreSkippedOnARerun) {
   json a = json::parse(bytes), b = read_json_file(cells[1].path);
   EXPECT_EQ(a["metrics"], b["metrics"]);
   EXPECT_EQ(a["episodes"], b["episodes"]);
+  // A foreign JSON file at a cell's path (an array, or fields of other types) is not a finished cell: it is run again.
+  write_file_atomic(cells[0].path, "[]");
+  write_file_atomic(cells[1].path, R"({"cell_id": 3, "status": {}})");
+  ASSERT_EQ(run(smoke_request(out)), 0);
+  EXPECT_EQ(read_json_file(cells[0].path)["status"], "ok");
+  EXPECT_EQ(read_json_file(cells[1].path)["episodes"], a["episodes"]);
 }
 
 TEST(Runner, EpisodeSeedsAreSharedAcrossLearners) {

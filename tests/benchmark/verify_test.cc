@@ -97,8 +97,13 @@ TEST(Verify, CatchesSeedsCellIdsAndDatasets) {
   // converted to an integer, undefined behaviour).
   EXPECT_TRUE(mentions(verify_edited("float-seed", [](json& j) { j["episodes"]["seed"][0] = 1.0e29; }), "seed"));
   EXPECT_TRUE(mentions(verify_edited("float-demo", [](json& j) { j["episodes"]["demo"][0] = -3.5; }), "demo"));
-  EXPECT_TRUE(mentions(verify_edited("float-dataset-seed", [](json& j) { j["dataset"]["seed"] = 1.0e30; }),
-                       "dataset.seed"));
+  EXPECT_TRUE(
+      mentions(verify_edited("float-dataset-seed", [](json& j) { j["dataset"]["seed"] = 1.0e30; }), "dataset.seed"));
+  // Text fields of another type are problems of that file, not an exception out of verify (found by the hour-long
+  // fuzz_run_file: a status that was an object ended the process with json's type_error).
+  EXPECT_TRUE(mentions(verify_edited("object-status", [](json& j) { j["status"] = json::object(); }), "status is {}"));
+  EXPECT_TRUE(mentions(verify_edited("number-cell-id", [](json& j) { j["cell_id"] = 7; }), "cell_id"));
+  EXPECT_EQ(verify_edited("array-kind", [](json& j) { j["kind"] = json::array(); }).files, 0);
 }
 
 TEST(Verify, IgnoresOtherFilesAndRejectsMissingPaths) {

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "suites/core/error.h"
+#include "suites/core/io.h"
 #include "suites/vpam/vpam_suite.h"
 
 namespace osil::vpam {
@@ -206,6 +207,21 @@ TEST(Dataset, HugeClaimedSizesAreRefusedBeforeAnythingIsAllocated) {
       EXPECT_NE(std::string(e.what()).find("deeper than"), std::string::npos) << e.what();
     }
   }
+  // Indefinite-length byte and text strings nested 100,000 deep (found by the hour-long fuzz_dataset: nlohmann's
+  // reader recurses once per chunk, below the depth limit's reach). A chunked string of the right kind still reads.
+  for (const char nested : {'\x5f', '\x7f'}) {
+    const std::string deep = temp_path("chunks.cbor");
+    write_file_atomic(deep, std::string(100000, nested));
+    try {
+      load_dataset(deep);
+      ADD_FAILURE() << "nested indefinite strings were accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("indefinite-length"), std::string::npos) << e.what();
+    }
+  }
+  const std::string chunked = temp_path("chunked.cbor");
+  write_file_atomic(chunked, std::string("\xa1\x61\x61\x7f\x61x\x61y\xff", 9));  // {"a": "x" "y"}
+  EXPECT_EQ(read_json_file(chunked), json({{"a", "xy"}}));
   refused([](json& j) { j["demos"][0]["length"] = 1000000000; }, "demos[0].states");
   refused([](json& j) { j["obs_dim"] = 1000000000000000ull; }, "demos[0].states[0]");
   refused([](json& j) { j["demos"][0]["length"] = 1ll << 40; }, "demos[0].length");
