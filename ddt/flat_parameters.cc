@@ -97,6 +97,7 @@ void soft_update(FlatParameters& target, const FlatParameters& source, double ta
   target.data().mul_(1.0 - tau).add_(source.data(), tau);
 }
 
+// The optimiser `Opt` (torch::optim::Adam or RMSprop) stepping a FlatParameters buffer.
 template <class Opt>
 class FlatOptimizer final : public Opt {
  public:

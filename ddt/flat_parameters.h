@@ -27,7 +27,6 @@ class FlatParameters {
   const torch::Tensor& data() const { return data_; }
   const std::vector<torch::Tensor>& params() const { return params_; }
   int64_t offset(size_t i) const { return offsets_[i]; }
-  bool empty() const { return params_.empty(); }
 
   /// Copies every parameter's current value into the buffer and points it back there. torch::load gives each
   /// parameter its own storage, so call this after loading weights into the module.
@@ -44,12 +43,8 @@ class FlatParameters {
 /// target := (1 - tau) target + tau source, on two buffers of the same layout.
 void soft_update(FlatParameters& target, const FlatParameters& source, double tau);
 
-/// The optimiser `Opt` (torch::optim::Adam or RMSprop) stepping a FlatParameters buffer. It saves and loads the
-/// per-tensor format of `Opt` over the module's own parameters, so checkpoints are interchangeable with it.
-template <class Opt>
-class FlatOptimizer;
-
-/// c.optimizer over a flat buffer: Adam or RMSprop at lr with weight decay.
+/// `optimizer` (adam or rmsprop) at lr with weight decay, stepping a flat buffer. It saves and loads the per-tensor
+/// format of LibTorch's optimiser over the module's own parameters, so checkpoints are interchangeable with it.
 std::unique_ptr<torch::optim::Optimizer> make_flat_optimizer(FlatParameters& flat, const std::string& optimizer,
                                                              double lr, double weight_decay);
 

@@ -485,10 +485,4 @@ void hard_update(torch::nn::Module& target, const torch::nn::Module& source) {
   for (size_t i = 0; i < t.size(); ++i) t[i].copy_(s[i]);
 }
 
-void soft_update(torch::nn::Module& target, const torch::nn::Module& source, double tau) {
-  torch::NoGradGuard guard;
-  auto t = target.parameters(), s = source.parameters();
-  for (size_t i = 0; i < t.size(); ++i) t[i].mul_(1.0 - tau).add_(s[i], tau);
-}
-
 }  // namespace osil::ddt

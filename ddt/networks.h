@@ -278,7 +278,5 @@ void use_one_thread();
 
 /// Copies parameters and buffers (targets := sources).
 void hard_update(torch::nn::Module& target, const torch::nn::Module& source);
-/// target := (1 - tau) target + tau source.
-void soft_update(torch::nn::Module& target, const torch::nn::Module& source, double tau);
 
 }  // namespace osil::ddt
