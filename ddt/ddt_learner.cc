@@ -403,6 +403,7 @@ std::vector<int64_t> observation_position_dims(const TaskSpaces& spaces) {
 void DdtLearner::setup(const TaskSpaces& spaces) {
   Learner::setup(spaces);
   use_one_thread();
+  retain_freed_memory();
   const int64_t od = static_cast<int64_t>(spaces.observation.dim()), ad = static_cast<int64_t>(spaces.action.dim());
   // The preset and the options were applied by set_budget / set_options; only the sizes come from the task.
   config_.actor.obs_dim = config_.critic.obs_dim = od;

@@ -3,6 +3,9 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 #include <dlfcn.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include <cmath>
 
@@ -477,6 +480,16 @@ void use_one_thread() {
   torch::set_num_threads(1);
   using SetThreads = void (*)(int);
   if (auto f = reinterpret_cast<SetThreads>(::dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) f(1);
+}
+
+void retain_freed_memory() {
+#ifdef __GLIBC__
+  // A fixed mmap threshold at glibc's maximum (32 MiB on 64-bit) puts every tensor of an update on the heap, and a
+  // trim threshold above any training's footprint keeps the heap's freed top. Setting either turns off glibc's
+  // dynamic thresholds, so both are set.
+  mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
 }
 
 void hard_update(torch::nn::Module& target, const torch::nn::Module& source) {

@@ -276,6 +276,12 @@ TORCH_MODULE(Critic);
 /// libopenblas0-pthread, which ignores torch::set_num_threads; two spinning pools on 2 vCPUs measured 2-3x slower).
 void use_one_thread();
 
+/// Keeps memory that a training frees for its next update instead of returning it to the kernel. glibc's defaults
+/// give large blocks back (mmap'ed tensors, a trimmed heap top) and fault them in again, zero-filled, at the next
+/// update: with demos of 100-250 steps (the MuJoCo suites) that was over half of an update's time. The math is
+/// unchanged; resident memory stays at the training's peak. No effect on other C libraries.
+void retain_freed_memory();
+
 /// Copies parameters and buffers (targets := sources).
 void hard_update(torch::nn::Module& target, const torch::nn::Module& source);
 

@@ -31,6 +31,7 @@ DdtConfig method_config(Method method, const std::string& budget) {
 // One SAC update of ddt, dcrl or cbmrl at a budget: the preset's batch and demos per batch, demos of 40 steps.
 void BM_KitSacUpdate(benchmark::State& state, Method method, const std::string& budget) {
   use_one_thread();
+  retain_freed_memory();
   DdtLearner learner;
   const DdtConfig c = method_config(method, budget);
   learner.set_config(c);
@@ -42,6 +43,7 @@ void BM_KitSacUpdate(benchmark::State& state, Method method, const std::string& 
 // One BC update of trans4osil at a budget (the same batch and demos per batch).
 void BM_Trans4osilUpdate(benchmark::State& state, const std::string& budget) {
   use_one_thread();
+  retain_freed_memory();
   osil::baselines::Trans4osilLearner learner;
   learner.set_budget(osil::parse_budget(budget));
   learner.setup(vpam_like_spaces());
@@ -72,6 +74,7 @@ OSIL_KIT_UPDATES(paper, 3);
 // for the transformer and GRU trunks.
 void BM_KitImitatorStep(benchmark::State& state, Method method, const std::string& budget) {
   use_one_thread();
+  retain_freed_memory();
   torch::manual_seed(0);
   const DdtConfig c = method_config(method, budget);
   Actor actor(c.actor);

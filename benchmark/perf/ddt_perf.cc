@@ -22,6 +22,7 @@ NetDef paper_actor() {
 // Actor action latency at paper size, demo of 40 steps cached (the imitator's per-step path).
 void BM_DdtActorActCached(benchmark::State& state) {
   use_one_thread();
+  retain_freed_memory();
   torch::manual_seed(0);
   Actor actor(paper_actor());
   c10::InferenceMode guard;
@@ -35,6 +36,7 @@ BENCHMARK(BM_DdtActorActCached)->Unit(benchmark::kMicrosecond);
 // The imitator's per-step path: the same actor on Eigen (FastActor), demo of 40 steps projected once.
 void BM_DdtFastActorAct(benchmark::State& state) {
   use_one_thread();
+  retain_freed_memory();
   torch::manual_seed(0);
   Actor actor(paper_actor());
   const auto demo_s = torch::randn({40, 10}), demo_a = torch::randn({40, 2});
@@ -51,6 +53,7 @@ BENCHMARK(BM_DdtFastActorAct)->Unit(benchmark::kMicrosecond);
 // Forward + backward of the actor trunk on a batch of G demos x M queries, grouped vs naive attention.
 void trunk_fwd_bwd(benchmark::State& state, bool naive) {
   use_one_thread();
+  retain_freed_memory();
   torch::manual_seed(0);
   const int64_t G = state.range(0), M = 256 / G, L = 40;
   DemoTransformer trunk(paper_actor());
@@ -75,19 +78,20 @@ namespace {
 // `demo_steps` steps (40 unless said), at each preset; `variant` changes the preset's configuration (an option's cost).
 using ConfigVariant = void (*)(osil::ddt::DdtConfig&);
 void BM_DdtSacUpdate(benchmark::State& state, const std::string& preset, int demos_per_batch,
-                     ConfigVariant variant = nullptr, int demo_steps = 40) {
+                     ConfigVariant variant = nullptr, int demo_steps = 40, int obs_dim = 10, int act_dim = 2) {
   use_one_thread();
+  retain_freed_memory();
   osil::ddt::DdtLearner learner;
-  osil::ddt::DdtConfig c = osil::ddt::ddt_preset(preset, 10, 2);
+  osil::ddt::DdtConfig c = osil::ddt::ddt_preset(preset, obs_dim, act_dim);
   if (variant) variant(c);
   c.batch = state.range(0);
   c.demos_per_batch = demos_per_batch;
   learner.set_config(c);
   osil::TaskSpaces spaces;
-  spaces.observation.low.assign(10, 0.0f);
-  spaces.observation.high.assign(10, 1.0f);
-  spaces.action.low.assign(2, -1.0f);
-  spaces.action.high.assign(2, 1.0f);
+  spaces.observation.low.assign(static_cast<size_t>(obs_dim), 0.0f);
+  spaces.observation.high.assign(static_cast<size_t>(obs_dim), 1.0f);
+  spaces.action.low.assign(static_cast<size_t>(act_dim), -1.0f);
+  spaces.action.high.assign(static_cast<size_t>(act_dim), 1.0f);
   learner.setup(spaces);
   learner.prepare_synthetic(demos_per_batch, demo_steps, 1);
   for (auto _ : state) learner.update_once();
@@ -133,6 +137,17 @@ BENCHMARK_CAPTURE(BM_DdtSacUpdate, quick, std::string("quick"), 4)
     ->Arg(512)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(20);
+// The quick preset at the Meta-World-like tasks' shapes: 39 observation and 4 action dimensions, demos of 150 steps
+// (the horizon; the longest demo of a batch sets its padded length).
+BENCHMARK_CAPTURE(BM_DdtSacUpdate, quick_metaworld, std::string("quick"), 4, nullptr, 150, 39, 4)
+    ->Arg(256)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(10);
+// The same with demos of 100 steps (Pusher's horizon; 23 observation and 7 action dimensions).
+BENCHMARK_CAPTURE(BM_DdtSacUpdate, quick_pusher, std::string("quick"), 4, nullptr, 100, 23, 7)
+    ->Arg(256)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(10);
 // The quick preset with critic_trunk=separate (the presets share the twin critics' trunk).
 BENCHMARK_CAPTURE(BM_DdtSacUpdate, quick_separate_critic_trunks, std::string("quick"), 4,
                   [](osil::ddt::DdtConfig& c) { c.critic.shared_trunk = false; })
