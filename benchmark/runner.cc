@@ -179,6 +179,7 @@ std::vector<metrics::EpisodeRecord> evaluate(const Suite& suite, const std::stri
         rec.demo = demo->id;
         rec.episode = e;
         rec.seed = spec.seed;
+        rec.world = demo->variant.world;
         // VPAM places its obstacles at reset; the MuJoCo disturbances happen during the episode (a drop, a push):
         // an episode is disturbed when either happened.
         rec.disturbances = std::max(out.disturbances_at_reset, out.disturbances);

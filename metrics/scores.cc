@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "metrics/scores.h"
 
+#include <algorithm>
 #include <limits>
 #include <map>
 
@@ -66,6 +67,11 @@ json episodes_to_json(const std::vector<EpisodeRecord>& episodes) {
     j["steps"].push_back(e.steps);
     j["disturbances"].push_back(e.disturbances);
   }
+  if (!episodes.empty() &&
+      std::all_of(episodes.begin(), episodes.end(), [](const EpisodeRecord& e) { return e.world >= 0; })) {
+    json& w = j["world"] = json::array();
+    for (const EpisodeRecord& e : episodes) w.push_back(e.world);
+  }
   return j;
 }
 
@@ -89,6 +95,9 @@ std::vector<EpisodeRecord> episodes_from_json(const json& j) {
     const size_t n = j.at("split").size();
     for (const char* k : {"demo", "episode", "seed", "success", "death", "timeout", "return", "steps", "disturbances"})
       if (j.at(k).size() != n) throw InputError(std::string("episode column '") + k + "' has the wrong length");
+    const bool has_world = j.contains("world");
+    if (has_world && (!j["world"].is_array() || j["world"].size() != n))
+      throw InputError("episode column 'world' has the wrong length");
     for (size_t i = 0; i < n; ++i) {
       EpisodeRecord e;
       constexpr int64_t kIntMax = std::numeric_limits<int>::max();
@@ -106,6 +115,7 @@ std::vector<EpisodeRecord> episodes_from_json(const json& j) {
       e.ret = j["return"][i].get<double>();
       e.steps = static_cast<int>(integer_cell(j["steps"][i], "steps", i, 0, kIntMax));
       e.disturbances = static_cast<int>(integer_cell(j["disturbances"][i], "disturbances", i, 0, kIntMax));
+      if (has_world) e.world = static_cast<int>(integer_cell(j["world"][i], "world", i, 0, kIntMax));
       out.push_back(e);
     }
   } catch (const json::exception& ex) {

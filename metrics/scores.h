@@ -19,13 +19,17 @@ struct EpisodeRecord {
   double ret = 0.0;  ///< Undiscounted task return.
   int steps = 0;
   int disturbances = 0;  ///< VPAM: obstacles placed.
+  /// The demo's world (Variant::world): VPAM's map, the multi-task setting's task; -1 where a run file predates the
+  /// column (it is optional in the episode table).
+  int world = -1;
 };
 
 /// Conditions an episode falls in: "all", and "disturbed" (>= 1 disturbance) or "undisturbed".
 /// Returns {split: {condition: {episodes, success_rate, death_rate, timeout_rate, return_mean, steps_mean,
 /// success_steps_mean, disturbances_mean}}}.
 json summarize(const std::vector<EpisodeRecord>& episodes);
-/// Column-wise episode table (compact in JSON) and back.
+/// Column-wise episode table (compact in JSON) and back. The "world" column is written when every episode has one
+/// and read when present.
 json episodes_to_json(const std::vector<EpisodeRecord>& episodes);
 std::vector<EpisodeRecord> episodes_from_json(const json& j);
 

@@ -8,6 +8,7 @@
 
 #include "metrics/leaderboard.h"
 #include "metrics/schema.h"
+#include "metrics/scores.h"
 #include "suites/core/error.h"
 #include "suites/vpam/vpam_suite.h"
 
@@ -286,6 +287,41 @@ TEST(Runner, RecordsDisturbancesThatHappenDuringTheEpisode) {
   ASSERT_TRUE(seen.contains("disturbed")) << seen.dump();
   EXPECT_EQ(seen["disturbed"]["episodes"], seen["all"]["episodes"]);  // replay lifts the box every time
   EXPECT_EQ(seen["disturbed"]["success_rate"], 0.0);                  // and cannot grasp it again
+}
+
+// Each episode records its demo's world (VPAM's map here), so a per-map or per-task breakdown needs no dataset.
+TEST(Runner, RecordsEachEpisodesWorld) {
+  const std::string out = fresh_dir("worlds");
+  RunRequest r = smoke_request(out);
+  r.settings = {"multi-map/no-obstacles/coords"};
+  r.seeds = 1;
+  ASSERT_EQ(run(r, nullptr), 0);
+  const json j = read_json_file(plan(r).at(0).path);
+  const json& eps = j["episodes"];
+  ASSERT_TRUE(eps.contains("world"));
+  ASSERT_EQ(eps["world"].size(), eps["demo"].size());
+  const Dataset d = vpam::VpamSuite().generate_dataset("multi-map/no-obstacles/coords", 0, "smoke");
+  std::set<int> seen_worlds, new_map_worlds;
+  for (size_t i = 0; i < eps["demo"].size(); ++i) {
+    const int demo = eps["demo"][i].get<int>(), world = eps["world"][i].get<int>();
+    EXPECT_EQ(world, d.demos.at(static_cast<size_t>(demo)).variant.world) << "episode row " << i;
+    if (eps["split"][i] == "seen") seen_worlds.insert(world);
+    if (eps["split"][i] == "new_map") new_map_worlds.insert(world);
+  }
+  EXPECT_GT(seen_worlds.size(), 1u);
+  for (int w : new_map_worlds) EXPECT_EQ(seen_worlds.count(w), 0u) << "new_map's map " << w << " was trained on";
+  // The column round-trips; a table without it (older files) reads as unknown; a bad one is refused.
+  const std::vector<metrics::EpisodeRecord> back = metrics::episodes_from_json(eps);
+  EXPECT_EQ(metrics::episodes_to_json(back), eps);
+  json old = eps;
+  old.erase("world");
+  EXPECT_EQ(metrics::episodes_from_json(old).at(0).world, -1);
+  EXPECT_FALSE(metrics::episodes_to_json(metrics::episodes_from_json(old)).contains("world"));
+  json bad = eps;
+  bad["world"][0] = -2;
+  EXPECT_THROW(metrics::episodes_from_json(bad), InputError);
+  bad["world"] = json::array({0});
+  EXPECT_THROW(metrics::episodes_from_json(bad), InputError);
 }
 
 }  // namespace
