@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <set>
 
 #include "benchmark/claim.h"
 #include "benchmark/provenance.h"
@@ -224,9 +225,26 @@ int run_plan(const PlanRunOptions& options) {
                                       " under this code, the plan has " + pc.cell.learner_config_hash +
                                       " (the learner's defaults changed: write a new plan)");
   }
+  const auto row_of = [&](const PlanCell& pc) {
+    return metrics::learner_label(pc.cell.learner, pc.cell.variant, pc.budget);
+  };
+  for (const std::string& want : options.rows)
+    if (std::none_of(pf.cells.begin(), pf.cells.end(), [&](const PlanCell& pc) { return row_of(pc) == want; })) {
+      std::set<std::string> rows;
+      for (const PlanCell& pc : pf.cells) rows.insert(row_of(pc));
+      throw InputError(
+          "--plan-row '" + want + "': plan '" + options.plan_path +
+          "' has no cell of that row; its rows: " + join(std::vector<std::string>(rows.begin(), rows.end())));
+    }
+  const auto selected = [&](const PlanCell& pc) {
+    return options.rows.empty() ||
+           std::find(options.rows.begin(), options.rows.end(), row_of(pc)) != options.rows.end();
+  };
+  // Shards split the whole plan (so that every worker agrees on them), then the row filter applies.
   std::vector<size_t> order;
   for (size_t i = 0; i < pf.cells.size(); ++i)
-    if (static_cast<int>(i % static_cast<size_t>(options.shard_count)) == options.shard_index) order.push_back(i);
+    if (static_cast<int>(i % static_cast<size_t>(options.shard_count)) == options.shard_index && selected(pf.cells[i]))
+      order.push_back(i);
   // Seed-major, then setting-major (settings in the order the plan first names them): a partial campaign has whole
   // seeds, and within a seed every learner of a setting before the next setting.
   std::map<std::string, size_t> setting_rank;

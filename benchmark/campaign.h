@@ -45,6 +45,9 @@ struct PlanRunOptions {
   bool progress = false;
   bool force = false;    ///< Rerun done cells and ignore other workers' claims.
   bool dry_run = false;  ///< Print the cells that would run, run none.
+  /// Leaderboard rows (learner[+variant][@budget], e.g. ddt+disturbed-10) whose cells to run; empty: every row.
+  /// A machine can then give one learner's row priority (a campaign's headline first) without another plan file.
+  std::vector<std::string> rows;
 };
 
 /// Runs the plan's missing cells one after another, claiming each first. Seed-major order (every cell's seed 0

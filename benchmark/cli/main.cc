@@ -232,6 +232,9 @@ int main(int argc, char** argv) {
                   "Run the cells of this plan file (from `plan --write`) that have no finished run file yet; "
                   "workers claim cells, so any number of runs may share a plan");
   run->add_flag("--dry-run", dry_run, "With --plan: list the cells still to run and why, run none");
+  std::vector<std::string> plan_rows;
+  run->add_option("--plan-row", plan_rows,
+                  "With --plan: run only the cells of this leaderboard row (e.g. ddt+disturbed-10); repeatable");
   bool worker = false;  // set by --jobs for its children: the parent writes the leaderboard once
   run->add_flag("--worker", worker, "")->group("");
   int jobs = 1;
@@ -404,6 +407,7 @@ int main(int argc, char** argv) {
       po.progress = !no_progress;
       po.force = force;
       po.dry_run = dry_run;
+      po.rows = plan_rows;
       RunRequest shard_req;
       parse_shard(shard, shard_req);
       po.shard_index = shard_req.shard_index;
@@ -418,6 +422,7 @@ int main(int argc, char** argv) {
       return failed ? 1 : 0;
     }
     if (dry_run) throw InputError("--dry-run needs --plan");
+    if (!plan_rows.empty()) throw InputError("--plan-row needs --plan");
     if (run->parsed()) {
       RunRequest req = base_request();
       req.dataset_path = dataset_path;

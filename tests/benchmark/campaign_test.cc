@@ -147,6 +147,32 @@ TEST(Campaign, RunsMissingCellsOnceAndRerunsOnlyWhatIsMissingOrOfAnotherConfigur
   EXPECT_EQ(mtime(pf.cells[1].cell.path), first) << "a done cell was rerun";
 }
 
+// --plan-row runs one leaderboard row's cells and leaves the others missing; a row the plan lacks is refused,
+// naming the plan's rows, before anything runs.
+TEST(Campaign, APlanRowRunsOnlyThatRowsCells) {
+  const std::string out = fresh_dir("plan-row"), plan_path = out + "/plan.json";
+  add_to_plan_file(plan_path, replay_request(out, 1), "");
+  RunRequest match = replay_request(out, 1);
+  match.learner = "match";
+  add_to_plan_file(plan_path, match, "");
+  const PlanFile pf = read_plan_file(plan_path);
+  ASSERT_EQ(pf.cells.size(), 4u);
+  PlanRunOptions o;
+  o.plan_path = plan_path;
+  o.rows = {"nearest"};
+  try {
+    run_plan(o);
+    ADD_FAILURE() << "ran a row the plan does not have";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("its rows: match@smoke, replay@smoke"), std::string::npos) << e.what();
+  }
+  for (const PlanCell& c : pf.cells) EXPECT_FALSE(fs::exists(c.cell.path)) << c.cell.path;
+  o.rows = {"match@smoke"};
+  EXPECT_EQ(run_plan(o), 0);
+  for (const PlanCell& c : pf.cells)
+    EXPECT_EQ(cell_missing_reason(c), c.cell.learner == "match" ? "" : "no run file") << c.cell.path;
+}
+
 TEST(Campaign, ALiveClaimIsRespectedAndADeadOneTakenOver) {
   const std::string dir = fresh_dir("claims");
   const std::string out = dir + "/res", plan_path = dir + "/p.plan.json";
