@@ -20,10 +20,11 @@ for suite in gymnasium metaworld; do
     add --learner replay
   fi
   add --learner match
-  # DDT with the MuJoCo suites' robotics reward (its domain preset) and the authors' 10% of disturbed training
-  # episodes, chosen on shelf-place/disturbance's val_demo (docs/results-mujoco.md); the RL baselines' task reward on
-  # the same scale.
-  add --learner ddt --variant disturbed-10 --learner-option disturbed_episodes=0.1
+  # DDT with the MuJoCo suites' robotics reward (its domain preset), the authors' 10% of disturbed training episodes
+  # and the progress bonus paid on termination only, both chosen on val (reacher/no-disturbance and
+  # shelf-place/disturbance, docs/results-mujoco.md); the RL baselines' task reward on the same scale.
+  add --learner ddt --variant disturbed-10-bonus-at-termination --learner-option disturbed_episodes=0.1 \
+    --learner-option progress_bonus_at=termination
   add --learner dcrl --variant critic-ddt --learner-option critic=ddt
   add --learner cbmrl
   add --learner trans4osil
