@@ -228,18 +228,15 @@ int run_plan(const PlanRunOptions& options) {
   const auto row_of = [&](const PlanCell& pc) {
     return metrics::learner_label(pc.cell.learner, pc.cell.variant, pc.budget);
   };
+  std::set<std::string> plan_rows;
+  for (const PlanCell& pc : pf.cells) plan_rows.insert(row_of(pc));
   for (const std::string& want : options.rows)
-    if (std::none_of(pf.cells.begin(), pf.cells.end(), [&](const PlanCell& pc) { return row_of(pc) == want; })) {
-      std::set<std::string> rows;
-      for (const PlanCell& pc : pf.cells) rows.insert(row_of(pc));
+    if (plan_rows.count(want) == 0)
       throw InputError(
           "--plan-row '" + want + "': plan '" + options.plan_path +
-          "' has no cell of that row; its rows: " + join(std::vector<std::string>(rows.begin(), rows.end())));
-    }
-  const auto selected = [&](const PlanCell& pc) {
-    return options.rows.empty() ||
-           std::find(options.rows.begin(), options.rows.end(), row_of(pc)) != options.rows.end();
-  };
+          "' has no cell of that row; its rows: " + join(std::vector<std::string>(plan_rows.begin(), plan_rows.end())));
+  const std::set<std::string> wanted(options.rows.begin(), options.rows.end());
+  const auto selected = [&](const PlanCell& pc) { return wanted.empty() || wanted.count(row_of(pc)) > 0; };
   // Shards split the whole plan (so that every worker agrees on them), then the row filter applies.
   std::vector<size_t> order;
   for (size_t i = 0; i < pf.cells.size(); ++i)
