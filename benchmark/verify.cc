@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <map>
+#include <optional>
 
 #include "benchmark/runner.h"
 #include "metrics/leaderboard.h"
@@ -62,7 +63,13 @@ VerifyReport verify_runs(const VerifyOptions& options) {
           : options.schema_path;
   const json schema = read_json_file(schema_path);
   VerifyReport report;
-  std::map<std::string, std::string> dataset_checksums;  // "suite|setting|seed|scale" -> regenerated checksum
+  // What a run is checked against, per regenerated dataset ("suite|setting|seed|scale"): its checksum, and each
+  // split's demo ids with each demo's world (kept instead of the dataset, whose demos can take hundreds of MB).
+  struct RegeneratedDataset {
+    std::string checksum;
+    std::map<std::string, std::map<int, int>> split_worlds;  // split -> demo id -> Variant::world
+  };
+  std::map<std::string, RegeneratedDataset> datasets;
   for (const std::string& file : run_files(options.paths)) {
     const auto problem = [&](const std::string& what) { report.problems.push_back(file + ": " + what); };
     json r;
@@ -128,17 +135,49 @@ VerifyReport verify_runs(const VerifyOptions& options) {
         const std::string key = spec.at("suite").get<std::string>() + "|" + setting + "|" +
                                 std::to_string(dataset.at("seed").get<uint64_t>()) + "|" +
                                 dataset.at("scale").get<std::string>();
-        auto it = dataset_checksums.find(key);
-        if (it == dataset_checksums.end()) {
+        auto it = datasets.find(key);
+        if (it == datasets.end()) {
           const auto suite = SuiteRegistry::instance().create(spec.at("suite").get<std::string>());
           const Dataset d = suite->generate_dataset(setting, dataset.at("seed").get<uint64_t>(),
                                                     dataset.at("scale").get<std::string>());
-          it = dataset_checksums.emplace(key, dataset_to_json(d).at("checksum").get<std::string>()).first;
+          RegeneratedDataset regenerated;
+          regenerated.checksum = dataset_to_json(d).at("checksum").get<std::string>();
+          for (const auto& [split, ids] : d.splits)
+            for (const Demo* demo : d.split(split)) regenerated.split_worlds[split][demo->id] = demo->variant.world;
+          it = datasets.emplace(key, std::move(regenerated)).first;
           ++report.datasets_checked;
         }
-        if (string_field(dataset, "checksum") != it->second)
+        if (string_field(dataset, "checksum") != it->second.checksum) {
           problem("dataset checksum " + string_field(dataset, "checksum") + " differs from the regenerated dataset's " +
-                  it->second + " (the suite's generator changed since this run)");
+                  it->second.checksum + " (the suite's generator changed since this run)");
+        } else {
+          // 5. Every episode ran on a demo of its split, and its recorded world is that demo's (VPAM's map, the
+          // multi-task setting's task): a per-map or per-task table read from the column can then be trusted.
+          int foreign = 0, wrong_worlds = 0;
+          std::string first_foreign;
+          const auto demo_world = [&](const metrics::EpisodeRecord& e) -> std::optional<int> {
+            const auto split = it->second.split_worlds.find(e.split);
+            if (split == it->second.split_worlds.end()) return std::nullopt;
+            const auto demo = split->second.find(e.demo);
+            if (demo == split->second.end()) return std::nullopt;
+            return demo->second;
+          };
+          for (const metrics::EpisodeRecord& e : episodes) {
+            const std::optional<int> world = demo_world(e);
+            if (!world) {
+              if (foreign++ == 0) first_foreign = "demo " + std::to_string(e.demo) + " of split " + e.split;
+              continue;
+            }
+            wrong_worlds += e.world >= 0 && e.world != *world;
+          }
+          if (foreign > 0)
+            problem(std::to_string(foreign) + " of " + std::to_string(episodes.size()) +
+                    " episodes ran on a demo their split does not hold in the regenerated dataset (first: " +
+                    first_foreign + ")");
+          if (wrong_worlds > 0)
+            problem(std::to_string(wrong_worlds) + " of " + std::to_string(episodes.size()) +
+                    " episodes record a world other than their demo's");
+        }
       }
     } catch (const std::exception& e) {
       problem(std::string("malformed: ") + e.what());

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // `osil-bench verify`: run files that check themselves. For every run file under the given paths: the published
 // schema; the metrics recomputed from the episode table; every episode seed recomputed from the protocol; the cell
-// id recomputed from the recorded configuration; and the dataset regenerated and its checksum compared. A committed
+// id recomputed from the recorded configuration; the dataset regenerated and its checksum compared; and every
+// episode's demo found in its split of that dataset, with the demo's world where the run records one. A committed
 // number that its own episodes do not support is reported, with the file and the field.
 #pragma once
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// `osil-bench verify`: a fresh run verifies; a run file whose metrics, episode seeds, cell id or dataset checksum do
-// not follow from the rest is caught, with the file and the field named.
+// `osil-bench verify`: a fresh run verifies; a run file whose metrics, episode seeds, cell id, dataset checksum or
+// episodes' demos and worlds do not follow from the rest is caught, with the file and the field named.
 #include "benchmark/verify.h"
 
 #include <gtest/gtest.h>
@@ -104,6 +104,23 @@ TEST(Verify, CatchesSeedsCellIdsAndDatasets) {
   EXPECT_TRUE(mentions(verify_edited("object-status", [](json& j) { j["status"] = json::object(); }), "status is {}"));
   EXPECT_TRUE(mentions(verify_edited("number-cell-id", [](json& j) { j["cell_id"] = 7; }), "cell_id"));
   EXPECT_EQ(verify_edited("array-kind", [](json& j) { j["kind"] = json::array(); }).files, 0);
+}
+
+TEST(Verify, CatchesEpisodesOffTheirSplitOrWorld) {
+  // The recorded world column is the demo's world (single-map: map 0 for every demo).
+  const json stored = read_json_file(smoke_run().file);
+  ASSERT_TRUE(stored.at("episodes").contains("world"));
+  EXPECT_EQ(stored.at("episodes").at("world").at(0), 0);
+  const VerifyReport world = verify_edited("world", [](json& j) { j["episodes"]["world"][0] = 3; });
+  EXPECT_TRUE(mentions(world, "1 of ")) << ::testing::PrintToString(world.problems);
+  EXPECT_TRUE(mentions(world, "world other than their demo's"));
+  // A demo id that its split does not hold (one past the largest in the dataset).
+  const VerifyReport foreign = verify_edited("foreign-demo", [](json& j) { j["episodes"]["demo"][0] = 100000; });
+  EXPECT_TRUE(mentions(foreign, "does not hold in the regenerated dataset (first: demo 100000 of split "))
+      << ::testing::PrintToString(foreign.problems);
+  // Older files without the column verify (the column is optional).
+  const VerifyReport older = verify_edited("no-world", [](json& j) { j["episodes"].erase("world"); });
+  EXPECT_EQ(older.problems, std::vector<std::string>{});
 }
 
 TEST(Verify, IgnoresOtherFilesAndRejectsMissingPaths) {
