@@ -124,6 +124,29 @@ void Surface::finish() {
   std::filesystem::rename(out_ + ".tmp", out_);  // atomic, like every other write
 }
 
+void attention_map(cairo_t* cr, double x0, double y0, double side, const std::vector<std::vector<float>>& rows,
+                   int demo_length) {
+  if (rows.empty()) return;
+  const double cw = side / demo_length, ch = side / static_cast<double>(rows.size());
+  for (size_t r = 0; r < rows.size(); ++r) {
+    float mx = 1e-9f;
+    for (float v : rows[r]) mx = std::max(mx, v);
+    for (size_t c = 0; c < rows[r].size(); ++c) {
+      const double v = rows[r][c] / mx;
+      cairo_set_source_rgb(cr, 1 - 0.85 * v, 1 - 0.85 * v, 1 - 0.4 * v);
+      cairo_rectangle(cr, x0 + c * cw, y0 + r * ch, cw + 0.5, ch + 0.5);
+      cairo_fill(cr);
+    }
+  }
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_line_width(cr, 1);
+  cairo_rectangle(cr, x0, y0, side, side);
+  cairo_stroke(cr);
+  cairo_set_font_size(cr, 12);
+  cairo_move_to(cr, x0, y0 + side + 18);
+  cairo_show_text(cr, "demo step ->   (rows: rollout steps; each row scaled to its maximum)");
+}
+
 }  // namespace render_detail
 
 std::string render(const Suite& suite, const RenderRequest& req) {
@@ -278,28 +301,8 @@ std::string render_vpam(const Suite& suite, const RenderRequest& req) {
   cairo_arc(cr, cv.px(demo.variant.params[0]), cv.py(demo.variant.params[1]), cfg.goal_radius * kPixelsPerUnit, 0,
             2 * M_PI);
   cairo_fill(cr);
-  // Attention map (paper Fig. 7): rows are rollout steps (top to bottom), columns demo steps; darker = more weight.
-  if (req.attention && !attention_rows.empty()) {
-    const double x0 = cv.size + 40, y0 = kTitle + 30, side = cv.size - 80;
-    const double cw = side / demo.length, ch = side / static_cast<double>(attention_rows.size());
-    for (size_t r = 0; r < attention_rows.size(); ++r) {
-      float mx = 1e-9f;
-      for (float v : attention_rows[r]) mx = std::max(mx, v);
-      for (size_t c = 0; c < attention_rows[r].size(); ++c) {
-        const double v = attention_rows[r][c] / mx;
-        cairo_set_source_rgb(cr, 1 - 0.85 * v, 1 - 0.85 * v, 1 - 0.4 * v);
-        cairo_rectangle(cr, x0 + c * cw, y0 + r * ch, cw + 0.5, ch + 0.5);
-        cairo_fill(cr);
-      }
-    }
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    cairo_set_line_width(cr, 1);
-    cairo_rectangle(cr, x0, y0, side, side);
-    cairo_stroke(cr);
-    cairo_set_font_size(cr, 12);
-    cairo_move_to(cr, x0, y0 + side + 18);
-    cairo_show_text(cr, "demo step ->   (rows: rollout steps; each row scaled to its maximum)");
-  }
+  if (req.attention && !attention_rows.empty())
+    render_detail::attention_map(cr, cv.size + 40, kTitle + 30, cv.size - 80, attention_rows, demo.length);
   // Title.
   const std::string line1 = req.setting + "   demo " + std::to_string(demo.id) + " (" + split + ", " +
                             std::to_string(demo.length) + " steps)";

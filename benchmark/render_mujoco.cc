@@ -24,9 +24,11 @@ namespace {
 using Track = std::vector<mujoco::TrackedPoints>;
 using render_detail::Surface;
 
-// The episode's full simulator states, one per step from the start (for the rendered view).
+// The episode's full simulator states, one per step from the start (for the rendered view), and with `attention`
+// the imitator's attention over demo steps at each step.
 Track rollout(mujoco::MjEnv& env, const EpisodeSpec& spec, const Learner* learner, const Demo& demo,
-              std::string& outcome, std::vector<int>& disturbed_steps, std::vector<std::vector<double>>* states) {
+              std::string& outcome, std::vector<int>& disturbed_steps, std::vector<std::vector<double>>* states,
+              std::vector<std::vector<float>>* attention = nullptr) {
   Track track;
   const auto keep_state = [&] {
     if (!states) return;
@@ -41,11 +43,17 @@ Track rollout(mujoco::MjEnv& env, const EpisodeSpec& spec, const Learner* learne
   int steps = 0, disturbances = 0;
   const auto act = [&](const float* obs, float* action) {
     if (steps == 0) track.push_back(env.tracked()), keep_state();  // the start, after reset
-    if (im)
+    if (im) {
       im->act(obs, action);
-    else  // the demo itself, replayed from its first state
+      if (attention) {
+        attention->emplace_back();
+        if (!im->attention(&attention->back()))
+          throw InputError("--attention: this learner's imitator has no attention to draw");
+      }
+    } else {  // the demo itself, replayed from its first state
       std::copy_n(demo.action(std::min(steps, demo.length - 1), env.action_space().dim()), env.action_space().dim(),
                   action);
+    }
   };
   const auto after_step = [&](const float*, const float*, const StepResult& r) {
     ++steps;
@@ -198,7 +206,7 @@ std::string render_mujoco(const Suite& suite, const RenderRequest& req) {
   const Dataset& d = *req.dataset;
   const Demo& demo = d.demos[static_cast<size_t>(req.demo)];
   const std::string split = render_detail::split_of(d, demo.id);
-  if (req.attention) throw InputError("--attention is drawn for VPAM only");
+  if (req.attention && !req.learner) throw InputError("--attention needs --learner");
   check_scene_request(req);
   std::unique_ptr<Env> env_base = suite.make_env(req.setting, d);
   auto* env = dynamic_cast<mujoco::MjEnv*>(env_base.get());
@@ -215,11 +223,13 @@ std::string render_mujoco(const Suite& suite, const RenderRequest& req) {
   std::vector<std::vector<double>> demo_states, roll_states;
   const Track demo_track = rollout(*env, demo_spec, nullptr, demo, demo_outcome, none, scene ? &demo_states : nullptr);
   Track roll_track;
+  std::vector<std::vector<float>> attention_rows;  // rollout step x demo step
   if (req.learner) {
     EpisodeSpec spec;
     spec.demo = &demo;
     spec.seed = episode_seed(req.run_seed, req.setting, split, demo.id, req.episode);
-    roll_track = rollout(*env, spec, req.learner, demo, roll_outcome, disturbed, scene ? &roll_states : nullptr);
+    roll_track = rollout(*env, spec, req.learner, demo, roll_outcome, disturbed, scene ? &roll_states : nullptr,
+                         req.attention ? &attention_rows : nullptr);
     roll_outcome = "rollout: " + roll_outcome + ", " + std::to_string(disturbed.size()) + " disturbance events";
   }
   const Track* roll = req.learner ? &roll_track : nullptr;
@@ -227,7 +237,8 @@ std::string render_mujoco(const Suite& suite, const RenderRequest& req) {
   if (roll) all.push_back(roll);
 
   const double side = 460, gap = 20, top = render_detail::kTitleHeight;
-  Surface s(req.out, 2 * side + 3 * gap, side + top + gap);
+  const int panels = req.attention ? 3 : 2;  // the attention map sits right of the two views
+  Surface s(req.out, panels * side + (panels + 1) * gap, side + top + gap + (req.attention ? 20 : 0));
   cairo_t* cr = s.cr;
   panel(cr, fit(gap, top, side, side, 0, 1, all), demo_track, roll, disturbed, "top view (x right, y up)");
   // The side view looks along the axis the paths move least in.
@@ -242,6 +253,7 @@ std::string render_mujoco(const Suite& suite, const RenderRequest& req) {
   const int horizontal = span[1] > span[0] ? 1 : 0;
   panel(cr, fit(2 * gap + side, top, side, side, horizontal, 2, all), demo_track, roll, disturbed,
         horizontal ? "side view (y right, z up)" : "side view (x right, z up)");
+  if (req.attention) render_detail::attention_map(cr, 3 * gap + 2 * side, top, side, attention_rows, demo.length);
   const std::string line1 = req.setting + "   demo " + std::to_string(demo.id) + " (" + split + ", " +
                             std::to_string(demo.length) + " steps)   effector blue, object green, goal gold";
   const std::string line2 = roll_outcome + "   (demo solid, rollout dashed, disturbances red x)";

@@ -6,6 +6,7 @@
 #include <cairo.h>
 
 #include <string>
+#include <vector>
 
 #include "suites/core/demo.h"
 
@@ -21,6 +22,11 @@ void text_at(cairo_t* cr, double x, double y, const std::string& s, double align
 
 /// The success-rate axis of a plot at (ox, oy), w x h pixels: grid lines and labels at 0, 0.2, ..., 1.
 void success_axis(cairo_t* cr, double ox, double oy, double w, double h);
+
+/// DDT's attention over demo steps along a rollout (paper Fig. 7) in a side x side square at (x0, y0): rows are
+/// rollout steps (top to bottom), columns demo steps, darker = more weight, each row scaled to its maximum.
+void attention_map(cairo_t* cr, double x0, double y0, double side, const std::vector<std::vector<float>>& rows,
+                   int demo_length);
 
 /// A drawing surface for `out` (.svg or .png; anything else is an InputError). finish() writes `out` through a
 /// temporary file and a rename; a surface destroyed unfinished leaves nothing behind.

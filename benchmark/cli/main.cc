@@ -329,7 +329,8 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   std::string video;
   render->add_option("--video", video, "MuJoCo suites: the same views, every step, as an MP4 (real time)");
-  render->add_flag("--attention", attention, "Draw the attention over demo steps beside the rollout (DDT)");
+  render->add_flag("--attention", attention,
+                   "Draw the attention over demo steps beside the rollout (DDT; every suite)");
   render->add_option("--learner-option", learner_options,
                      "Learner option key=value, as for run (e.g. DDT eval_policy=sample); repeatable");
   std::string q_probe;

@@ -307,6 +307,22 @@ TEST(Cli, MujocoSuitesRunThroughTheSameRunner) {
       out);
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(fs::exists(out + "/gymnasium/pusher/no-disturbance/ddt@smoke/seed_0.model/actor.pt"));
+  // Its attention over demo steps along a rollout, a third panel beside the two views (a PNG's width is bytes
+  // 16-19 of its header, big-endian); a learner without attention, or no learner, is refused.
+  const std::string att = tmp("pusher-att.png"), plain = tmp("pusher.png");
+  const std::string pusher = "render --suite gymnasium --setting pusher/no-disturbance --budget smoke --demo 1 ";
+  const std::string model = " --model " + out + "/gymnasium/pusher/no-disturbance/ddt@smoke/seed_0.model";
+  EXPECT_EQ(cli(pusher + "--learner ddt --attention" + model + " --out " + att).code, 0);
+  EXPECT_EQ(cli(pusher + "--learner ddt" + model + " --out " + plain).code, 0);
+  const auto png_width = [](const std::string& f) {
+    std::ifstream in(f, std::ios::binary);
+    unsigned char h[24] = {};
+    in.read(reinterpret_cast<char*>(h), sizeof h);
+    return (h[16] << 24) | (h[17] << 16) | (h[18] << 8) | h[19];
+  };
+  EXPECT_GT(png_width(att), png_width(plain) * 4 / 3);
+  EXPECT_EQ(cli(pusher + "--learner match --attention --out " + tmp("pusher-match-att.png")).code, 2);
+  EXPECT_EQ(cli(pusher + "--attention --out " + tmp("pusher-none-att.png")).code, 2);
   const std::string png = tmp("mw.png");
   r = cli("render --suite metaworld --setting shelf-place/disturbance --budget smoke --demo 2 --learner match --out " +
           png);
