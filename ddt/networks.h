@@ -278,8 +278,9 @@ void use_one_thread();
 
 /// Keeps memory that a training frees for its next update instead of returning it to the kernel. glibc's defaults
 /// give large blocks back (mmap'ed tensors, a trimmed heap top) and fault them in again, zero-filled, at the next
-/// update: with demos of 100-250 steps (the MuJoCo suites) that was over half of an update's time. The math is
-/// unchanged; resident memory stays at the training's peak. No effect on other C libraries.
+/// use. A long training rarely paid it (its early large frees raise glibc's dynamic thresholds), but a short
+/// benchmark did, up to 4x per update on MuJoCo shapes (docs/performance.md). The math is unchanged; resident memory
+/// stays at the peak. It sets glibc's thresholds for the whole process.
 void retain_freed_memory();
 
 /// Copies parameters and buffers (targets := sources).
