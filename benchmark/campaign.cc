@@ -235,9 +235,22 @@ int run_plan(const PlanRunOptions& options) {
       throw InputError(
           "--plan-row '" + want + "': plan '" + options.plan_path +
           "' has no cell of that row; its rows: " + join(std::vector<std::string>(plan_rows.begin(), plan_rows.end())));
+  std::set<int> plan_seeds;
+  for (const PlanCell& pc : pf.cells) plan_seeds.insert(pc.cell.seed);
+  for (int want : options.seeds)
+    if (plan_seeds.count(want) == 0) {
+      std::vector<std::string> seeds;
+      for (int s : plan_seeds) seeds.push_back(std::to_string(s));
+      throw InputError("--plan-seed " + std::to_string(want) + ": plan '" + options.plan_path +
+                       "' has no cell of that seed; its seeds: " + join(seeds));
+    }
   const std::set<std::string> wanted(options.rows.begin(), options.rows.end());
-  const auto selected = [&](const PlanCell& pc) { return wanted.empty() || wanted.count(row_of(pc)) > 0; };
-  // Shards split the whole plan (so that every worker agrees on them), then the row filter applies.
+  const std::set<int> wanted_seeds(options.seeds.begin(), options.seeds.end());
+  const auto selected = [&](const PlanCell& pc) {
+    return (wanted.empty() || wanted.count(row_of(pc)) > 0) &&
+           (wanted_seeds.empty() || wanted_seeds.count(pc.cell.seed) > 0);
+  };
+  // Shards split the whole plan (so that every worker agrees on them), then the row and seed filters apply.
   std::vector<size_t> order;
   for (size_t i = 0; i < pf.cells.size(); ++i)
     if (static_cast<int>(i % static_cast<size_t>(options.shard_count)) == options.shard_index && selected(pf.cells[i]))

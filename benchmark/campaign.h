@@ -48,6 +48,9 @@ struct PlanRunOptions {
   /// Leaderboard rows (learner[+variant][@budget], e.g. ddt+disturbed-10) whose cells to run; empty: every row.
   /// A machine can then give one learner's row priority (a campaign's headline first) without another plan file.
   std::vector<std::string> rows;
+  /// Seeds whose cells to run; empty: every seed. With `rows`, a cell must match both (seed 0 of the baselines'
+  /// rows, say, so every learner has one seed on every setting before any has three).
+  std::vector<int> seeds;
 };
 
 /// Runs the plan's missing cells one after another, claiming each first. Seed-major order (every cell's seed 0

@@ -235,6 +235,10 @@ int main(int argc, char** argv) {
   std::vector<std::string> plan_rows;
   run->add_option("--plan-row", plan_rows,
                   "With --plan: run only the cells of this leaderboard row (e.g. ddt+disturbed-10); repeatable");
+  std::vector<int> plan_seeds;
+  run->add_option("--plan-seed", plan_seeds,
+                  "With --plan: run only the cells of this seed (e.g. 0, every row's first seed); repeatable")
+      ->check(CLI::NonNegativeNumber);
   bool worker = false;  // set by --jobs for its children: the parent writes the leaderboard once
   run->add_flag("--worker", worker, "")->group("");
   int jobs = 1;
@@ -409,6 +413,7 @@ int main(int argc, char** argv) {
       po.force = force;
       po.dry_run = dry_run;
       po.rows = plan_rows;
+      po.seeds = plan_seeds;
       RunRequest shard_req;
       parse_shard(shard, shard_req);
       po.shard_index = shard_req.shard_index;
@@ -424,6 +429,7 @@ int main(int argc, char** argv) {
     }
     if (dry_run) throw InputError("--dry-run needs --plan");
     if (!plan_rows.empty()) throw InputError("--plan-row needs --plan");
+    if (!plan_seeds.empty()) throw InputError("--plan-seed needs --plan");
     if (run->parsed()) {
       RunRequest req = base_request();
       req.dataset_path = dataset_path;

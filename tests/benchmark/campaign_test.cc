@@ -173,6 +173,40 @@ TEST(Campaign, APlanRowRunsOnlyThatRowsCells) {
     EXPECT_EQ(cell_missing_reason(c), c.cell.learner == "match" ? "" : "no run file") << c.cell.path;
 }
 
+TEST(Campaign, APlanSeedRunsOnlyThatSeedsCellsOfTheChosenRows) {
+  const std::string out = fresh_dir("plan-seed"), plan_path = out + "/plan.json";
+  add_to_plan_file(plan_path, replay_request(out, 2), "");
+  RunRequest match = replay_request(out, 2);
+  match.learner = "match";
+  add_to_plan_file(plan_path, match, "");
+  const PlanFile pf = read_plan_file(plan_path);
+  ASSERT_EQ(pf.cells.size(), 8u);  // 2 learners x 2 settings x 2 seeds
+  PlanRunOptions o;
+  o.plan_path = plan_path;
+  o.seeds = {5};
+  try {
+    run_plan(o);
+    ADD_FAILURE() << "ran a seed the plan does not have";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("its seeds: 0, 1"), std::string::npos) << e.what();
+  }
+  for (const PlanCell& c : pf.cells) EXPECT_FALSE(fs::exists(c.cell.path)) << c.cell.path;
+  // Seed 1 of match only: both filters hold.
+  o.seeds = {1};
+  o.rows = {"match@smoke"};
+  EXPECT_EQ(run_plan(o), 0);
+  for (const PlanCell& c : pf.cells)
+    EXPECT_EQ(cell_missing_reason(c), c.cell.learner == "match" && c.cell.seed == 1 ? "" : "no run file")
+        << c.cell.path;
+  // Seed 0 of every row.
+  o.seeds = {0};
+  o.rows.clear();
+  EXPECT_EQ(run_plan(o), 0);
+  for (const PlanCell& c : pf.cells)
+    EXPECT_EQ(cell_missing_reason(c), c.cell.seed == 0 || c.cell.learner == "match" ? "" : "no run file")
+        << c.cell.path;
+}
+
 TEST(Campaign, ALiveClaimIsRespectedAndADeadOneTakenOver) {
   const std::string dir = fresh_dir("claims");
   const std::string out = dir + "/res", plan_path = dir + "/p.plan.json";
