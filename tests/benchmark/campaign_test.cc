@@ -147,26 +147,36 @@ TEST(Campaign, RunsMissingCellsOnceAndRerunsOnlyWhatIsMissingOrOfAnotherConfigur
   EXPECT_EQ(mtime(pf.cells[1].cell.path), first) << "a done cell was rerun";
 }
 
+// A plan of replay and match on replay_request's two settings, `seeds` seeds each.
+PlanFile replay_and_match_plan(const std::string& out, const std::string& plan_path, int seeds) {
+  add_to_plan_file(plan_path, replay_request(out, seeds), "");
+  RunRequest match = replay_request(out, seeds);
+  match.learner = "match";
+  add_to_plan_file(plan_path, match, "");
+  return read_plan_file(plan_path);
+}
+
+// run_plan refuses `o` with a message containing `fragment`, before any cell of `pf` runs.
+void expect_refused_before_running(const PlanRunOptions& o, const PlanFile& pf, const std::string& fragment) {
+  try {
+    run_plan(o);
+    ADD_FAILURE() << "ran a plan it should have refused (" << fragment << ")";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+  for (const PlanCell& c : pf.cells) EXPECT_FALSE(fs::exists(c.cell.path)) << c.cell.path;
+}
+
 // --plan-row runs one leaderboard row's cells and leaves the others missing; a row the plan lacks is refused,
 // naming the plan's rows, before anything runs.
 TEST(Campaign, APlanRowRunsOnlyThatRowsCells) {
-  const std::string out = fresh_dir("plan-row"), plan_path = out + "/plan.json";
-  add_to_plan_file(plan_path, replay_request(out, 1), "");
-  RunRequest match = replay_request(out, 1);
-  match.learner = "match";
-  add_to_plan_file(plan_path, match, "");
-  const PlanFile pf = read_plan_file(plan_path);
+  const std::string out = fresh_dir("plan-row");
+  const PlanFile pf = replay_and_match_plan(out, out + "/plan.json", 1);
   ASSERT_EQ(pf.cells.size(), 4u);
   PlanRunOptions o;
-  o.plan_path = plan_path;
+  o.plan_path = out + "/plan.json";
   o.rows = {"nearest"};
-  try {
-    run_plan(o);
-    ADD_FAILURE() << "ran a row the plan does not have";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("its rows: match@smoke, replay@smoke"), std::string::npos) << e.what();
-  }
-  for (const PlanCell& c : pf.cells) EXPECT_FALSE(fs::exists(c.cell.path)) << c.cell.path;
+  expect_refused_before_running(o, pf, "its rows: match@smoke, replay@smoke");
   o.rows = {"match@smoke"};
   EXPECT_EQ(run_plan(o), 0);
   for (const PlanCell& c : pf.cells)
@@ -174,23 +184,13 @@ TEST(Campaign, APlanRowRunsOnlyThatRowsCells) {
 }
 
 TEST(Campaign, APlanSeedRunsOnlyThatSeedsCellsOfTheChosenRows) {
-  const std::string out = fresh_dir("plan-seed"), plan_path = out + "/plan.json";
-  add_to_plan_file(plan_path, replay_request(out, 2), "");
-  RunRequest match = replay_request(out, 2);
-  match.learner = "match";
-  add_to_plan_file(plan_path, match, "");
-  const PlanFile pf = read_plan_file(plan_path);
+  const std::string out = fresh_dir("plan-seed");
+  const PlanFile pf = replay_and_match_plan(out, out + "/plan.json", 2);
   ASSERT_EQ(pf.cells.size(), 8u);  // 2 learners x 2 settings x 2 seeds
   PlanRunOptions o;
-  o.plan_path = plan_path;
+  o.plan_path = out + "/plan.json";
   o.seeds = {5};
-  try {
-    run_plan(o);
-    ADD_FAILURE() << "ran a seed the plan does not have";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("its seeds: 0, 1"), std::string::npos) << e.what();
-  }
-  for (const PlanCell& c : pf.cells) EXPECT_FALSE(fs::exists(c.cell.path)) << c.cell.path;
+  expect_refused_before_running(o, pf, "its seeds: 0, 1");
   // Seed 1 of match only: both filters hold.
   o.seeds = {1};
   o.rows = {"match@smoke"};
