@@ -187,6 +187,7 @@ std::vector<metrics::EpisodeRecord> evaluate(const Suite& suite, const std::stri
         rec.ret = out.ret;
         rec.success = out.success;
         rec.death = out.death;
+        rec.unstable = out.unstable;
         rec.timeout = out.timeout;
         if (env_steps) *env_steps += rec.steps;
         records.push_back(rec);

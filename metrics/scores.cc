@@ -11,34 +11,42 @@ namespace osil::metrics {
 namespace {
 
 struct Acc {
-  int n = 0, success = 0, death = 0, timeout = 0, success_steps = 0;
+  int n = 0, success = 0, death = 0, timeout = 0, unstable = 0, success_steps = 0;
   double ret = 0, steps = 0, disturbances = 0;
   void add(const EpisodeRecord& e) {
     ++n;
     success += e.success;
     death += e.death;
     timeout += e.timeout;
+    unstable += e.unstable;
     ret += e.ret;
     steps += e.steps;
     disturbances += e.disturbances;
     if (e.success) success_steps += e.steps;
   }
-  json to_json() const {
+  json to_json(bool with_unstable) const {
     const double d = n > 0 ? n : 1;
-    return {{"episodes", n},
-            {"success_rate", success / d},
-            {"death_rate", death / d},
-            {"timeout_rate", timeout / d},
-            {"return_mean", ret / d},
-            {"steps_mean", steps / d},
-            {"success_steps_mean", success > 0 ? json(static_cast<double>(success_steps) / success) : json(nullptr)},
-            {"disturbances_mean", disturbances / d}};
+    json j = {{"episodes", n},
+              {"success_rate", success / d},
+              {"death_rate", death / d},
+              {"timeout_rate", timeout / d},
+              {"return_mean", ret / d},
+              {"steps_mean", steps / d},
+              {"success_steps_mean", success > 0 ? json(static_cast<double>(success_steps) / success) : json(nullptr)},
+              {"disturbances_mean", disturbances / d}};
+    if (with_unstable) j["unstable_rate"] = unstable / d;
+    return j;
   }
 };
+
+bool any_unstable(const std::vector<EpisodeRecord>& episodes) {
+  return std::any_of(episodes.begin(), episodes.end(), [](const EpisodeRecord& e) { return e.unstable; });
+}
 
 }  // namespace
 
 json summarize(const std::vector<EpisodeRecord>& episodes) {
+  const bool with_unstable = any_unstable(episodes);
   std::map<std::string, std::map<std::string, Acc>> acc;
   for (const EpisodeRecord& e : episodes) {
     acc[e.split]["all"].add(e);
@@ -46,7 +54,7 @@ json summarize(const std::vector<EpisodeRecord>& episodes) {
   }
   json out = json::object();
   for (const auto& [split, conds] : acc)
-    for (const auto& [cond, a] : conds) out[split][cond] = a.to_json();
+    for (const auto& [cond, a] : conds) out[split][cond] = a.to_json(with_unstable);
   return out;
 }
 
@@ -71,6 +79,10 @@ json episodes_to_json(const std::vector<EpisodeRecord>& episodes) {
       std::all_of(episodes.begin(), episodes.end(), [](const EpisodeRecord& e) { return e.world >= 0; })) {
     json& w = j["world"] = json::array();
     for (const EpisodeRecord& e : episodes) w.push_back(e.world);
+  }
+  if (any_unstable(episodes)) {
+    json& u = j["unstable"] = json::array();
+    for (const EpisodeRecord& e : episodes) u.push_back(e.unstable ? 1 : 0);
   }
   return j;
 }
@@ -98,6 +110,9 @@ std::vector<EpisodeRecord> episodes_from_json(const json& j) {
     const bool has_world = j.contains("world");
     if (has_world && (!j["world"].is_array() || j["world"].size() != n))
       throw InputError("episode column 'world' has the wrong length");
+    const bool has_unstable = j.contains("unstable");
+    if (has_unstable && (!j["unstable"].is_array() || j["unstable"].size() != n))
+      throw InputError("episode column 'unstable' has the wrong length");
     for (size_t i = 0; i < n; ++i) {
       EpisodeRecord e;
       constexpr int64_t kIntMax = std::numeric_limits<int>::max();
@@ -115,6 +130,9 @@ std::vector<EpisodeRecord> episodes_from_json(const json& j) {
       e.ret = j["return"][i].get<double>();
       e.steps = static_cast<int>(integer_cell(j["steps"][i], "steps", i, 0, kIntMax));
       e.disturbances = static_cast<int>(integer_cell(j["disturbances"][i], "disturbances", i, 0, kIntMax));
+      if (has_unstable) e.unstable = integer_cell(j["unstable"][i], "unstable", i, 0, 1) != 0;
+      if (e.unstable && !e.death)
+        throw InputError("episode row " + std::to_string(i) + " blew up (unstable) but is not a death");
       if (has_world) e.world = static_cast<int>(integer_cell(j["world"][i], "world", i, 0, kIntMax));
       out.push_back(e);
     }

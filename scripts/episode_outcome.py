@@ -10,7 +10,9 @@ def main():
     e = json.load(open(path))["episodes"]
     for i, (s, d, k) in enumerate(zip(e["split"], e["demo"], e["episode"])):
         if s == split and d == demo and k == episode:
-            what = "success" if e["success"][i] else "failure" if e["death"][i] else "time-out"
+            unstable = e.get("unstable", [0] * len(e["split"]))[i]  # the column exists when an episode blew up
+            what = ("success" if e["success"][i] else "simulator blew up" if unstable else
+                    "failure" if e["death"][i] else "time-out")
             disturbed = ", disturbed" if e["disturbances"][i] else ""
             print(f"{what}, {e['steps'][i]} steps{disturbed}")
             return

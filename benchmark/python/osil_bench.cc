@@ -109,6 +109,7 @@ py::dict info_dict(const StepInfo& i) {
   py::dict d;
   d["success"] = i.success;
   d["failure"] = i.failure;
+  d["unstable"] = i.unstable;
   d["disturbances"] = i.disturbances;
   return d;
 }

@@ -25,6 +25,9 @@ struct EpisodeSpec {
 struct StepInfo {
   bool success = false;
   bool failure = false;  ///< Death / collision / task failure.
+  /// The simulator blew up (MuJoCo: a NaN, Inf or huge value in qpos, qvel or qacc) and the episode cannot go on;
+  /// it ends as a failure. The env's fault or the policy's, never a success.
+  bool unstable = false;
   int disturbances = 0;  ///< Disturbances applied so far in this episode (VPAM: obstacles placed).
 };
 

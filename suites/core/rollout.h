@@ -15,6 +15,7 @@ struct EpisodeOutcome {
   double ret = 0;                 ///< Sum of the task rewards.
   bool success = false;           ///< The last step's info.success.
   bool death = false;             ///< The last step's info.failure.
+  bool unstable = false;          ///< The last step's info.unstable (also a death).
   bool timeout = false;           ///< Truncated without termination.
   bool stopped = false;           ///< Ended by the caller (on_step returned false) before the env ended it.
   int disturbances_at_reset = 0;  ///< env.disturbances() right after reset (VPAM: the obstacles placed).
@@ -41,6 +42,7 @@ inline EpisodeOutcome run_episode(Env& env, const EpisodeSpec& spec, const ActFn
     const bool ended = r.terminated || r.truncated;
     out.success = r.info.success;
     out.death = r.info.failure;
+    out.unstable = r.info.unstable;
     out.timeout = !r.terminated && r.truncated;
     out.disturbances = r.info.disturbances;
     const bool go_on = on_step ? on_step(obs.data(), action.data(), r) : true;

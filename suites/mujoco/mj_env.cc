@@ -43,6 +43,20 @@ void kinematics_keeping_qpos(const mjModel& m, mjData& d, std::vector<double>& s
   std::copy(scratch.begin(), scratch.end(), d.qpos);
 }
 
+// mj_step checks qpos, qvel and qacc for NaN, Inf or values past mjMAXVAL; on one it warns, resets mjData to the
+// model's defaults (keeping the warning's count) and steps on, so an episode would continue from a state no demo
+// has. The counts are cleared before each mj_step so a blow-up reads as a count above zero.
+constexpr int kInstabilityWarnings[] = {mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC};
+
+void clear_instability_warnings(mjData& d) {
+  for (int w : kInstabilityWarnings) d.warning[w].number = 0;
+}
+
+bool blew_up(const mjData& d) {
+  return std::any_of(std::begin(kInstabilityWarnings), std::end(kInstabilityWarnings),
+                     [&](int w) { return d.warning[w].number > 0; });
+}
+
 }  // namespace
 
 MjEnv::MjEnv(std::shared_ptr<const MjTask> task, bool disturb)
@@ -104,10 +118,12 @@ const StepResult& MjEnv::step(const float* action) {
   }
   if (ep_.disturb) task_->disturb(action_.data(), *model_, *data_, ep_);
   task_->apply_action(action_.data(), *model_, *data_);
-  bool failed = false;
+  bool failed = false, unstable = false;
   for (int i = 0; i < task_->def().frame_skip && !failed; ++i) {
+    clear_instability_warnings(*data_);
     mj_step(model_.get(), data_.get());
-    failed = task_->failure(*model_, *data_);
+    unstable = blew_up(*data_);  // the state is MuJoCo's reset now: the episode ends here, as a failure
+    failed = unstable || task_->failure(*model_, *data_);
   }
   mj_kinematics(model_.get(), data_.get());
   ++ep_.t;
@@ -116,6 +132,7 @@ const StepResult& MjEnv::step(const float* action) {
   result_.obs = obs_.data();
   result_.info.success = !failed && task_->success(*model_, *data_);
   result_.info.failure = failed;
+  result_.info.unstable = unstable;
   result_.info.disturbances = ep_.disturbances;
   result_.terminated = failed || (task_->def().terminate_on_success && result_.info.success);
   result_.truncated = !result_.terminated && ep_.t >= task_->def().horizon;

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "suites/mujoco/mj_model.h"
 
+#include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -16,7 +18,30 @@ std::string assets_dir() {
   return data_path("mujoco-assets", OSIL_MUJOCO_ASSETS_DIR);  // an installed copy, else the source tree's
 }
 
+namespace {
+
+// MuJoCo's default warning handler appends to MUJOCO_LOG.TXT in the working folder and prints to stdout, which a
+// run's JSON output may be. Its warnings go to stderr instead, the first few of a process only: the env flags the
+// episodes they concern (StepInfo::unstable), so a long training that meets many is not drowned in them.
+constexpr int kWarningsPrinted = 5;
+
+void print_warning(const char* message) {
+  static std::atomic<int> count{0};
+  const int n = ++count;
+  if (n <= kWarningsPrinted) std::fprintf(stderr, "osil-bench: MuJoCo warning: %s\n", message);
+  if (n == kWarningsPrinted)
+    std::fprintf(stderr, "osil-bench: further MuJoCo warnings are not printed; run files flag unstable episodes\n");
+}
+
+void route_mujoco_warnings() {
+  static std::once_flag once;
+  std::call_once(once, [] { mju_user_warning = print_warning; });
+}
+
+}  // namespace
+
 ModelPtr load_model_file(const std::string& path) {
+  route_mujoco_warnings();
   if (!std::filesystem::is_regular_file(path)) throw InputError("MuJoCo model '" + path + "' does not exist");
   char error[1024] = "";
   mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);

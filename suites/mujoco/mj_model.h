@@ -17,6 +17,7 @@ using ModelPtr = std::shared_ptr<const mjModel>;
 std::string assets_dir();
 
 /// Loads an MJCF file; throws InputError naming the file and MuJoCo's own message when it is missing or invalid.
+/// The first load routes MuJoCo's warnings to stderr (not MUJOCO_LOG.TXT in the working folder).
 ModelPtr load_model_file(const std::string& path);
 
 /// A bundled model by name ("reacher" -> assets_dir()/reacher.xml), cached: every call returns the same model.

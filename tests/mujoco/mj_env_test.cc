@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 
 #include "suites/core/error.h"
 #include "suites/mujoco/mj_suite.h"
@@ -360,6 +361,41 @@ TEST(MjEnv, NonFiniteActionsDoNotPoisonTheSimulator) {
   std::vector<float> a(7, std::numeric_limits<float>::quiet_NaN());
   const StepResult& r = env.step(a.data());
   for (size_t i = 0; i < 23; ++i) EXPECT_TRUE(std::isfinite(r.obs[i])) << i;
+}
+
+// A force no actuator can give (1e15 N and N m on the body of the first joint) makes qacc huge: MuJoCo warns and resets
+// mjData. The env must end the episode there as an unstable failure, not step on from the model's default pose, and
+// MuJoCo's warning must not land in a MUJOCO_LOG.TXT in the working folder.
+TEST(MjEnv, ASimulatorBlowUpEndsTheEpisodeAsAnUnstableFailure) {
+  const bool log_before = std::filesystem::exists("MUJOCO_LOG.TXT");
+  for (const char* name : {"reacher", "shelf-place", "grasp"}) {
+    SCOPED_TRACE(name);
+    MjEnv env(make_task(name), false);
+    Rng rng(3);
+    const std::vector<double> params = env.task().sample_variant(rng);
+    std::vector<float> a(env.action_space().dim(), 0.0f);
+    env.reset_variant(params, 3, false);
+    for (int t = 0; t < 3; ++t) {
+      const StepResult& r = env.step(a.data());
+      ASSERT_FALSE(r.info.unstable);
+      ASSERT_FALSE(r.terminated);
+    }
+    const int body = env.model().jnt_bodyid[0];                        // a body that can move
+    std::fill_n(env.mutable_data().xfrc_applied + 6 * body, 6, 1e15);  // force and torque on every axis
+    const StepResult& r = env.step(a.data());
+    EXPECT_TRUE(r.info.unstable);
+    EXPECT_TRUE(r.info.failure);
+    EXPECT_FALSE(r.info.success);
+    EXPECT_TRUE(r.terminated);
+    EXPECT_FALSE(r.truncated);
+    EXPECT_EQ(r.reward, -1.0);
+    // The next episode starts clean.
+    env.reset_variant(params, 4, false);
+    EXPECT_FALSE(env.step(a.data()).info.unstable);
+  }
+  if (!log_before) {
+    EXPECT_FALSE(std::filesystem::exists("MUJOCO_LOG.TXT"));
+  }
 }
 
 TEST(MjSuite, GoldenDatasetChecksums) {
