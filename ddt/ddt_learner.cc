@@ -322,6 +322,7 @@ struct DdtLearner::State {
     int64_t episodes[2][3] = {};  ///< [undisturbed, disturbed][success, death, time-out]
     int64_t obstacles_ahead = 0, obstacles_passed = 0;
     int64_t stall_ends = 0;  ///< c.stall_end: of the time-outs, those ended early as stalls
+    int64_t unstable = 0;    ///< Of the deaths, those where the simulator blew up (MuJoCo)
     json to_json(bool with_stall_ends) const {
       const auto row = [](const int64_t* n) { return json{{"success", n[0]}, {"death", n[1]}, {"timeout", n[2]}}; };
       json j = {{"undisturbed", row(episodes[0])},
@@ -329,6 +330,7 @@ struct DdtLearner::State {
                 {"obstacles_ahead", obstacles_ahead},
                 {"obstacles_passed", obstacles_passed}};
       if (with_stall_ends) j["stall_ends"] = stall_ends;  // absent when off: logs and checkpoints as before
+      if (unstable > 0) j["unstable"] = unstable;         // absent when none, likewise
       return j;
     }
     void from_json(const json& j) {
@@ -339,6 +341,7 @@ struct DdtLearner::State {
       obstacles_ahead = j.at("obstacles_ahead").get<int64_t>();
       obstacles_passed = j.at("obstacles_passed").get<int64_t>();
       stall_ends = j.value("stall_ends", int64_t{0});
+      unstable = j.value("unstable", int64_t{0});
     }
   } train_outcomes, mean_outcomes;  // the policy-sample episodes; the mean-action ones (c.mean_rollouts)
 
@@ -871,6 +874,7 @@ void DdtLearner::train(const TrainContext& ctx) {
         State::TrainingOutcomes& to = ep.acts_mean ? S.mean_outcomes : S.train_outcomes;
         ++to.episodes[env.disturbances() > 0 ? 1 : 0][r.info.success ? 0 : r.terminated ? 1 : 2];
         to.stall_ends += stall_ended;
+        to.unstable += r.info.unstable;
         for (int step : env.disturbance_steps())
           if (ep.start_nearest <= step + 2) {  // not already behind the agent at its start
             ++to.obstacles_ahead;
