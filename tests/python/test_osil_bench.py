@@ -56,6 +56,7 @@ class Module(unittest.TestCase):
             steps += 1
         self.assertLessEqual(steps, env.horizon)
         self.assertTrue(info["success"] or info["failure"] or truncated)
+        self.assertFalse(info["unstable"])  # the key is there for every suite; the maze never blows up
         with self.assertRaises(ValueError):
             env.step(np.zeros(5, np.float32))
 
