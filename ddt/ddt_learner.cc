@@ -320,6 +320,9 @@ struct DdtLearner::State {
   /// kept) apart. Checkpointed, so that a resumed run logs what an uninterrupted one does.
   struct TrainingOutcomes {
     int64_t episodes[2][3] = {};  ///< [undisturbed, disturbed][success, death, time-out]
+    /// Of those, the episodes started in the first quarter of their demo, by outcome: training starts are uniform
+    /// over demo steps, so the tallies above hold many episodes that start near the goal; evaluation starts at step 0.
+    int64_t early_starts[3] = {};
     int64_t obstacles_ahead = 0, obstacles_passed = 0;
     int64_t stall_ends = 0;  ///< c.stall_end: of the time-outs, those ended early as stalls
     int64_t unstable = 0;    ///< Of the deaths, those where the simulator blew up (MuJoCo)
@@ -327,6 +330,7 @@ struct DdtLearner::State {
       const auto row = [](const int64_t* n) { return json{{"success", n[0]}, {"death", n[1]}, {"timeout", n[2]}}; };
       json j = {{"undisturbed", row(episodes[0])},
                 {"disturbed", row(episodes[1])},
+                {"first_quarter_starts", row(early_starts)},
                 {"obstacles_ahead", obstacles_ahead},
                 {"obstacles_passed", obstacles_passed}};
       if (with_stall_ends) j["stall_ends"] = stall_ends;  // absent when off: logs and checkpoints as before
@@ -338,6 +342,8 @@ struct DdtLearner::State {
       const char* out[3] = {"success", "death", "timeout"};
       for (int a = 0; a < 2; ++a)
         for (int b = 0; b < 3; ++b) episodes[a][b] = j.at(cond[a]).at(out[b]).get<int64_t>();
+      if (j.contains("first_quarter_starts"))  // absent in older checkpoints
+        for (int b = 0; b < 3; ++b) early_starts[b] = j["first_quarter_starts"].at(out[b]).get<int64_t>();
       obstacles_ahead = j.at("obstacles_ahead").get<int64_t>();
       obstacles_passed = j.at("obstacles_passed").get<int64_t>();
       stall_ends = j.value("stall_ends", int64_t{0});
@@ -773,7 +779,8 @@ void DdtLearner::train(const TrainContext& ctx) {
     bool acts_mean;          // c.mean_rollouts: it acts with the deterministic mean action
     NStepQueue queue;        // its rows on their way to the buffer (c.n_step)
     ProgressWatch progress;  // c.stall_end: its progress along the demo
-    int start_nearest = -1;  // for the training log: the nearest demo step at its start,
+    bool early_start;        // for the training log: started in the first quarter of its demo;
+    int start_nearest = -1;  // the nearest demo step at its start,
     int reached = -1;        // and the furthest it reached
     bool active = true;
   };
@@ -798,7 +805,8 @@ void DdtLearner::train(const TrainContext& ctx) {
                    std::vector<float>(o, o + od),
                    acts_mean,
                    NStepQueue(n_step, c.gamma, od, ad),
-                   ProgressWatch(std::max(1, c.stall_end))};
+                   ProgressWatch(std::max(1, c.stall_end)),
+                   4 * spec.start_step < d.length};
   };
   std::vector<float> obs_batch;
   while (S.stats.env_steps < c.env_steps) {
@@ -872,7 +880,9 @@ void DdtLearner::train(const TrainContext& ctx) {
         o.push_back(r.info.success ? 0 : 1);
         if (o.size() > 100) o.erase(o.begin());
         State::TrainingOutcomes& to = ep.acts_mean ? S.mean_outcomes : S.train_outcomes;
-        ++to.episodes[env.disturbances() > 0 ? 1 : 0][r.info.success ? 0 : r.terminated ? 1 : 2];
+        const int outcome = r.info.success ? 0 : r.terminated ? 1 : 2;
+        ++to.episodes[env.disturbances() > 0 ? 1 : 0][outcome];
+        if (ep.early_start) ++to.early_starts[outcome];
         to.stall_ends += stall_ended;
         to.unstable += r.info.unstable;
         for (int step : env.disturbance_steps())

@@ -700,7 +700,8 @@ TEST(DdtLearner, DefaultOffOptionsChangeTrainingDeterministically) {
   }
 }
 
-// The learning curve logs every training episode once, by condition and outcome, and the obstacles met and passed.
+// The learning curve logs every training episode once, by condition and outcome, those started in the first quarter
+// of their demo apart, and the obstacles met and passed.
 TEST(DdtLearner, CurveLogsTrainingOutcomesAndObstaclesPassed) {
   Fixture f("single-map/obstacles/coords:obstacle_probability=0.5");
   const std::string ckpt = tmp("outcomes");
@@ -711,9 +712,11 @@ TEST(DdtLearner, CurveLogsTrainingOutcomesAndObstaclesPassed) {
   l->train(f.ctx(5, ckpt));
   const std::vector<json> points = curve_points(ckpt);
   ASSERT_FALSE(points.empty()) << "no learning curve";
-  int64_t episodes = 0, disturbed = 0, ahead = 0, passed = 0;
+  int64_t episodes = 0, disturbed = 0, ahead = 0, passed = 0, early = 0;
   for (const json& point : points) {
     const json& t = point.at("train");
+    for (const char* out : {"success", "death", "timeout"})
+      early += t.at("first_quarter_starts").at(out).get<int64_t>();
     for (const char* cond : {"undisturbed", "disturbed"})
       for (const char* out : {"success", "death", "timeout"}) {
         const int64_t n = t.at(cond).at(out).get<int64_t>();
@@ -725,6 +728,8 @@ TEST(DdtLearner, CurveLogsTrainingOutcomesAndObstaclesPassed) {
   }
   EXPECT_EQ(episodes, l->stats().rounds * c.num_envs);
   EXPECT_GT(disturbed, 0);
+  EXPECT_GT(early, 0);  // starts are uniform over demo steps: about a quarter start in the first quarter
+  EXPECT_LT(early, episodes);
   EXPECT_GE(ahead, disturbed);  // obstacles are placed ahead of the start only
   EXPECT_LE(passed, ahead);
 }
