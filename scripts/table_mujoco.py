@@ -50,7 +50,7 @@ def table(ours, tasks, mode, paper, with_mean):
         if with_mean:
             row.append(pair(mean_pair([c[:2] if c else None for c in cells])))
         n = "/".join(str(s) for s in seeds)
-        lines.append(f"| {label} (ours, {n} seeds) | " + " | ".join(row) + " |")
+        lines.append(f"| {label} (ours, {n} seed{'' if seeds == [1] else 's'}) | " + " | ".join(row) + " |")
     for learner in ORDER[:4]:
         if learner not in paper:
             continue
