@@ -64,7 +64,12 @@ Track rollout(mujoco::MjEnv& env, const EpisodeSpec& spec, const Learner* learne
     return im || steps < demo.length;
   };
   const EpisodeOutcome out = run_episode(env, spec, act, after_step);
-  outcome = std::string(out.success ? "success" : "failure") + " after " + std::to_string(out.steps) + " steps";
+  outcome = std::string(out.success    ? "success"
+                        : out.unstable ? "simulator blew up"
+                        : out.death    ? "failure"
+                        : out.stopped  ? "end of the demo"
+                                       : "time-out") +
+            " after " + std::to_string(out.steps) + " steps";
   return track;
 }
 
