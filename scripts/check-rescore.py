@@ -5,7 +5,8 @@ default configuration is rerun, each into a scratch folder with the binary given
 the committed one row for row, in every column both have; episodes the new binary flags (the MuJoCo blow-up check's
 `unstable` column) are counted. Exit 1 on any difference or failed run.
 
-Usage: scripts/check-rescore.py [--bin build/osil-bench] [--jobs 2] [--seeds 0,1,2] FOLDER...
+Usage: scripts/check-rescore.py [--bin build/osil-bench] [--jobs 2] [--seeds 0,1,2] [--what models,replay,match]
+                               FOLDER...
 e.g.   scripts/check-rescore.py results/gymnasium results/metaworld results/manipulation
 """
 import argparse
@@ -18,7 +19,7 @@ import sys
 import tempfile
 
 
-def jobs_under(folders, seeds):
+def jobs_under(folders, seeds, what):
     """(run file, extra arguments of `run`) for every run file to play again."""
     for folder in folders:
         for run in sorted(glob.glob(os.path.join(folder, "**", "seed_*.json"), recursive=True)):
@@ -30,9 +31,9 @@ def jobs_under(folders, seeds):
             if seeds is not None and spec["seed"] not in seeds:
                 continue
             model = run[: -len(".json")] + ".model"
-            if os.path.isdir(model):
+            if os.path.isdir(model) and "models" in what:
                 extra = ["--model", model]
-            elif spec["learner"] in ("replay", "match") and not spec.get("variant"):
+            elif spec["learner"] in what and spec["learner"] in ("replay", "match") and not spec.get("variant"):
                 extra = []
             else:
                 continue
@@ -67,9 +68,10 @@ def main():
     ap.add_argument("--bin", default="build/osil-bench")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--seeds", help="only these run seeds, comma-separated")
+    ap.add_argument("--what", default="models,replay,match", help="which run files: saved models, replay, match")
     a = ap.parse_args()
     seeds = None if a.seeds is None else {int(s) for s in a.seeds.split(",")}
-    todo = list(jobs_under(a.folders, seeds))
+    todo = list(jobs_under(a.folders, seeds, set(a.what.split(","))))
     if not todo:
         sys.exit("check-rescore: no run file with a model, or of replay or match, under " + " ".join(a.folders))
     env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")
