@@ -192,6 +192,7 @@ json DdtConfig::to_json() const {
   if (mean_rollouts > 0 && mean_rollout_n_step > 0) j["mean_rollout_n_step"] = mean_rollout_n_step;  // absent = n_step
   if (bc_weight > 0) j["bc_weight"] = {{"weight", bc_weight}, {"filter", "q"}};  // absent = SAC's actor loss
   if (bc_weight > 0 && bc_nearest_rows) j["bc_weight"]["rows"] = "nearest";      // absent = the demo rows
+  if (keep_best_val) j["keep"] = "best-val";                                     // absent = the final weights
   if (eval_sample) j["eval_policy"] = "sample";  // absent = the deterministic mean action
   if (eval_q_select) j["eval_policy"] = {{"name", "q-select"}, {"margin", q_select_margin}};
   if (method != kDdt) j["method"] = method_name(method);  // absent = ddt: older configs keep their hashes
@@ -294,6 +295,12 @@ bool all_finite(const torch::nn::Module& m) {
   return true;
 }
 
+void copy_parameters(const std::vector<torch::Tensor>& from, torch::nn::Module& to) {
+  torch::NoGradGuard no_grad;
+  const std::vector<torch::Tensor> params = to.parameters();
+  for (size_t i = 0; i < params.size(); ++i) params[i].copy_(from.at(i));
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -315,6 +322,11 @@ struct DdtLearner::State {
   /// The curriculum's record: per demo, its last (up to) 100 training episodes, 1 = failed (the authors' window).
   std::vector<std::vector<uint8_t>> outcomes;
   json curve = json::array();
+  /// c.keep_best_val: the actor's parameters at the best val_demo curve point so far, that point's score and env
+  /// steps (-1 before the first point).
+  std::vector<torch::Tensor> best_actor;
+  double best_val = -1;
+  int64_t best_env_steps = -1;
   /// Training episodes since the last learning-curve point, by condition and outcome, and the obstacles (the env's
   /// disturbance_steps) they met and passed: tells exploration (a detour never tried) from learning (tried, not
   /// kept) apart. Checkpointed, so that a resumed run logs what an uninterrupted one does.
@@ -618,6 +630,18 @@ void load_checkpoint(DdtLearner::State& S, const DdtConfig& c, const std::string
   S.curve = st["curve"];
   if (st.contains("train_outcomes")) S.train_outcomes.from_json(st["train_outcomes"]);  // absent in older checkpoints
   if (st.contains("mean_outcomes")) S.mean_outcomes.from_json(st["mean_outcomes"]);     // absent in older checkpoints
+  if (st.contains("best_val")) {  // c.keep_best_val, once a curve point was scored
+    try {
+      torch::load(S.best_actor, (fs::path(ckpt) / "best_actor.pt").string());
+    } catch (const std::exception& e) {
+      throw InputError("checkpoint '" + ckpt + "' cannot be read (" + torch_error_text(e) +
+                       "); remove it to start over");
+    }
+    if (S.best_actor.size() != S.actor->parameters().size())
+      throw InputError("checkpoint '" + ckpt + "' has a best_actor.pt of another network; remove it to start over");
+    S.best_val = st["best_val"].at("val_success").get<double>();
+    S.best_env_steps = st["best_val"].at("env_steps").get<int64_t>();
+  }
   const std::string bpath = (fs::path(ckpt) / "buffers.bin").string();
   std::ifstream in(bpath, std::ios::binary);
   if (!in) throw InputError("checkpoint '" + ckpt + "' has no buffers.bin");
@@ -651,6 +675,7 @@ void save_checkpoint(DdtLearner::State& S, const DdtConfig& c, const std::string
     save_torch_file(*S.alpha_opt, (tmp / "alpha_opt.pt").string());
     save_torch_file(S.log_alpha.detach().clone(), (tmp / "log_alpha.pt").string());
     save_torch_file(S.gen.get_state(), (tmp / "generator.pt").string());
+    if (!S.best_actor.empty()) save_torch_file(S.best_actor, (tmp / "best_actor.pt").string());
     {
       std::ofstream out(tmp / "buffers.bin", std::ios::binary);
       for (const DemoBuffer& b : S.buffers) {
@@ -679,6 +704,7 @@ void save_checkpoint(DdtLearner::State& S, const DdtConfig& c, const std::string
                {"time_s", {{"update", S.stats.update_s}, {"act", S.stats.act_s}, {"env", S.stats.env_s}}},
                {"last_losses", {{"critic", S.stats.last_critic_loss}, {"actor", S.stats.last_actor_loss}}}};
     if (c.mean_rollouts > 0) st["mean_outcomes"] = S.mean_outcomes.to_json(c.stall_end > 0);
+    if (!S.best_actor.empty()) st["best_val"] = {{"val_success", S.best_val}, {"env_steps", S.best_env_steps}};
     return st;
   });
 }
@@ -761,6 +787,12 @@ void DdtLearner::train(const TrainContext& ctx) {
                        {"env_s", S.stats.env_s},
                        {"train", S.train_outcomes.to_json(c.stall_end > 0)}});
     if (c.mean_rollouts > 0) S.curve.back()["train_mean"] = S.mean_outcomes.to_json(c.stall_end > 0);
+    if (c.keep_best_val && scores.val_success > S.best_val) {
+      S.best_actor.clear();
+      for (const torch::Tensor& p : S.actor->parameters()) S.best_actor.push_back(p.detach().clone());
+      S.best_val = scores.val_success;
+      S.best_env_steps = S.stats.env_steps;
+    }
     S.train_outcomes = {};
     S.mean_outcomes = {};
     write_curve_file(ckpt, S.curve);
@@ -918,7 +950,13 @@ void DdtLearner::train(const TrainContext& ctx) {
     }
   }
   learning_curve_point();
-  save_checkpoint(S, c, ckpt, od, ad);
+  save_checkpoint(S, c, ckpt, od, ad);  // the final weights: a longer run resumes from them
+  if (c.keep_best_val && !S.best_actor.empty()) {
+    // The model (save()) and every evaluation take the kept weights; the checkpoint keeps them in best_actor.pt.
+    copy_parameters(S.best_actor, *S.actor);
+    S.curve.back()["kept"] = {{"val_success", S.best_val}, {"env_steps", S.best_env_steps}};
+    write_curve_file(ckpt, S.curve);
+  }
 }
 
 void DdtLearner::prepare_synthetic(int n_demos, int length, uint64_t seed) {
@@ -1145,6 +1183,19 @@ void DdtLearner::load(const std::string& dir) try {
   } catch (const std::exception& e) {
     throw InputError(std::string(method_name(method_)) + " model '" + weights.string() +
                      "' cannot be read: " + torch_error_text(e));
+  }
+  // keep=best-val: a checkpoint's actor.pt holds the final weights, best_actor.pt the kept ones, which are scored.
+  const fs::path kept = fs::path(dir) / "best_actor.pt";
+  if (!fs::exists(cfg) && saved.value("keep", std::string("final")) == "best-val" && fs::exists(kept)) {
+    std::vector<torch::Tensor> best;
+    try {
+      torch::load(best, kept.string());
+      if (best.size() != state_->actor->parameters().size()) throw std::runtime_error("another network's weights");
+      copy_parameters(best, *state_->actor);
+    } catch (const std::exception& e) {
+      throw InputError(std::string(method_name(method_)) + " checkpoint '" + kept.string() +
+                       "' cannot be read: " + torch_error_text(e));
+    }
   }
   critics_loaded_ = false;
   if (with_critics) {

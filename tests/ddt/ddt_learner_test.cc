@@ -165,6 +165,46 @@ TEST(DdtLearner, ResumedEqualsUninterrupted) {
   EXPECT_EQ(params_hash(resumed->actor()), params_hash(straight->actor()));
 }
 
+// keep=best-val: the training is keep=final's, the model is the actor of the curve's first best val point, and a
+// checkpoint loaded for scoring gives that actor too; a run resumed to a longer budget goes on from the final weights.
+TEST(DdtLearner, KeepBestValKeepsTheActorOfTheBestCurvePoint) {
+  Fixture f;
+  DdtConfig c = tiny(400);
+  c.eval_every_rounds = 1;
+  c.eval_demos = 1;
+  const std::string final_ckpt = tmp("keep-final"), kept_ckpt = tmp("keep-best");
+  auto final_run = f.learner(c);
+  final_run->train(f.ctx(5, final_ckpt));
+  c.keep_best_val = true;
+  auto kept_run = f.learner(c);
+  kept_run->train(f.ctx(5, kept_ckpt));
+  const std::vector<json> a = curve_points(final_ckpt), b = curve_points(kept_ckpt);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GE(a.size(), 2u);
+  size_t best = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    for (const char* k : {"env_steps", "seen_success", "val_success", "critic_loss"}) EXPECT_EQ(a[i][k], b[i][k]) << k;
+    if (a[i]["val_success"].get<double>() > a[best]["val_success"].get<double>()) best = i;
+  }
+  EXPECT_FALSE(a.back().contains("kept"));
+  ASSERT_TRUE(b.back().contains("kept"));
+  EXPECT_EQ(b.back()["kept"]["env_steps"], a[best]["env_steps"]);
+  EXPECT_EQ(b.back()["kept"]["val_success"], a[best]["val_success"]);
+  const bool kept_last = best + 1 == a.size();
+  EXPECT_EQ(params_hash(kept_run->actor()) == params_hash(final_run->actor()), kept_last);
+  auto loaded = f.learner(c);
+  loaded->load(kept_ckpt);
+  EXPECT_EQ(params_hash(loaded->actor()), params_hash(kept_run->actor()));
+  // Resumed to 600 env steps, it equals an uninterrupted keep=best-val run of 600.
+  DdtConfig longer = c;
+  longer.env_steps = 600;
+  auto resumed = f.learner(longer);
+  resumed->train(f.ctx(5, kept_ckpt));
+  auto straight = f.learner(longer);
+  straight->train(f.ctx(5, ""));
+  EXPECT_EQ(params_hash(resumed->actor()), params_hash(straight->actor()));
+}
+
 // A resumed run's timing covers its whole training: the checkpoint carries the time spent so far.
 TEST(DdtLearner, ResumedRunKeepsItsTimeSpent) {
   Fixture f;
