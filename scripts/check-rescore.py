@@ -20,7 +20,7 @@ import tempfile
 
 
 def jobs_under(folders, seeds, what):
-    """(run file, extra arguments of `run`) for every run file to play again."""
+    """(run file, arguments of `run`, its episode table) for every run file to play again."""
     for folder in folders:
         for run in sorted(glob.glob(os.path.join(folder, "**", "seed_*.json"), recursive=True)):
             try:
@@ -41,10 +41,10 @@ def jobs_under(folders, seeds, what):
                     "--seeds", "1", "--first-seed", str(spec["seed"]), "--budget", spec["budget"]["name"],
                     "--dataset-seed", str(j["dataset"]["seed"]),
                     "--splits", ",".join(sorted(protocol["splits_scored"]))] + extra
-            yield run, args
+            yield run, args, j["episodes"]
 
 
-def play(binary, run, args, scratch):
+def play(binary, run, args, committed, scratch):
     out = tempfile.mkdtemp(dir=scratch)
     p = subprocess.run([binary, "run", *args, "--out", out, "--quiet", "--no-progress"], capture_output=True,
                        text=True)
@@ -53,7 +53,7 @@ def play(binary, run, args, scratch):
     new = glob.glob(os.path.join(out, "**", "seed_*.json"), recursive=True)
     if len(new) != 1:
         return run, f"{len(new)} run files written", 0
-    a, b = json.load(open(run))["episodes"], json.load(open(new[0]))["episodes"]
+    a, b = committed, json.load(open(new[0]))["episodes"]
     unstable = sum(b.get("unstable", []))
     for k in a:
         if k in b and a[k] != b[k]:
@@ -74,11 +74,10 @@ def main():
     todo = list(jobs_under(a.folders, seeds, set(a.what.split(","))))
     if not todo:
         sys.exit("check-rescore: no run file with a model, or of replay or match, under " + " ".join(a.folders))
-    env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")
-    os.environ.update(env)
+    os.environ.update(OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")  # one thread per run, as the campaign's
     problems = unstable = 0
     with tempfile.TemporaryDirectory() as scratch, concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
-        for run, problem, u in pool.map(lambda t: play(a.bin, t[0], t[1], scratch), todo):
+        for run, problem, u in pool.map(lambda t: play(a.bin, *t, scratch), todo):
             unstable += u
             if problem:
                 problems += 1
