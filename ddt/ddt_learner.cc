@@ -787,7 +787,7 @@ void DdtLearner::train(const TrainContext& ctx) {
                        {"env_s", S.stats.env_s},
                        {"train", S.train_outcomes.to_json(c.stall_end > 0)}});
     if (c.mean_rollouts > 0) S.curve.back()["train_mean"] = S.mean_outcomes.to_json(c.stall_end > 0);
-    if (c.keep_best_val && scores.val_success > S.best_val) {
+    if (c.keep_best_val && scores.val_success >= S.best_val) {  // ties: the later, longer-trained actor
       S.best_actor.clear();
       for (const torch::Tensor& p : S.actor->parameters()) S.best_actor.push_back(p.detach().clone());
       S.best_val = scores.val_success;

@@ -102,8 +102,9 @@ struct DdtConfig {
   /// the step into the goal first and the actor does not take it (docs/ddt-experiments.md).
   bool eval_q_select = false;
   double q_select_margin = 0.5;
-  /// keep=best-val: the model keeps the actor of the learning curve's best val_demo point (the first of equals; a
-  /// stopping point chosen on val, the test splits still held out) instead of the final one. The training is the
+  /// keep=best-val: the model keeps the actor of the learning curve's best val_demo point (the last of equals, so
+  /// a flat curve keeps the final weights; a stopping point chosen on val, the test splits still held out) instead of
+  /// the final one. The training is the
   /// same; checkpoints carry the kept weights.
   bool keep_best_val = false;
   /// trans4osil: the BC loss on a policy sample, as the authors' BCupdate (true), or on the evaluated mean action.

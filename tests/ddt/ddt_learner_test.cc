@@ -184,7 +184,7 @@ TEST(DdtLearner, KeepBestValKeepsTheActorOfTheBestCurvePoint) {
   size_t best = 0;
   for (size_t i = 0; i < a.size(); ++i) {
     for (const char* k : {"env_steps", "seen_success", "val_success", "critic_loss"}) EXPECT_EQ(a[i][k], b[i][k]) << k;
-    if (a[i]["val_success"].get<double>() > a[best]["val_success"].get<double>()) best = i;
+    if (a[i]["val_success"].get<double>() >= a[best]["val_success"].get<double>()) best = i;  // last of equals
   }
   EXPECT_FALSE(a.back().contains("kept"));
   ASSERT_TRUE(b.back().contains("kept"));
