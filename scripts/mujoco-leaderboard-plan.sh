@@ -20,11 +20,12 @@ for suite in gymnasium metaworld; do
     add --learner replay
   fi
   add --learner match
-  # DDT with the MuJoCo suites' robotics reward (its domain preset), the authors' 10% of disturbed training episodes
-  # and the progress bonus paid on termination only, both chosen on val (reacher/no-disturbance and
-  # shelf-place/disturbance, docs/results-mujoco.md); the RL baselines' task reward on the same scale.
-  add --learner ddt --variant disturbed-10-bonus-at-termination --learner-option disturbed_episodes=0.1 \
-    --learner-option progress_bonus_at=termination
+  # DDT with the MuJoCo suites' robotics reward (its domain preset), the authors' 10% of disturbed training episodes,
+  # the progress bonus paid on termination only and the actor of the best val_demo curve point kept, all chosen on
+  # val (reacher/no-disturbance, shelf-place/disturbance, sweep and peg-insert-side, docs/results-mujoco.md); the RL
+  # baselines' task reward on the same scale.
+  add --learner ddt --variant disturbed-10-bonus-at-termination-keep-best-val --learner-option disturbed_episodes=0.1 \
+    --learner-option progress_bonus_at=termination --learner-option keep=best-val
   add --learner dcrl --variant critic-ddt --learner-option critic=ddt
   add --learner cbmrl
   add --learner trans4osil

@@ -2,7 +2,8 @@
 # Draws one disturbed episode per MuJoCo task for every learner of the leaderboard plan whose seed-0 cell is
 # committed: MuJoCo's rendered view of the demo (left) and the learner's rollout (right) at the step after the
 # disturbance, into docs/figures/mujoco/<task>-disturbance-<learner>.png, and fills the pictures block of
-# docs/results-mujoco-pictures.md with them, a table per task (a row without its seed-0 cell yet is marked so). The episode is the same for every
+# docs/results-mujoco-pictures.md with them, a table per task (a row without its seed-0 cell yet shows another committed row of its learner, named, or is
+# marked not run). The episode is the same for every
 # learner: demo 60 (the first new_demo demo), run seed 0's first episode, so the disturbance is the same one.
 # A picture is redrawn when it is missing or older than the run file behind it; --all redraws every one.
 # Usage: scripts/mujoco-rollout-pictures.sh [--all] [--check]
@@ -45,9 +46,17 @@ for entry in $tasks; do
     learner=${row%%+*}
     cell=results/$suite/$task/disturbance/$row/seed_0
     figure=$figures/$task-disturbance-$learner.png
+    shown=$row
     if [ ! -f "$cell.json" ]; then
-      printf '| %s | seed 0 not run yet | |\n' "$row" >>"$work/pictures"
-      continue
+      # Until the plan row's seed 0 lands, another committed row of the same learner (an earlier configuration of
+      # it) stands in, named as itself; its figure gives way to the plan row's once that cell is newer.
+      other=$(ls -d results/$suite/$task/disturbance/"$learner"{,+*}/seed_0.json 2>/dev/null | sort | head -n 1 || true)
+      if [ -z "$other" ]; then
+        printf '| %s | seed 0 not run yet | |\n' "$row" >>"$work/pictures"
+        continue
+      fi
+      cell=${other%.json}
+      shown="$(basename "$(dirname "$other")"), until the row's seed 0"
     fi
     if [ -z "$check" ] && { [ "$redraw_all" = 1 ] || [ ! -f "$figure" ] || [ "$cell.json" -nt "$figure" ]; }; then
       model=()
@@ -58,7 +67,7 @@ for entry in $tasks; do
       echo "drew $figure" >&2
     fi
     outcome=$(python3 scripts/episode_outcome.py "$cell.json" new_demo "$demo" 0)
-    printf '| %s | %s | ![%s on %s](figures/mujoco/%s) |\n' "$row" "$outcome" "$learner" "$task" \
+    printf '| %s | %s | ![%s on %s](figures/mujoco/%s) |\n' "$shown" "$outcome" "$learner" "$task" \
       "$(basename "$figure")" >>"$work/pictures"
   done
   printf '\n' >>"$work/pictures"
