@@ -104,8 +104,7 @@ struct DdtConfig {
   double q_select_margin = 0.5;
   /// keep=best-val: the model keeps the actor of the learning curve's best val_demo point (the last of equals, so
   /// a flat curve keeps the final weights; a stopping point chosen on val, the test splits still held out) instead of
-  /// the final one. The training is the
-  /// same; checkpoints carry the kept weights.
+  /// the final one. The training is the same; checkpoints carry the kept weights.
   bool keep_best_val = false;
   /// trans4osil: the BC loss on a policy sample, as the authors' BCupdate (true), or on the evaluated mean action.
   bool bc_sample_target = false;
