@@ -301,6 +301,19 @@ void copy_parameters(const std::vector<torch::Tensor>& from, torch::nn::Module& 
   for (size_t i = 0; i < params.size(); ++i) params[i].copy_(from.at(i));
 }
 
+// keep=best-val's kept actor (best_actor.pt), read for a resume and for run --model alike; throws
+// std::runtime_error with the reason, which each caller words as an input error of its own kind.
+std::vector<torch::Tensor> read_kept_actor(const fs::path& file, const torch::nn::Module& actor) {
+  std::vector<torch::Tensor> kept;
+  try {
+    torch::load(kept, file.string());
+  } catch (const std::exception& e) {
+    throw std::runtime_error(torch_error_text(e));
+  }
+  if (kept.size() != actor.parameters().size()) throw std::runtime_error("the weights of another network");
+  return kept;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -632,13 +645,11 @@ void load_checkpoint(DdtLearner::State& S, const DdtConfig& c, const std::string
   if (st.contains("mean_outcomes")) S.mean_outcomes.from_json(st["mean_outcomes"]);     // absent in older checkpoints
   if (st.contains("best_val")) {  // c.keep_best_val, once a curve point was scored
     try {
-      torch::load(S.best_actor, (fs::path(ckpt) / "best_actor.pt").string());
+      S.best_actor = read_kept_actor(fs::path(ckpt) / "best_actor.pt", *S.actor);
     } catch (const std::exception& e) {
-      throw InputError("checkpoint '" + ckpt + "' cannot be read (" + torch_error_text(e) +
+      throw InputError("checkpoint '" + ckpt + "' has a best_actor.pt that cannot be used (" + e.what() +
                        "); remove it to start over");
     }
-    if (S.best_actor.size() != S.actor->parameters().size())
-      throw InputError("checkpoint '" + ckpt + "' has a best_actor.pt of another network; remove it to start over");
     S.best_val = st["best_val"].at("val_success").get<double>();
     S.best_env_steps = st["best_val"].at("env_steps").get<int64_t>();
   }
@@ -1187,14 +1198,11 @@ void DdtLearner::load(const std::string& dir) try {
   // keep=best-val: a checkpoint's actor.pt holds the final weights, best_actor.pt the kept ones, which are scored.
   const fs::path kept = fs::path(dir) / "best_actor.pt";
   if (!fs::exists(cfg) && saved.value("keep", std::string("final")) == "best-val" && fs::exists(kept)) {
-    std::vector<torch::Tensor> best;
     try {
-      torch::load(best, kept.string());
-      if (best.size() != state_->actor->parameters().size()) throw std::runtime_error("another network's weights");
-      copy_parameters(best, *state_->actor);
+      copy_parameters(read_kept_actor(kept, *state_->actor), *state_->actor);
     } catch (const std::exception& e) {
       throw InputError(std::string(method_name(method_)) + " checkpoint '" + kept.string() +
-                       "' cannot be read: " + torch_error_text(e));
+                       "' cannot be read: " + e.what());
     }
   }
   critics_loaded_ = false;

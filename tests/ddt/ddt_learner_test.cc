@@ -205,6 +205,38 @@ TEST(DdtLearner, KeepBestValKeepsTheActorOfTheBestCurvePoint) {
   EXPECT_EQ(params_hash(resumed->actor()), params_hash(straight->actor()));
 }
 
+// A best_actor.pt of another network, or one torch cannot read, is an input error both where a run resumes and
+// where run --model loads it. The checkpoint's checksums are re-recorded, as if it had been written so: a file that
+// merely differs from its checksum is caught before (ACorruptCheckpointIsMovedAsideAndTrainingStartsOver).
+TEST(DdtLearner, KeptActorOfAnotherNetworkOrUnreadableIsRefused) {
+  Fixture f;
+  DdtConfig c = tiny(400);
+  c.eval_every_rounds = 1;
+  c.eval_demos = 1;
+  c.keep_best_val = true;
+  const std::string ckpt = tmp("keep-damaged");
+  f.learner(c)->train(f.ctx(5, ckpt));
+  const fs::path kept = fs::path(ckpt) / "best_actor.pt";
+  ASSERT_TRUE(fs::exists(kept));
+  DdtConfig longer = c;
+  longer.env_steps = 600;
+  const auto reseal = [&] {
+    json st = read_json_file(ckpt + "/state.json");
+    st["files"]["best_actor.pt"] = file_checksum(kept);
+    seal_checkpoint_state(st);
+    write_json_file(ckpt + "/state.json", st);
+  };
+  torch::save(std::vector<torch::Tensor>{torch::zeros({3})}, kept.string());  // one tensor: not this actor's
+  reseal();
+  EXPECT_THROW(f.learner(c)->load(ckpt), InputError);
+  EXPECT_THROW(f.learner(longer)->train(f.ctx(5, ckpt)), InputError);
+  ASSERT_TRUE(fs::exists(kept)) << "a refused checkpoint stays where it is";
+  { std::ofstream(kept, std::ios::binary | std::ios::trunc) << "not a torch file"; }
+  reseal();
+  EXPECT_THROW(f.learner(c)->load(ckpt), InputError);
+  EXPECT_THROW(f.learner(longer)->train(f.ctx(5, ckpt)), InputError);
+}
+
 // A resumed run's timing covers its whole training: the checkpoint carries the time spent so far.
 TEST(DdtLearner, ResumedRunKeepsItsTimeSpent) {
   Fixture f;
