@@ -1257,7 +1257,20 @@ std::vector<std::pair<std::string, std::string>> ddt_recipe(const std::string& n
     options.insert(options.end(), {{"end_flag", "1"}, {"bc_weight", "1"}, {"bc_rows", "nearest"}});
     return options;
   }
-  throw InputError("unknown ddt recipe '" + name + "'; expected: obstacles, obstacles-bc");
+  // DDT's leaderboard rows on the MuJoCo suites (gymnasium, metaworld) and the desk tasks, chosen on val
+  // (docs/results-mujoco.md, "How each configuration was chosen"): the progress bonus paid at termination only, the
+  // actor of the best val curve point kept; on the MuJoCo suites a tenth of the training episodes disturbed, as the
+  // authors train. The committed cells were run with the options themselves: the same resolved config, the same
+  // cell ids.
+  const std::vector<std::pair<std::string, std::string>> manipulation = {{"progress_bonus_at", "termination"},
+                                                                         {"keep", "best-val"}};
+  if (name == "manipulation") return manipulation;
+  if (name == "mujoco") {
+    std::vector<std::pair<std::string, std::string>> options = {{"disturbed_episodes", "0.1"}};
+    options.insert(options.end(), manipulation.begin(), manipulation.end());
+    return options;
+  }
+  throw InputError("unknown ddt recipe '" + name + "'; expected: obstacles, obstacles-bc, mujoco, manipulation");
 }
 
 void apply_method_preset(DdtConfig& c, Method method) {

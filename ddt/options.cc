@@ -111,7 +111,9 @@ std::vector<OptionDef> make_options() {
              [](DdtConfig& c, double v) { c.bc_weight = v; }),
       choice("bc_rows", {"demo", "nearest"}, kDdt, "which rows bc_weight clones",
              [](DdtConfig& c, const std::string& v) { c.bc_nearest_rows = v == "nearest"; }),
-      {"recipe", "obstacles | obstacles-bc", kDdt, "a named bundle of options, expanded in its place", nullptr},
+      {"recipe", "obstacles | obstacles-bc | mujoco | manipulation", kDdt,
+       "a named bundle of options, expanded in its place (mujoco, manipulation: DDT's leaderboard rows there)",
+       nullptr},
       // The networks.
       integer("d_model", 4, 4096, all, "embedding width",
               [](DdtConfig& c, int64_t v) { both(c, [&](NetDef& n) { n.d_model = v; }); }),

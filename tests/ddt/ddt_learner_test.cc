@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <tuple>
 
 #include "ddt/checkpoint.h"
 #include "ddt/n_step.h"
@@ -900,7 +901,7 @@ TEST(DdtLearner, MeanRolloutsAreTalliedApartAndResume) {
 
 // recipe=obstacles resolves to the config its four options give one by one (so the cell id, which hashes the
 // resolved config, is the same), options after it override it, recipe=obstacles-bc is it plus its three options,
-// and an unknown recipe is refused.
+// recipe=mujoco and recipe=manipulation are their rows' options, and an unknown recipe is refused.
 TEST(DdtLearner, RecipeEqualsItsOptionsAndLaterOptionsOverrideIt) {
   const auto resolved = [](const std::vector<std::pair<std::string, std::string>>& options) {
     DdtLearner l;
@@ -924,6 +925,16 @@ TEST(DdtLearner, RecipeEqualsItsOptionsAndLaterOptionsOverrideIt) {
   EXPECT_EQ(by_bc_recipe,
             resolved({{"recipe", "obstacles"}, {"end_flag", "1"}, {"bc_weight", "1"}, {"bc_rows", "nearest"}}));
   EXPECT_NE(by_bc_recipe, by_recipe);
+  // The MuJoCo and desk leaderboard rows, whose committed cells name the options themselves.
+  const json by_mujoco = resolved({{"recipe", "mujoco"}});
+  EXPECT_EQ(by_mujoco,
+            resolved({{"disturbed_episodes", "0.1"}, {"progress_bonus_at", "termination"}, {"keep", "best-val"}}));
+  EXPECT_EQ(by_mujoco["keep"], "best-val");
+  EXPECT_EQ(by_mujoco["disturbed_episodes"], 0.1);
+  const json by_desk = resolved({{"recipe", "manipulation"}});
+  EXPECT_EQ(by_desk, resolved({{"progress_bonus_at", "termination"}, {"keep", "best-val"}}));
+  EXPECT_FALSE(by_desk.contains("disturbed_episodes"));
+  EXPECT_NE(by_desk, resolved({}));
   DdtLearner bad;
   EXPECT_THROW(bad.set_options({{"recipe", "mazes"}}), InputError);
 }
@@ -950,6 +961,15 @@ TEST(DdtLearner, RecipesResolveToTheConfigOfTheirCommittedRuns) {
            {"obstacles", "cdaf346a377dcb2f"}, {"obstacles-bc", "e3cc681a2e0e47da"}}) {
     DdtLearner l;
     l.set_budget(Budget{"standard"});
+    l.set_options({{"recipe", recipe}});
+    EXPECT_EQ(hex64(fnv1a64(l.config().dump())), hash) << recipe;
+  }
+  // The MuJoCo and desk rows, quick, in their suites' domains (every cell of each row has this hash).
+  for (const auto& [recipe, domain, hash] : std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"mujoco", "robotics", "f7413f1d4178cda2"}, {"manipulation", "manipulation", "334b5df566be2b35"}}) {
+    DdtLearner l;
+    l.set_domain(domain);
+    l.set_budget(Budget{"quick"});
     l.set_options({{"recipe", recipe}});
     EXPECT_EQ(hex64(fnv1a64(l.config().dump())), hash) << recipe;
   }
