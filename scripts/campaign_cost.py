@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """What a campaign costs: per learner row of a plan file, the cells done, their measured training and evaluation
 time (each run file's `timing`, one process on one core), and what the missing cells would cost at the done cells'
-mean. Usage: scripts/campaign_cost.py results/plans/vpam-leaderboard.plan.json [--md]"""
+mean. A training resumed from a checkpoint records in `train_s` only its last process's wall time; its learner's own
+time (updates, actor forwards, env steps), which the checkpoint carries across the restarts, counts instead where it
+is the larger (work lost at a kill, redone after the last checkpoint, is not counted).
+Usage: scripts/campaign_cost.py results/plans/vpam-leaderboard.plan.json [--md]"""
 import json
 import os
 import sys
@@ -10,6 +13,12 @@ import sys
 def label(cell):
     name = cell["learner"] + ("+" + cell["variant"] if cell.get("variant") else "")
     return name + ("" if cell.get("budget", "quick") == "quick" else "@" + cell["budget"])
+
+
+def training_seconds(timing):
+    learner = timing.get("training") if isinstance(timing.get("training"), dict) else {}
+    own = sum(learner.get(k) or 0.0 for k in ("update_s", "act_s", "env_s"))
+    return max(timing["train_s"], own)
 
 
 def main():
@@ -33,7 +42,7 @@ def main():
                 "learner_config_hash"] or spec.get("splits") != cell["splits"]:
             continue
         row["done"] += 1
-        row["train_s"] += run["timing"]["train_s"]
+        row["train_s"] += training_seconds(run["timing"])
         row["eval_s"] += run["timing"]["eval_s"]
         row["cpus"].add(run.get("provenance", {}).get("context", {}).get("cpu_model", "?"))
     header = ["row", "cells done / planned", "train h (done)", "eval h (done)", "h per cell", "h to finish (est.)"]
