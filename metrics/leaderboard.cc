@@ -496,8 +496,9 @@ std::string format_leaderboard(const json& lb, const std::string& format) {
   if (!lb["missing"].empty()) {
     out << "\nMissing cells (planned, no result yet): " << lb["missing"].size() << "\n";
     for (const json& m : lb["missing"])
-      out << "  " << m.value("suite", "?") << " " << m.value("setting", "?") << " " << m.value("learner", "?")
-          << " seed " << m.value("seed", 0) << "\n";
+      out << "  " << m.value("suite", "?") << " " << m.value("setting", "?") << " "
+          << learner_label(m.value("learner", "?"), m.value("variant", ""), m.value("budget", "")) << " seed "
+          << m.value("seed", 0) << "\n";
   }
   if (lb.contains("excluded") && !lb["excluded"].empty())
     out << "\nExcluded: " << lb["excluded"].size()

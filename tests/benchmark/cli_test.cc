@@ -441,6 +441,8 @@ TEST(Cli, CampaignRunsAPlanWithTwoWorkersAndThePageShowsIt) {
   // The leaderboard lists the planned cell still missing; the page shows every learner and setting and the figures.
   const Result md = cli("leaderboard " + out + "/vpam " + out + "/plans --format md --reps 200");
   EXPECT_NE(md.output.find("Missing cells (planned, no result yet): 1"), std::string::npos) << md.output;
+  // Named by its row, budget included, as the tables name it.
+  EXPECT_NE(md.output.find("vpam single-map/obstacles/coords match@smoke seed 5"), std::string::npos) << md.output;
   const std::string figures = out + "/figures", page = out + "/page.html";
   const Result html = cli("leaderboard " + out + "/vpam " + out + "/plans --format html --reps 200 --figures " +
                           figures + " > " + page);
