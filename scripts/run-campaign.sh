@@ -88,7 +88,7 @@ worker() {  # every worker walks the same steps; claims keep two from running on
 }
 pids=()
 for ((w = 0; w < workers; ++w)); do
-  worker >"out/campaign-worker-$w.log" 2>&1 &
+  worker >"out/campaign-worker-$$-$w.log" 2>&1 &  # out/campaign-worker-<this pid>-<worker>.log
   pids+=($!)
   sleep 20  # the second worker claims after the first, not the same cell at the same instant
 done
