@@ -12,7 +12,7 @@
 #   --workers N    worker processes (default 2: the two cores)
 #   --binary PATH  the osil-bench binary (default build/osil-bench; a copy keeps a rebuild from replacing it mid-run)
 #   --no-commit    leave finished cells uncommitted
-#   --dry-run      print each step's missing cells, run nothing
+#   --dry-run      print each step's missing cells, run nothing (a '*' step counts those of the steps before it too)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 workers=2 bin=build/osil-bench commit=1 dry=0
@@ -28,19 +28,16 @@ done
 [[ $workers =~ ^[1-9][0-9]*$ ]] || { echo "run-campaign.sh: --workers must be a positive integer, not '$workers'" >&2; exit 2; }
 [ -x "$bin" ] || { echo "run-campaign.sh: no osil-bench binary at '$bin' (build it, or pass --binary)" >&2; exit 2; }
 
-ddt_mujoco=ddt+disturbed-10-bonus-at-termination-keep-best-val
-ddt_manipulation=ddt+bonus-at-termination-keep-best-val
-# One step per line: plan, row ('*' = every row), seed.
+# One step per line: plan, row ('*' = every row left), seed. A plan's '*' at seed 0 after its baselines' steps is
+# DDT's kept-actor cells, so no DDT row is named twice here and in the plan scripts.
 steps="
 mujoco dcrl+critic-ddt 0
 manipulation dcrl+critic-ddt 0
 mujoco cbmrl 0
 manipulation cbmrl 0
-mujoco trans4osil 0
-manipulation trans4osil 0
-mujoco $ddt_mujoco 0
-manipulation $ddt_manipulation 0
 vpam * 0
+mujoco * 0
+manipulation * 0
 vpam * 1
 mujoco * 1
 manipulation * 1
