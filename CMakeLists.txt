@@ -162,6 +162,11 @@ if(OSIL_BUILD_TESTS)
                          "PYTHONPATH=${CMAKE_BINARY_DIR}/python;OSIL_CLI=$<TARGET_FILE:osil-bench>;OMP_NUM_THREADS=1")
     add_dependencies(osil_tests osil_bench_python)
   endif()
+  # The campaign scripts (scripts/*.py) on plans whose cells are in every state.
+  if(Python_EXECUTABLE)
+    add_test(NAME Scripts.CampaignStatus COMMAND ${Python_EXECUTABLE} -m unittest -v tests/scripts/test_campaign_status.py
+             WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  endif()
   # The installed package from outside the tree (cmake --install, find_package, an outside plugin).
   add_test(NAME Install.AnOutsidePluginBuildsAgainstTheInstalledPackage
            COMMAND ${CMAKE_SOURCE_DIR}/tests/install/check-install.sh ${CMAKE_BINARY_DIR})

@@ -21,6 +21,20 @@ def training_seconds(timing):
     return max(timing["train_s"], own)
 
 
+def cell_done(cell):
+    """The cell's run file, if it exists and is this cell's (status ok, the plan's config hash and splits), else None."""
+    try:
+        with open(cell["path"]) as f:
+            run = json.load(f)
+    except (OSError, ValueError):  # missing, or a torn or foreign file: not this cell's result
+        return None
+    spec = run.get("spec", {})
+    if run.get("status") != "ok" or spec.get("plan_config_hash", spec.get("learner_config_hash")) != cell[
+            "learner_config_hash"] or spec.get("splits") != cell["splits"]:
+        return None
+    return run
+
+
 def main():
     args = [a for a in sys.argv[1:] if not a.startswith("--")]
     md = "--md" in sys.argv
@@ -32,14 +46,8 @@ def main():
     for cell in plan["cells"]:
         row = rows.setdefault(label(cell), {"planned": 0, "done": 0, "train_s": 0.0, "eval_s": 0.0, "cpus": set()})
         row["planned"] += 1
-        path = cell["path"]
-        if not os.path.exists(path):
-            continue
-        with open(path) as f:
-            run = json.load(f)
-        spec = run.get("spec", {})
-        if run.get("status") != "ok" or spec.get("plan_config_hash", spec.get("learner_config_hash")) != cell[
-                "learner_config_hash"] or spec.get("splits") != cell["splits"]:
+        run = cell_done(cell)
+        if run is None:
             continue
         row["done"] += 1
         row["train_s"] += training_seconds(run["timing"])
