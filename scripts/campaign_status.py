@@ -6,6 +6,7 @@ plan, the run files, the claims and the checkpoints' state.json, and changes non
 Usage: scripts/campaign_status.py [PLAN.plan.json ...]   (default: the three leaderboard plans under results/plans/)"""
 import json
 import os
+import signal
 import socket
 import sys
 import time
@@ -57,12 +58,18 @@ def main():
     plans = [a for a in sys.argv[1:]] or DEFAULT_PLANS
     if any(a.startswith("-") for a in plans):
         sys.exit(__doc__)
+    signal.signal(signal.SIGPIPE, signal.SIG_DFL)  # `| head` ends the output quietly
     now = time.time()
     failed = False
     for path in plans:
         try:
             with open(path) as f:
                 cells = json.load(f)["cells"]
+            bad = next((i for i, c in enumerate(cells) if not isinstance(c, dict) or not all(
+                isinstance(c.get(k), t) for k, t in (("path", str), ("setting", str), ("learner", str), ("seed", int)))
+                or not c["path"].endswith(".json")), None)
+            if bad is not None:
+                raise ValueError(f"cell {bad} lacks a path ending in .json, a setting, a learner or a seed")
         except (OSError, ValueError, KeyError, TypeError) as e:
             print(f"campaign_status.py: cannot read plan '{path}': {e}", file=sys.stderr)
             failed = True

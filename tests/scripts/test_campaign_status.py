@@ -70,8 +70,11 @@ class CampaignStatus(unittest.TestCase):
         with tempfile.TemporaryDirectory() as root:
             with open(os.path.join(root, "bad.plan.json"), "w") as f:
                 f.write("{not json")
-            out = self.run_status(root, "bad.plan.json", "missing.plan.json")
+            write(os.path.join(root, "cell.plan.json"), {"cells": [cell("c", 0), {"setting": "c", "seed": 1}]})
+            out = self.run_status(root, "bad.plan.json", "missing.plan.json", "cell.plan.json")
             self.assertEqual(out.returncode, 2)
+            self.assertIn("cannot read plan 'cell.plan.json': cell 1 lacks a path", out.stderr)
+            self.assertNotIn("Traceback", out.stderr)
             self.assertIn("cannot read plan 'bad.plan.json'", out.stderr)
             self.assertIn("cannot read plan 'missing.plan.json'", out.stderr)
 
