@@ -3,7 +3,8 @@
 checkpoint got, how long ago it was written, and a finish estimate from its learner's own time so far), the cells
 a killed worker left (a checkpoint to resume, a claim nobody holds), and how many wait. Read-only: it looks at the
 plan, the run files, the claims and the checkpoints' state.json, and changes none of them.
-Usage: scripts/campaign_status.py [PLAN.plan.json ...]   (default: the three leaderboard plans under results/plans/)"""
+Usage: scripts/campaign_status.py [PLAN.plan.json ...]   (default: the three leaderboard plans under results/plans/)
+Cell paths are read relative to the current folder, as `osil-bench run --plan` wrote them."""
 import json
 import os
 import signal
@@ -55,7 +56,10 @@ def hours(s):
 
 
 def main():
-    plans = [a for a in sys.argv[1:]] or DEFAULT_PLANS
+    plans = sys.argv[1:]
+    if not plans:  # the committed plans, whose cell paths are relative to the repository's root
+        os.chdir(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+        plans = DEFAULT_PLANS
     if any(a.startswith("-") for a in plans):
         sys.exit(__doc__)
     signal.signal(signal.SIGPIPE, signal.SIG_DFL)  # `| head` ends the output quietly
