@@ -6,7 +6,6 @@ time (updates, actor forwards, env steps), which the checkpoint carries across t
 is the larger (work lost at a kill, redone after the last checkpoint, is not counted).
 Usage: scripts/campaign_cost.py results/plans/vpam-leaderboard.plan.json [--md]"""
 import json
-import os
 import sys
 
 

@@ -34,7 +34,8 @@ def holder_alive(claim):
 
 
 def progress(ckpt):
-    """(fraction of the training done, learner seconds spent) from a checkpoint's state.json, or None."""
+    """(fraction of the training done, learner seconds spent, when state.json was written) from a checkpoint,
+    or None."""
     try:
         with open(os.path.join(ckpt, "state.json")) as f:
             st = json.load(f)
