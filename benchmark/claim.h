@@ -10,15 +10,24 @@
 
 namespace osil {
 
-/// Who holds a claim, and whether that process is gone: on this host, no such pid; on another host we cannot tell,
+/// Who holds a claim, and whether that process is gone: on this host, no such pid, or one started after the claim's
+/// holder (a reused pid), or the claim is from before the last boot; on another host we cannot tell,
 /// unless the claim names the same scheduler task as ours (`claim_task`), whose earlier incarnation is then dead
 /// (its node was lost, or the task was requeued onto another).
 struct ClaimHolder {
   std::string host;
   long pid = 0;
   std::string task;
+  std::string boot;  // the holder's boot id, empty in claims that predate it
+  long start = -1;   // the holder's start time in clock ticks after boot (/proc/<pid>/stat), -1 if not recorded
   bool gone = false;
 };
+
+/// This machine's boot id (Linux's /proc/sys/kernel/random/boot_id), empty where there is none.
+std::string boot_id();
+
+/// When process `pid` started, in clock ticks after boot; -1 where it does not exist or cannot be read.
+long process_start_ticks(long pid);
 
 /// The scheduler task this process runs as, stable across its restarts: `OSIL_TASK_ID` if set, else Slurm's
 /// `<array job>_<array task>` or job id with its step and rank, followed by `/worker <i>` in a `--jobs` child

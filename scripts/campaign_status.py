@@ -18,9 +18,25 @@ from campaign_cost import cell_done, label  # noqa: E402
 DEFAULT_PLANS = [f"results/plans/{p}-leaderboard.plan.json" for p in ("vpam", "mujoco", "manipulation")]
 
 
+def first_line(path):
+    try:
+        with open(path) as f:
+            return f.readline().strip()
+    except OSError:
+        return ""
+
+
+def start_ticks(pid):
+    """When process pid started, in clock ticks after boot (field 22 of /proc/<pid>/stat), or None."""
+    stat = first_line(f"/proc/{pid}/stat")
+    fields = stat[stat.rfind(")") + 1:].split() if ")" in stat else []
+    return int(fields[19]) if len(fields) > 19 and fields[19].isdigit() else None
+
+
 def holder_alive(claim):
-    """(holder text, alive?) of a claim file, as the runner judges it: a pid on this host must exist; a claim from
-    another host is taken as held (its pids mean nothing here)."""
+    """(holder text, alive?) of a claim file, as the runner judges it (benchmark/claim.cc): on this host, its pid
+    must exist, and, where the claim records them, the boot id and the pid's start time must be the holder's; a
+    claim from another host is taken as held (its pids mean nothing here)."""
     try:
         with open(claim) as f:
             h = json.load(f)
@@ -29,8 +45,14 @@ def holder_alive(claim):
     who = f"{h.get('host', '?')}:{h.get('pid', '?')}" + (f" ({h['task']})" if h.get("task") else "")
     if h.get("host") != socket.gethostname():
         return who, True
+    boot = first_line("/proc/sys/kernel/random/boot_id")
+    if h.get("boot") and boot and h["boot"] != boot:
+        return who, False
     pid = h.get("pid", 0)
-    return who, isinstance(pid, int) and pid > 0 and os.path.exists(f"/proc/{pid}")
+    if not (isinstance(pid, int) and pid > 0 and os.path.exists(f"/proc/{pid}")):
+        return who, False
+    start, now = h.get("start"), start_ticks(pid)
+    return who, not (isinstance(start, int) and start >= 0 and now is not None and now != start)
 
 
 def progress(ckpt):

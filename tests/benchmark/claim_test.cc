@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 
 #include "benchmark/provenance.h"
@@ -101,6 +102,50 @@ TEST(Claim, OurOwnClaimIsReleasedAndAnotherProcesssIsNot) {
   EXPECT_FALSE(holder.gone);
   ::kill(sleeper, SIGKILL);
   ::waitpid(sleeper, nullptr, 0);
+}
+
+// A pid names another process after its holder died and the pid was reused, or after a reboot: the claim records
+// the holder's boot id and start time, and a live pid that does not match them is not the holder.
+TEST(Claim, AClaimWhosePidWasReusedOrThatPredatesTheBootIsTakenOver) {
+  const std::string out = fresh_dir("reused");
+  RunRequest req = two_seeds(out);
+  req.seeds = 3;
+  const std::vector<Cell> cells = plan(req);
+  ASSERT_EQ(cells.size(), 3u);
+  const pid_t sleeper = start_sleeper();
+  ASSERT_GT(sleeper, 0);
+  const long start = process_start_ticks(sleeper);
+  ASSERT_GE(start, 0) << "no /proc/<pid>/stat to read";
+  EXPECT_EQ(process_start_ticks(::getpid()), process_start_ticks(::getpid()));
+  const std::string boot = boot_id();
+  ASSERT_FALSE(boot.empty());
+  const auto claim = [&](const Cell& c, const std::string& b, long s) {
+    write_file_atomic(claim_path(c),
+                      json{{"host", host_name()}, {"pid", sleeper}, {"boot", b}, {"start", s}}.dump() + "\n");
+  };
+  claim(cells[0], boot, start);            // the sleeper itself: held
+  claim(cells[1], boot, start + 1);        // a process that started at another time had this pid: gone
+  claim(cells[2], "another-boot", start);  // from before a reboot: gone
+  EXPECT_FALSE(read_claim(claim_path(cells[0])).gone);
+  EXPECT_TRUE(read_claim(claim_path(cells[1])).gone);
+  EXPECT_TRUE(read_claim(claim_path(cells[2])).gone);
+  EXPECT_EQ(run(req), 0);
+  ::kill(sleeper, SIGKILL);
+  ::waitpid(sleeper, nullptr, 0);
+  EXPECT_FALSE(fs::exists(cells[0].path)) << "the live holder's cell was run";
+  EXPECT_TRUE(fs::exists(claim_path(cells[0])));
+  EXPECT_TRUE(fs::exists(cells[1].path)) << "a claim whose pid was reused was respected";
+  EXPECT_TRUE(fs::exists(cells[2].path)) << "a claim from before the boot was respected";
+  EXPECT_FALSE(fs::exists(claim_path(cells[1])));
+
+  ClaimHolder holder;  // a claim we write records both, so a later reader can tell
+  const Cell& c = cells[1];
+  ASSERT_TRUE(try_claim(c, &holder));
+  const ClaimHolder mine = read_claim(claim_path(c));
+  EXPECT_EQ(mine.boot, boot);
+  EXPECT_EQ(mine.start, process_start_ticks(::getpid()));
+  EXPECT_FALSE(mine.gone);
+  std::remove(claim_path(c).c_str());
 }
 
 // A requeued scheduler task may start on another node: the claims its killed incarnation left there name the same

@@ -1,5 +1,6 @@
 """scripts/campaign_status.py on a plan whose cells are in every state: done, training, left by a killed worker
-(with and without a checkpoint), a run file of another configuration, waiting."""
+(with and without a checkpoint, or whose pid now names another process), a run file of another configuration,
+waiting."""
 import json
 import os
 import socket
@@ -65,6 +66,23 @@ class CampaignStatus(unittest.TestCase):
             write(os.path.join(root, cells[0]["path"][:-5] + ".claim"), {"host": "elsewhere", "pid": 1, "task": "t7"})
             out = self.run_status(root, "p.plan.json")
             self.assertIn("  training: b ddt seed 0 [elsewhere:1 (t7)]: no checkpoint yet", out.stdout)
+
+    def test_a_reused_pid_or_an_earlier_boot_is_a_gone_holder(self):
+        with tempfile.TemporaryDirectory() as root:
+            cells = [cell("d", 0), cell("d", 1), cell("d", 2)]
+            write(os.path.join(root, "p.plan.json"), {"cells": cells})
+            host, pid = socket.gethostname(), os.getpid()
+            with open(f"/proc/{pid}/stat") as f:
+                start = int(f.read().rsplit(")", 1)[1].split()[19])
+            with open("/proc/sys/kernel/random/boot_id") as f:
+                boot = f.read().strip()
+            for i, (b, s) in enumerate([(boot, start), (boot, start + 1), ("another-boot", start)]):
+                write(os.path.join(root, cells[i]["path"][:-5] + ".claim"),
+                      {"host": host, "pid": pid, "boot": b, "start": s})
+            out = self.run_status(root, "p.plan.json")
+            self.assertIn(f"  training: d ddt seed 0 [{host}:{pid}]", out.stdout)
+            self.assertIn(f"  claim left by a process that is gone: d ddt seed 1 [{host}:{pid}]", out.stdout)
+            self.assertIn(f"  claim left by a process that is gone: d ddt seed 2 [{host}:{pid}]", out.stdout)
 
     def test_a_bad_plan_is_named_and_fails(self):
         with tempfile.TemporaryDirectory() as root:
