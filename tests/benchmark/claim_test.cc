@@ -35,6 +35,12 @@ RunRequest two_seeds(const std::string& out) {
   return r;
 }
 
+RunRequest three_seeds(const std::string& out) {
+  RunRequest r = two_seeds(out);
+  r.seeds = 3;
+  return r;
+}
+
 // A process that stays alive until killed: the holder of a claim.
 pid_t start_sleeper() {
   const pid_t pid = ::fork();
@@ -108,8 +114,7 @@ TEST(Claim, OurOwnClaimIsReleasedAndAnotherProcesssIsNot) {
 // the holder's boot id and start time, and a live pid that does not match them is not the holder.
 TEST(Claim, AClaimWhosePidWasReusedOrThatPredatesTheBootIsTakenOver) {
   const std::string out = fresh_dir("reused");
-  RunRequest req = two_seeds(out);
-  req.seeds = 3;
+  const RunRequest req = three_seeds(out);
   const std::vector<Cell> cells = plan(req);
   ASSERT_EQ(cells.size(), 3u);
   const pid_t sleeper = start_sleeper();
@@ -152,8 +157,7 @@ TEST(Claim, AClaimWhosePidWasReusedOrThatPredatesTheBootIsTakenOver) {
 // task and are taken over; another task's claim on another node, or one that names no task, is left alone.
 TEST(Claim, OurTasksClaimFromAnotherNodeIsTakenOverAndNoOtherIs) {
   const std::string out = fresh_dir("task");
-  RunRequest req = two_seeds(out);
-  req.seeds = 3;
+  const RunRequest req = three_seeds(out);
   const std::vector<Cell> cells = plan(req);
   ASSERT_EQ(cells.size(), 3u);
   ::setenv("OSIL_TASK_ID", "array-7", 1);
